@@ -1,0 +1,34 @@
+cmake_minimum_required(VERSION 3.25)
+project(shbake VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Bake HDR environment maps into spherical-harmonics assets")
+
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(SHBAKE_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(SHBAKE_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(SHBAKE_BUILD_BENCH "Build the benchmarks (run by hand)" ON)
+set(SHBAKE_SANITIZE "" CACHE STRING "Sanitizers to enable, e.g. address,undefined or thread")
+
+list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
+include(shbake_warnings)
+include(shbake_sanitizers)
+
+find_package(Threads REQUIRED)
+# Debian 12's OpenImageIO CMake package points at an OpenCV include directory that is only
+# present with libopencv-dev, and Imath's names the uninstalled Python bindings; the
+# pkg-config files of the same packages are correct, so the image libraries come from there.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+pkg_check_modules(OPENEXR REQUIRED IMPORTED_TARGET OpenEXR)
+find_package(nlohmann_json CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+
+add_subdirectory(src)
+
+if(SHBAKE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SHBAKE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

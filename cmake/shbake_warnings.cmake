@@ -1,0 +1,27 @@
+# INTERFACE target carrying the project's warning flags; linked PRIVATE by every target we build.
+add_library(shbake_warnings INTERFACE)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(shbake_warnings INTERFACE
+    -Wall -Wextra -pedantic -Wshadow -Wconversion -Wsign-conversion -Wswitch-enum
+    -Wnon-virtual-dtor -Wold-style-cast -Wcast-qual -Wundef)
+  if(SHBAKE_WARNINGS_AS_ERRORS)
+    target_compile_options(shbake_warnings INTERFACE -Werror)
+  endif()
+endif()
+
+# Floating point: never -ffast-math; no contraction into FMA so results do not depend on
+# what the compiler chose to fuse (golden numbers and byte-identical outputs across builds).
+add_library(shbake_fp INTERFACE)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(shbake_fp INTERFACE -ffp-contract=off -fno-fast-math)
+endif()
+
+# Tests and benchmarks: the same errors-as-warnings policy without the conversion family,
+# which would bury test arithmetic in casts.
+add_library(shbake_test_warnings INTERFACE)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(shbake_test_warnings INTERFACE -Wall -Wextra -pedantic -Wshadow)
+  if(SHBAKE_WARNINGS_AS_ERRORS)
+    target_compile_options(shbake_test_warnings INTERFACE -Werror)
+  endif()
+endif()

@@ -1,0 +1,36 @@
+configure_file(core/version.h.in "${CMAKE_CURRENT_BINARY_DIR}/generated/core/version.h" @ONLY)
+
+# The core library: everything except the CLI. Only src/io includes OpenImageIO, OpenEXR,
+# OpenColorIO or nlohmann-json; those are PRIVATE dependencies of this target.
+add_library(shbake_core STATIC
+  core/axes.cpp
+  core/error.cpp
+  core/parallel.cpp
+  core/sha256.cpp
+  sh/basis.cpp
+  sh/basis_fixed.cpp
+  sh/coeffs.cpp
+  envmap/latlong.cpp
+  envmap/project.cpp
+  envmap/texel_policy.cpp
+  io/coeff_json.cpp
+  io/json_text.cpp
+  io/files.cpp
+  io/image_reader.cpp
+  bake/project_map.cpp
+)
+target_include_directories(shbake_core PUBLIC
+  "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/generated")
+target_compile_features(shbake_core PUBLIC cxx_std_20)
+target_link_libraries(shbake_core
+  PUBLIC Threads::Threads
+  PRIVATE shbake_warnings shbake_fp PkgConfig::OIIO nlohmann_json::nlohmann_json)
+shbake_sanitize(shbake_core)
+
+add_executable(shbake
+  cli/main.cpp
+  cli/map_options.cpp
+  cli/cmd_project.cpp
+)
+target_link_libraries(shbake PRIVATE shbake_core shbake_warnings shbake_fp CLI11::CLI11)
+shbake_sanitize(shbake)

@@ -1,0 +1,39 @@
+// SPDX-License-Identifier: MIT
+// From an image file on disk to SH coefficients: open, choose the layout, read strips,
+// apply the texel policy, project. The one place that strings the stages together, used by
+// every command that reads an environment map.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "envmap/project.h"
+#include "envmap/texel_policy.h"
+#include "io/coeff_json.h"
+#include "io/image_reader.h"
+
+namespace shbake::bake {
+
+enum class LayoutChoice { automatic, latlong };
+
+struct MapInput {
+  std::string path;
+  LayoutChoice layout = LayoutChoice::automatic;
+  io::ReadOptions read;
+  envmap::TexelPolicy texels;
+};
+
+struct ProjectedMap {
+  io::CoeffDocument document;   ///< coefficients with every record filled in
+  envmap::TexelReport texels;
+  std::vector<std::string> warnings;  ///< for the user, printed by the CLI on stderr
+};
+
+/// Projects the map at `input.path`. Throws shbake::Error for every failure, with a message
+/// naming the file and the stage (see io::ImageReader for the I/O cases); non-finite
+/// texels under NonFinitePolicy::error give Error(invalid_input) with their count and the
+/// first pixel.
+ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& options);
+
+}  // namespace shbake::bake

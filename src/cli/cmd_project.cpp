@@ -1,0 +1,59 @@
+// SPDX-License-Identifier: MIT
+// shbake project: environment map -> radiance SH coefficient JSON.
+#include <memory>
+
+#include "bake/project_map.h"
+#include "cli/command.h"
+#include "cli/map_options.h"
+#include "core/axes.h"
+#include "io/coeff_json.h"
+#include "io/files.h"
+#include "sh/coeffs.h"
+
+namespace shbake::cli {
+namespace {
+
+struct ProjectArgs {
+  bake::MapInput input;
+  envmap::ProjectOptions project;
+  std::string axes = "x,y,z";
+  std::string output;
+};
+
+void run_project(const ProjectArgs& args, const Diagnostics& diag) {
+  envmap::ProjectOptions options = args.project;
+  options.axes = Axes::parse(args.axes);
+  bake::ProjectedMap result = bake::project_map(args.input, options);
+  for (const auto& w : result.warnings) diag.warn(w);
+  if (result.texels.negative > 0) {
+    diag.warn(args.input.path + ": " + std::to_string(result.texels.negative) +
+              " negative texel values (first at pixel (" +
+              std::to_string(result.texels.first_negative.x) + ", " +
+              std::to_string(result.texels.first_negative.y) + "), policy " +
+              std::string(envmap::policy_name(args.input.texels.negative)) + ")");
+  }
+  io::write_file_atomically(args.output, io::format_coeff_json(result.document));
+}
+
+}  // namespace
+
+Command setup_project(CLI::App& parent) {
+  auto args = std::make_shared<ProjectArgs>();
+  CLI::App* app = parent.add_subcommand(
+      "project", "Project an environment map onto real SH and write the coefficient JSON");
+  app->add_option("INPUT", args->input.path, "Environment map (any format OpenImageIO reads)")
+      ->required();
+  app->add_option("-o,--output", args->output, "Output JSON file, or - for stdout")->required();
+  app->add_option("--lmax", args->project.lmax, "Highest SH degree to compute")
+      ->check(CLI::Range(0, sh::kMaxLmax))
+      ->default_str("2");
+  app->add_option("--axes", args->axes,
+                  "Re-express directions in another frame: a signed permutation such as "
+                  "-x,-y,z or x,z,-y")
+      ->default_str("x,y,z");
+  add_map_input_options(*app, args->input);
+  add_exec_options(*app, args->project.exec);
+  return {app, [args](const Diagnostics& diag) { run_project(*args, diag); }};
+}
+
+}  // namespace shbake::cli

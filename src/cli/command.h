@@ -1,0 +1,28 @@
+// SPDX-License-Identifier: MIT
+// The shape every subcommand file follows: setup_<verb> declares the options on a CLI11
+// subcommand bound to an options struct and returns the function that runs it.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+namespace shbake::cli {
+
+/// Where a command sends its diagnostics (stderr, prefixed "shbake <verb>: warning: ").
+struct Diagnostics {
+  std::string command;
+  bool quiet = false;
+  void warn(const std::string& message) const;
+};
+
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<void(const Diagnostics&)> run;
+};
+
+Command setup_project(CLI::App& parent);
+
+}  // namespace shbake::cli

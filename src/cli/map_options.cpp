@@ -1,0 +1,39 @@
+// SPDX-License-Identifier: MIT
+#include "cli/map_options.h"
+
+#include <utility>
+#include <vector>
+
+#include "cli/choice.h"
+
+namespace shbake::cli {
+
+void add_map_input_options(CLI::App& app, bake::MapInput& input) {
+  add_choice(app, "--layout", input.layout,
+             {{"auto", bake::LayoutChoice::automatic}, {"latlong", bake::LayoutChoice::latlong}},
+             "Environment layout; auto uses the EXR envmap attribute, then the aspect ratio");
+  app.add_option("--subimage", input.read.subimage, "Subimage (EXR part) to read")
+      ->check(CLI::NonNegativeNumber)
+      ->default_str("0");
+  app.add_option("--max-pixels", input.read.max_pixels,
+                 "Refuse images with more pixels than this, before reading them")
+      ->check(CLI::PositiveNumber)
+      ->default_str(std::to_string(input.read.max_pixels));
+  add_choice(app, "--nonfinite", input.texels.nonfinite,
+             {{"error", envmap::NonFinitePolicy::error},
+              {"zero", envmap::NonFinitePolicy::zero},
+              {"clamp", envmap::NonFinitePolicy::clamp}},
+             "NaN/Inf texels: refuse the map, replace by 0, or clamp to the float range");
+  add_choice(app, "--negative", input.texels.negative,
+             {{"keep", envmap::NegativePolicy::keep}, {"clamp", envmap::NegativePolicy::clamp}},
+             "Negative texel values: keep (counted and reported) or clamp to 0");
+}
+
+void add_exec_options(CLI::App& app, Exec& exec) {
+  app.add_option("-j,--threads", exec.threads,
+                 "Worker threads (0 = all cores); results are identical for any value")
+      ->check(CLI::NonNegativeNumber)
+      ->default_str("0");
+}
+
+}  // namespace shbake::cli

@@ -1,0 +1,20 @@
+// SPDX-License-Identifier: MIT
+// Option groups shared by the commands that read environment maps.
+#pragma once
+
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "bake/project_map.h"
+#include "core/parallel.h"
+
+namespace shbake::cli {
+
+/// --layout, --subimage, --max-pixels, --nonfinite, --negative, bound to `input`.
+void add_map_input_options(CLI::App& app, bake::MapInput& input);
+
+/// --threads, bound to `exec`.
+void add_exec_options(CLI::App& app, Exec& exec);
+
+}  // namespace shbake::cli

@@ -1,0 +1,116 @@
+// SPDX-License-Identifier: MIT
+#include "envmap/project.h"
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+
+namespace shbake::envmap {
+namespace {
+
+constexpr std::size_t kLaneMemoryBudget = std::size_t{64} << 20;  // bytes over all lanes
+constexpr int kMaxLanes = 64;
+
+}  // namespace
+
+struct Projector::Lane {
+  std::vector<double> acc;  // num_coeffs * 3, index-major
+  std::int64_t texels = 0;
+  double solid_angle = 0.0;
+};
+
+int Projector::lane_count(int lmax) noexcept {
+  const auto n = static_cast<std::size_t>(sh::num_coeffs(std::max(lmax, 0)));
+  // Each lane holds an accumulator and, while it runs, a row partial: 2 * 3 doubles per coeff.
+  const std::size_t per_lane = n * 3 * 2 * sizeof(double);
+  const std::size_t fit = kLaneMemoryBudget / per_lane;
+  return static_cast<int>(std::clamp<std::size_t>(fit, 1, kMaxLanes));
+}
+
+Projector::Projector(const Layout& layout, const ProjectOptions& options)
+    : layout_(layout), options_(options), basis_(options.lmax),
+      lane_count_(lane_count(options.lmax)) {
+  lanes_ = std::make_unique<Lane[]>(static_cast<std::size_t>(lane_count_));
+  const auto n = static_cast<std::size_t>(basis_.size()) * 3;
+  for (int k = 0; k < lane_count_; ++k) lanes_[static_cast<std::size_t>(k)].acc.assign(n, 0.0);
+}
+
+Projector::~Projector() = default;
+
+void Projector::add_rows(int y0, int rows, std::span<const float> rgb) {
+  const int width = layout_.width();
+  if (y0 != next_row_ || rows < 1 || y0 + rows > layout_.height() ||
+      rgb.size() != static_cast<std::size_t>(3) * static_cast<std::size_t>(width) *
+                        static_cast<std::size_t>(rows)) {
+    throw Error(ErrorKind::internal, "Projector::add_rows: strip at row " + std::to_string(y0) +
+                                         " does not follow row " + std::to_string(next_row_));
+  }
+  const auto n = static_cast<std::size_t>(basis_.size());
+  const auto w = static_cast<std::size_t>(width);
+
+  parallel_for(options_.exec, static_cast<std::size_t>(lane_count_), [&](std::size_t k) {
+    Lane& lane = lanes_[k];
+    std::vector<Vec3> dirs(w);
+    std::vector<double> omega(w);
+    std::vector<double> y(n);
+    std::vector<double> row(n * 3);
+    // First row of this strip that belongs to lane k (rows y with y mod P == k).
+    const int p = lane_count_;
+    int first = y0 + static_cast<int>((static_cast<int>(k) - y0 % p + p) % p);
+    for (int yy = first; yy < y0 + rows; yy += p) {
+      layout_.row_geometry(yy, dirs, omega);
+      std::fill(row.begin(), row.end(), 0.0);
+      const float* px = rgb.data() + static_cast<std::size_t>(yy - y0) * w * 3;
+      for (std::size_t x = 0; x < w; ++x) {
+        const double dw = omega[x];
+        if (dw == 0.0) continue;
+        basis_.eval(options_.axes.apply(dirs[x]), y);
+        const double r = dw * static_cast<double>(px[3 * x]);
+        const double g = dw * static_cast<double>(px[3 * x + 1]);
+        const double b = dw * static_cast<double>(px[3 * x + 2]);
+        for (std::size_t i = 0; i < n; ++i) {
+          row[3 * i] += r * y[i];
+          row[3 * i + 1] += g * y[i];
+          row[3 * i + 2] += b * y[i];
+        }
+        lane.texels += 1;
+        lane.solid_angle += dw;
+      }
+      for (std::size_t i = 0; i < row.size(); ++i) lane.acc[i] += row[i];
+    }
+  });
+  next_row_ = y0 + rows;
+}
+
+bool Projector::complete() const noexcept { return next_row_ == layout_.height(); }
+
+sh::ShCoeffs Projector::result() const {
+  if (!complete()) {
+    throw Error(ErrorKind::internal, "Projector::result: only " + std::to_string(next_row_) +
+                                         " of " + std::to_string(layout_.height()) +
+                                         " rows were added");
+  }
+  sh::ShCoeffs out(options_.lmax, 3);
+  auto data = out.data();
+  for (int k = 0; k < lane_count_; ++k) {
+    const auto& acc = lanes_[static_cast<std::size_t>(k)].acc;
+    for (std::size_t i = 0; i < acc.size(); ++i) data[i] += acc[i];
+  }
+  return out;
+}
+
+std::int64_t Projector::texel_count() const noexcept {
+  std::int64_t total = 0;
+  for (int k = 0; k < lane_count_; ++k) total += lanes_[static_cast<std::size_t>(k)].texels;
+  return total;
+}
+
+double Projector::solid_angle_sum() const noexcept {
+  double total = 0.0;
+  for (int k = 0; k < lane_count_; ++k) total += lanes_[static_cast<std::size_t>(k)].solid_angle;
+  return total;
+}
+
+}  // namespace shbake::envmap

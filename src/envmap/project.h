@@ -1,0 +1,72 @@
+// SPDX-License-Identifier: MIT
+// Projection of an environment map onto SH: L_lm = sum over texels of L(t) Y_lm(A d_t) dOmega_t,
+// with d_t the texel-centre direction of the layout, A the --axes frame change and dOmega_t
+// the exact texel solid angle (envmap/layout.h), accumulated in double.
+//
+// Determinism: rows are dealt to a fixed number of lanes (row y goes to lane y mod P, with P
+// a function of lmax only, never of the thread count). Each lane sums every row into a
+// per-row partial, then adds the partials in ascending y; the lanes are added in ascending
+// order at the end. Threads only choose which lane runs where, so the result is identical
+// byte for byte for any Exec.
+//
+// Streaming: rows arrive in strips (add_rows), so memory is one strip plus P lane
+// accumulators, independent of the image height.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+
+#include "core/axes.h"
+#include "core/parallel.h"
+#include "envmap/layout.h"
+#include "sh/basis.h"
+#include "sh/coeffs.h"
+
+namespace shbake::envmap {
+
+struct ProjectOptions {
+  int lmax = 2;
+  Axes axes;  ///< directions are re-expressed by this before the basis is evaluated
+  Exec exec;
+};
+
+class Projector {
+ public:
+  /// Throws Error(invalid_argument) for lmax outside [0, sh::kMaxLmax].
+  /// `layout` must outlive the projector.
+  Projector(const Layout& layout, const ProjectOptions& options);
+  ~Projector();
+  Projector(const Projector&) = delete;
+  Projector& operator=(const Projector&) = delete;
+
+  /// Adds rows [y0, y0 + rows) given as float R, G, B (3 per texel, row-major).
+  /// Strips must arrive in ascending, contiguous order starting at row 0.
+  /// Preconditions: values are finite (see envmap/texel_policy.h);
+  /// rgb.size() == 3 * width * rows. Throws Error(internal) on an out-of-order strip.
+  void add_rows(int y0, int rows, std::span<const float> rgb);
+
+  /// True once every row of the layout has been added.
+  bool complete() const noexcept;
+
+  /// The coefficients (3 channels). Throws Error(internal) unless complete().
+  sh::ShCoeffs result() const;
+
+  /// Texels with non-zero solid angle seen so far, and the sum of their solid angles.
+  std::int64_t texel_count() const noexcept;
+  double solid_angle_sum() const noexcept;
+
+  /// Number of lanes P used for lmax (a function of lmax only).
+  static int lane_count(int lmax) noexcept;
+
+ private:
+  struct Lane;
+  const Layout& layout_;
+  ProjectOptions options_;
+  sh::Basis basis_;
+  int next_row_ = 0;
+  std::unique_ptr<Lane[]> lanes_;
+  int lane_count_;
+};
+
+}  // namespace shbake::envmap

@@ -1,0 +1,51 @@
+// SPDX-License-Identifier: MIT
+// What to do with texels that are not finite or are negative, applied strip by strip
+// before projection, with counts and the first offending coordinates for the report.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string_view>
+
+namespace shbake::envmap {
+
+enum class NonFinitePolicy {
+  error,  ///< refuse the map (default); the report counts them and gives the first one
+  zero,   ///< NaN and +-Inf become 0
+  clamp,  ///< NaN becomes 0, +Inf the largest float, -Inf the lowest float
+};
+enum class NegativePolicy {
+  keep,   ///< keep negative values (default), counted in the report
+  clamp,  ///< replace them by 0
+};
+
+struct TexelPolicy {
+  NonFinitePolicy nonfinite = NonFinitePolicy::error;
+  NegativePolicy negative = NegativePolicy::keep;
+};
+
+std::string_view policy_name(NonFinitePolicy p) noexcept;
+std::string_view policy_name(NegativePolicy p) noexcept;
+
+struct Coord {
+  int x = -1;
+  int y = -1;
+};
+
+/// Counts over texel values (one per channel value, not per texel).
+struct TexelReport {
+  std::int64_t nan = 0;
+  std::int64_t inf = 0;
+  std::int64_t negative = 0;  ///< negative values seen (before any clamp)
+  Coord first_nonfinite;
+  Coord first_negative;
+  std::int64_t nonfinite() const noexcept { return nan + inf; }
+};
+
+/// Applies `policy` in place to rows [y0, y0 + rows) of float RGB (3 per texel) and adds
+/// what it saw to `report`. Never throws: whether non-finite values are an error is the
+/// caller's decision, after the whole image was seen (so the count is complete).
+void apply_texel_policy(std::span<float> rgb, int width, int y0, const TexelPolicy& policy,
+                        TexelReport& report) noexcept;
+
+}  // namespace shbake::envmap

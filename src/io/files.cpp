@@ -1,0 +1,128 @@
+// SPDX-License-Identifier: MIT
+#include "io/files.h"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <vector>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "core/error.h"
+#include "core/sha256.h"
+
+namespace shbake::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+[[noreturn]] void throw_errno(const std::string& path, const std::string& step, int err) {
+  throw Error(ErrorKind::io, path + ": " + step + ": " + std::strerror(err));
+}
+
+// Closes a file descriptor and unlinks the temporary file unless released.
+class TempFile {
+ public:
+  TempFile(std::string path, int fd) : path_(std::move(path)), fd_(fd) {}
+  ~TempFile() {
+    if (fd_ >= 0) ::close(fd_);
+    if (!path_.empty()) ::unlink(path_.c_str());
+  }
+  TempFile(const TempFile&) = delete;
+  TempFile& operator=(const TempFile&) = delete;
+  int fd() const noexcept { return fd_; }
+  const std::string& path() const noexcept { return path_; }
+  int close() noexcept {
+    const int rc = ::close(fd_);
+    fd_ = -1;
+    return rc;
+  }
+  void release() noexcept { path_.clear(); }
+
+ private:
+  std::string path_;
+  int fd_;
+};
+
+void write_all(int fd, std::string_view bytes, const std::string& path) {
+  const char* p = bytes.data();
+  std::size_t left = bytes.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw_errno(path, "writing", errno);
+    }
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+}
+
+}  // namespace
+
+std::string sha256_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(ErrorKind::io, path + ": cannot open input for hashing");
+  Sha256 hash;
+  std::vector<char> buf(1 << 20);
+  while (in) {
+    in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+    const auto got = static_cast<std::size_t>(in.gcount());
+    hash.update(std::as_bytes(std::span<const char>(buf.data(), got)));
+  }
+  if (in.bad()) throw Error(ErrorKind::io, path + ": read error while hashing");
+  return hash.hex_digest();
+}
+
+std::string read_text_file(const std::string& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) {
+    throw Error(ErrorKind::io, path + ": cannot open input: is a directory");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw Error(ErrorKind::io, path + ": cannot open input: " + std::strerror(errno));
+  }
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw Error(ErrorKind::io, path + ": read error");
+  return text;
+}
+
+void write_file_atomically(const std::string& path, std::string_view bytes) {
+  if (path == "-") {
+    if (std::fwrite(bytes.data(), 1, bytes.size(), stdout) != bytes.size() ||
+        std::fflush(stdout) != 0) {
+      throw_errno("<stdout>", "writing", errno);
+    }
+    return;
+  }
+  const fs::path target(path);
+  std::error_code ec;
+  if (fs::is_directory(target, ec)) {
+    throw Error(ErrorKind::io, path + ": cannot write output: is a directory");
+  }
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::string pattern = (dir / ("." + target.filename().string() + ".tmp-XXXXXX")).string();
+  std::vector<char> name(pattern.begin(), pattern.end());
+  name.push_back('\0');
+  const int fd = ::mkstemp(name.data());
+  if (fd < 0) throw_errno(path, "creating a temporary file in " + dir.string(), errno);
+  TempFile temp(name.data(), fd);
+  write_all(temp.fd(), bytes, path);
+  // mkstemp creates the file 0600; give it the mode a plain creat() would have.
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  if (::fchmod(temp.fd(), 0666 & ~mask) != 0) throw_errno(path, "setting permissions", errno);
+  if (::fsync(temp.fd()) != 0) throw_errno(path, "flushing", errno);
+  if (temp.close() != 0) throw_errno(path, "closing", errno);
+  if (std::rename(temp.path().c_str(), path.c_str()) != 0) {
+    throw_errno(path, "renaming the temporary file into place", errno);
+  }
+  temp.release();
+}
+
+}  // namespace shbake::io

@@ -1,0 +1,211 @@
+// SPDX-License-Identifier: MIT
+#include "io/image_reader.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <system_error>
+
+#include <unistd.h>
+
+#include "core/error.h"
+
+namespace shbake::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string oiio_error(const OIIO::ImageInput* in) {
+  std::string msg = in ? in->geterror() : OIIO::geterror();
+  if (msg.empty()) msg = OIIO::geterror();
+  while (!msg.empty() && (msg.back() == '\n' || msg.back() == ' ')) msg.pop_back();
+  if (const auto nl = msg.find('\n'); nl != std::string::npos) msg = msg.substr(0, nl);
+  return msg.empty() ? "unknown error" : msg;
+}
+
+// Classifies a path that OIIO could not open: missing or unreadable is an I/O problem,
+// anything else means the content is not a readable image.
+void check_readable(const std::string& path) {
+  std::error_code ec;
+  const auto status = fs::status(path, ec);
+  if (ec || !fs::exists(status)) {
+    throw Error(ErrorKind::io, path + ": cannot open input: no such file");
+  }
+  if (fs::is_directory(status)) {
+    throw Error(ErrorKind::io, path + ": cannot open input: is a directory, expected an image file");
+  }
+  if (::access(path.c_str(), R_OK) != 0) {
+    throw Error(ErrorKind::io, path + ": cannot open input: permission denied");
+  }
+}
+
+bool is_alpha_name(const std::string& name) {
+  return name == "A" || name == "a" || name == "Alpha" || name == "alpha";
+}
+
+}  // namespace
+
+struct ImageReader::Impl {
+  std::string path;
+  ImageHeader header;
+  std::unique_ptr<OIIO::ImageInput> input;
+  std::array<int, 3> source_channel{0, 1, 2};
+  int strip_rows = 64;
+  int origin_x = 0;
+  int origin_y = 0;
+  std::vector<float> raw;  // one strip, all channels
+};
+
+ImageReader::ImageReader(const std::string& path, const ReadOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& s = *impl_;
+  s.path = path;
+  check_readable(path);
+  s.input = OIIO::ImageInput::open(path);
+  if (!s.input) {
+    throw Error(ErrorKind::invalid_input,
+                path + ": reading header: not an image file OpenImageIO can read (" +
+                    oiio_error(nullptr) + ")");
+  }
+  int count = 0;
+  while (s.input->seek_subimage(count, 0)) ++count;
+  if (options.subimage < 0 || options.subimage >= count) {
+    throw Error(ErrorKind::invalid_input,
+                path + ": subimage " + std::to_string(options.subimage) +
+                    " does not exist (the file has " + std::to_string(count) + ")");
+  }
+  if (!s.input->seek_subimage(options.subimage, 0)) {
+    throw Error(ErrorKind::invalid_input,
+                path + ": selecting subimage: " + oiio_error(s.input.get()));
+  }
+  const OIIO::ImageSpec& spec = s.input->spec();
+  ImageHeader& h = s.header;
+  h.width = spec.width;
+  h.height = spec.height;
+  h.nchannels = spec.nchannels;
+  h.subimage = options.subimage;
+  h.subimage_count = count;
+  h.format_name = s.input->format_name();
+  h.tiled = spec.tile_width > 0;
+  h.tile_width = spec.tile_width;
+  h.tile_height = spec.tile_height;
+  h.texture_format = std::string(spec.get_string_attribute("textureformat"));
+  h.color_space = std::string(spec.get_string_attribute("oiio:ColorSpace"));
+  s.origin_x = spec.x;
+  s.origin_y = spec.y;
+  int levels = 1;
+  while (s.input->seek_subimage(options.subimage, levels)) ++levels;
+  h.miplevel_count = levels;
+  s.input->seek_subimage(options.subimage, 0);
+
+  if (spec.width < 1 || spec.height < 1 || spec.nchannels < 1) {
+    throw Error(ErrorKind::invalid_input, path + ": reading header: empty image (" +
+                                              std::to_string(spec.width) + "x" +
+                                              std::to_string(spec.height) + ")");
+  }
+  if (spec.depth > 1) {
+    throw Error(ErrorKind::unsupported, path + ": reading header: volume images (depth " +
+                                            std::to_string(spec.depth) +
+                                            ") are not environment maps");
+  }
+  const std::int64_t pixels = std::int64_t{spec.width} * std::int64_t{spec.height};
+  if (pixels > options.max_pixels) {
+    throw Error(ErrorKind::limit,
+                path + ": reading header: " + std::to_string(spec.width) + "x" +
+                    std::to_string(spec.height) + " is " + std::to_string(pixels) +
+                    " pixels, more than --max-pixels " + std::to_string(options.max_pixels));
+  }
+  if (spec.nchannels > 1024) {
+    throw Error(ErrorKind::invalid_input, path + ": reading header: " +
+                                              std::to_string(spec.nchannels) +
+                                              " channels is not a plausible image");
+  }
+  for (int c = 0; c < spec.nchannels; ++c) {
+    h.channel_names.push_back(spec.channel_name(c));
+    h.channel_types.push_back(spec.channelformat(c).c_str());
+  }
+
+  // Channel mapping.
+  auto find = [&](const char* name) {
+    const auto it = std::find(h.channel_names.begin(), h.channel_names.end(), name);
+    return it == h.channel_names.end() ? -1 : static_cast<int>(it - h.channel_names.begin());
+  };
+  std::vector<int> colour;
+  for (int c = 0; c < spec.nchannels; ++c) {
+    if (c != spec.alpha_channel && !is_alpha_name(h.channel_names[static_cast<std::size_t>(c)])) {
+      colour.push_back(c);
+    }
+  }
+  const int r = find("R"), g = find("G"), b = find("B");
+  if (r >= 0 && g >= 0 && b >= 0) {
+    s.source_channel = {r, g, b};
+  } else if (find("Y") >= 0 || colour.size() == 1) {
+    const int y = find("Y") >= 0 ? find("Y") : colour.front();
+    s.source_channel = {y, y, y};
+  } else if (colour.size() >= 3) {
+    s.source_channel = {colour[0], colour[1], colour[2]};
+    h.warnings.push_back("no R, G, B channels; using " + h.channel_names[static_cast<std::size_t>(colour[0])] +
+                         ", " + h.channel_names[static_cast<std::size_t>(colour[1])] + ", " +
+                         h.channel_names[static_cast<std::size_t>(colour[2])] + " as R, G, B");
+  } else {
+    throw Error(ErrorKind::invalid_input,
+                path + ": reading header: cannot find colour channels (expected R,G,B, Y or a "
+                       "single channel)");
+  }
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (i) h.channel_mapping += ',';
+    h.channel_mapping += h.channel_names[static_cast<std::size_t>(s.source_channel[i])];
+  }
+
+  if (h.tiled) {
+    s.strip_rows = spec.tile_height * std::max(1, 64 / spec.tile_height);
+  } else {
+    s.strip_rows = 64;
+  }
+  s.strip_rows = std::min(s.strip_rows, h.height);
+}
+
+ImageReader::~ImageReader() = default;
+
+const std::string& ImageReader::path() const noexcept { return impl_->path; }
+const ImageHeader& ImageReader::header() const noexcept { return impl_->header; }
+int ImageReader::strip_rows() const noexcept { return impl_->strip_rows; }
+
+void ImageReader::read_rgb_rows(int y0, int y1, std::span<float> out) {
+  Impl& s = *impl_;
+  const ImageHeader& h = s.header;
+  const auto width = static_cast<std::size_t>(h.width);
+  const auto nch = static_cast<std::size_t>(h.nchannels);
+  const auto rows = static_cast<std::size_t>(y1 - y0);
+  if (y0 < 0 || y1 > h.height || y0 >= y1 || y0 % s.strip_rows != 0 ||
+      out.size() != 3 * width * rows) {
+    throw Error(ErrorKind::internal, s.path + ": read_rgb_rows called with a bad strip");
+  }
+  s.raw.resize(width * rows * nch);
+  bool ok = false;
+  if (h.tiled) {
+    ok = s.input->read_tiles(h.subimage, 0, s.origin_x, s.origin_x + h.width, s.origin_y + y0,
+                             s.origin_y + y1, 0, 1, 0, h.nchannels, OIIO::TypeFloat,
+                             s.raw.data());
+  } else {
+    ok = s.input->read_scanlines(h.subimage, 0, s.origin_y + y0, s.origin_y + y1, 0, 0,
+                                 h.nchannels, OIIO::TypeFloat, s.raw.data());
+  }
+  if (!ok) {
+    throw Error(ErrorKind::invalid_input,
+                s.path + ": reading rows " + std::to_string(y0) + "-" + std::to_string(y1 - 1) +
+                    ": " + oiio_error(s.input.get()) + " (corrupt or truncated file?)");
+  }
+  const auto c0 = static_cast<std::size_t>(s.source_channel[0]);
+  const auto c1 = static_cast<std::size_t>(s.source_channel[1]);
+  const auto c2 = static_cast<std::size_t>(s.source_channel[2]);
+  for (std::size_t t = 0, n = width * rows; t < n; ++t) {
+    const float* px = s.raw.data() + t * nch;
+    out[3 * t] = px[c0];
+    out[3 * t + 1] = px[c1];
+    out[3 * t + 2] = px[c2];
+  }
+}
+
+}  // namespace shbake::io

@@ -1,0 +1,75 @@
+// SPDX-License-Identifier: MIT
+// Reading environment-map images through OpenImageIO, in strips of rows.
+//
+// The reader hides OIIO behind this header: the rest of the library sees float RGB rows.
+// It always reads MIP level 0 of the chosen subimage and the image's data window (not the
+// display window: OpenEXR cube maps have a display window of one face). Channels:
+// R, G, B by name in any stored order (B,G,R files work); one channel (or Y) is
+// replicated to R, G, B; alpha is ignored; otherwise the first three non-alpha channels are
+// used and a warning says so. Pixel values are converted to float by OIIO without any
+// colour conversion (colour management is a separate stage).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace shbake::io {
+
+struct ReadOptions {
+  int subimage = 0;
+  /// Refuse images with more pixels than this before allocating anything for them.
+  std::int64_t max_pixels = std::int64_t{1} << 28;  // 268 Mpixel, e.g. 16384 x 16384
+};
+
+struct ImageHeader {
+  int width = 0;
+  int height = 0;
+  int nchannels = 0;
+  std::vector<std::string> channel_names;
+  std::vector<std::string> channel_types;  ///< per channel, e.g. "half", "float", "uint8"
+  std::string format_name;                 ///< OIIO's format name, e.g. "openexr", "hdr"
+  int subimage = 0;
+  int subimage_count = 1;
+  int miplevel_count = 1;
+  bool tiled = false;
+  int tile_width = 0;
+  int tile_height = 0;
+  std::string texture_format;  ///< OIIO "textureformat" (from an EXR envmap attribute)
+  std::string color_space;     ///< OIIO "oiio:ColorSpace" metadata, may be empty
+  /// How R, G, B are taken from the file's channels, e.g. "R,G,B" or "Y,Y,Y".
+  std::string channel_mapping;
+  std::vector<std::string> warnings;
+};
+
+class ImageReader {
+ public:
+  /// Opens `path` and reads its header. Throws Error(io) if the file is missing or
+  /// unreadable, Error(invalid_input) if it is not an image OIIO can read or the subimage
+  /// does not exist, Error(limit) if it exceeds options.max_pixels.
+  ImageReader(const std::string& path, const ReadOptions& options);
+  ~ImageReader();
+  ImageReader(const ImageReader&) = delete;
+  ImageReader& operator=(const ImageReader&) = delete;
+
+  const std::string& path() const noexcept;
+  const ImageHeader& header() const noexcept;
+
+  /// A strip height that suits the file's storage (a multiple of the tile height for tiled
+  /// files). Strips passed to read_rgb_rows must start at multiples of it.
+  int strip_rows() const noexcept;
+
+  /// Reads rows [y0, y1) as float R, G, B (3 per texel, row-major) into out.
+  /// Preconditions: y0 % strip_rows() == 0, y0 < y1 <= height, and either
+  /// y1 - y0 <= strip_rows() or y1 == height; out.size() == 3 * width * (y1 - y0).
+  /// Throws Error(invalid_input) if the file is corrupt or truncated.
+  void read_rgb_rows(int y0, int y1, std::span<float> out);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace shbake::io

@@ -1,0 +1,32 @@
+// SPDX-License-Identifier: MIT
+#include "sh/coeffs.h"
+
+#include <cmath>
+#include <string>
+
+#include "core/error.h"
+
+namespace shbake::sh {
+
+int degree_of_index(int i) noexcept {
+  int l = static_cast<int>(std::sqrt(static_cast<double>(i)));
+  while (l * l > i) --l;
+  while ((l + 1) * (l + 1) <= i) ++l;
+  return l;
+}
+
+ShCoeffs::ShCoeffs(int lmax, int channels) : lmax_(lmax), channels_(channels) {
+  if (lmax < 0 || lmax > kMaxLmax) {
+    throw Error(ErrorKind::invalid_argument,
+                "lmax " + std::to_string(lmax) + " is out of range (expected 0.." +
+                    std::to_string(kMaxLmax) + ")");
+  }
+  if (channels < 1) {
+    throw Error(ErrorKind::invalid_argument,
+                "channel count " + std::to_string(channels) + " must be at least 1");
+  }
+  values_.assign(static_cast<std::size_t>(num_coeffs(lmax)) * static_cast<std::size_t>(channels),
+                 0.0);
+}
+
+}  // namespace shbake::sh

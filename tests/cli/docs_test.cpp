@@ -1,0 +1,95 @@
+// SPDX-License-Identifier: MIT
+// The man page stays in step with the command line: every long option that --help prints
+// for the tool and for each subcommand is documented in man/shbake.1, and EXIT STATUS lists
+// every code of src/cli/exit_codes.h.
+#include <catch2/catch.hpp>
+
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "cli/exit_codes.h"
+#include "support/maps.h"
+#include "support/run.h"
+
+namespace t = shbake::test;
+
+namespace {
+
+std::string man_text() {
+  std::string text = t::read_bytes(t::source_dir() + "/man/shbake.1");
+  // roff writes a literal minus as \- ; compare in plain text.
+  std::string plain;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '\\' && i + 1 < text.size() && text[i + 1] == '-') continue;
+    plain += text[i];
+  }
+  return plain;
+}
+
+std::set<std::string> long_options(const std::string& help) {
+  std::set<std::string> found;
+  const std::regex re("--[a-z][a-z0-9-]*");
+  for (auto it = std::sregex_iterator(help.begin(), help.end(), re); it != std::sregex_iterator(); ++it) {
+    found.insert(it->str());
+  }
+  return found;
+}
+
+std::vector<std::string> subcommands(const std::string& help) {
+  std::vector<std::string> names;
+  std::istringstream in(help.substr(help.find("Subcommands:")));
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    if (line.size() < 3 || line[0] != ' ') break;
+    std::istringstream words(line);
+    std::string name;
+    words >> name;
+    names.push_back(name);
+  }
+  return names;
+}
+
+}  // namespace
+
+TEST_CASE("every long option in --help is documented in the man page", "[cli][docs]") {
+  const std::string man = man_text();
+  const t::RunResult top = t::run_shbake({"--help"});
+  REQUIRE(top.exit_code == 0);
+  const std::vector<std::string> commands = subcommands(top.out);
+  REQUIRE_FALSE(commands.empty());
+  std::vector<std::pair<std::string, std::string>> helps{{"shbake", top.out}};
+  for (const auto& c : commands) {
+    const t::RunResult r = t::run_shbake({c, "--help"});
+    REQUIRE(r.exit_code == 0);
+    helps.emplace_back(c, r.out);
+    INFO("subcommand " << c);
+    CHECK(man.find(".SS \"shbake " + c) != std::string::npos);
+  }
+  for (const auto& [who, help] : helps) {
+    for (const auto& opt : long_options(help)) {
+      INFO(who << " " << opt);
+      CHECK(man.find(opt) != std::string::npos);
+    }
+  }
+}
+
+TEST_CASE("the man page's EXIT STATUS lists every exit code", "[cli][docs]") {
+  const std::string man = man_text();
+  const auto at = man.find(".SH \"EXIT STATUS\"");
+  REQUIRE(at != std::string::npos);
+  const std::string section = man.substr(at, man.find(".SH", at + 4) - at);
+  for (const auto& info : shbake::cli::kExitCodes) {
+    const std::string line = ".B " + std::to_string(static_cast<int>(info.code)) + "\n";
+    INFO(info.name);
+    CHECK(section.find(line) != std::string::npos);
+    CHECK(section.find(std::string(info.name)) != std::string::npos);
+  }
+}
+
+TEST_CASE("shbake --version prints the tool version", "[cli][docs]") {
+  const t::RunResult r = t::run_shbake({"--version"});
+  CHECK(r.exit_code == 0);
+  CHECK(r.out.find("shbake 0.") == 0);
+}

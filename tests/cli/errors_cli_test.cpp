@@ -1,0 +1,121 @@
+// SPDX-License-Identifier: MIT
+// Bad input through the real binary: each case gives its documented exit code, a one-line
+// message naming the file, and leaves no output (and no temporary file) behind.
+#include <catch2/catch.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "cli/exit_codes.h"
+#include "support/maps.h"
+#include "support/run.h"
+#include "support/temp_dir.h"
+
+using shbake::cli::ExitCode;
+namespace t = shbake::test;
+
+namespace {
+
+struct BadCase {
+  std::string name;
+  std::vector<std::string> args;  // "OUT" is replaced by the output path
+  ExitCode expected;
+  std::string message;  // must appear on stderr
+};
+
+void check_case(const t::TempDir& dir, const BadCase& c) {
+  const std::string out = dir.file("out.json");
+  std::vector<std::string> args;
+  for (const auto& a : c.args) args.push_back(a == "OUT" ? out : a);
+  const t::RunResult r = t::run_shbake(args);
+  INFO(c.name << "\nstderr: " << r.err);
+  CHECK(r.exit_code == static_cast<int>(c.expected));
+  CHECK(r.err.find(c.message) != std::string::npos);
+  CHECK(r.err.find("error: ") != std::string::npos);
+  CHECK(r.out.empty());
+  CHECK_FALSE(std::filesystem::exists(out));
+  for (const auto& e : dir.entries()) {
+    CHECK(e.find(".tmp-") == std::string::npos);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("project refuses bad input with documented exit codes and no output", "[cli][errors]") {
+  t::TempDir dir;
+  const std::string good = dir.file("good.exr");
+  t::write_image(good, 64, 32, std::vector<float>(64 * 32 * 3, 1.0f));
+
+  t::write_bytes(dir.file("text.exr"), "plain text, not an image\n");
+  const std::string bytes = t::read_bytes(good);
+  t::write_bytes(dir.file("cut.exr"), bytes.substr(0, bytes.size() * 2 / 3));
+  std::vector<float> nan_map(64 * 32 * 3, 1.0f);
+  nan_map[(5 * 64 + 7) * 3 + 1] = std::nanf("");
+  t::write_image(dir.file("nan.exr"), 64, 32, nan_map);
+  t::write_image(dir.file("wide.exr"), 96, 32, std::vector<float>(96 * 32 * 3, 1.0f));
+  t::write_bytes(dir.file("huge.hdr"), "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 1000000 +X 1000000\n");
+  std::filesystem::create_directory(dir.file("folder.exr"));
+
+  const std::vector<BadCase> cases{
+      {"missing input", {"project", dir.file("nope.exr"), "-o", "OUT"}, ExitCode::io, "nope.exr: cannot open input"},
+      {"directory as input", {"project", dir.file("folder.exr"), "-o", "OUT"}, ExitCode::io, "is a directory"},
+      {"not an image", {"project", dir.file("text.exr"), "-o", "OUT"}, ExitCode::invalid_input, "text.exr"},
+      {"truncated EXR", {"project", dir.file("cut.exr"), "-o", "OUT"}, ExitCode::invalid_input, "cut.exr"},
+      {"NaN texel", {"project", dir.file("nan.exr"), "-o", "OUT"}, ExitCode::invalid_input,
+       "1 NaN and 0 infinite values, the first at pixel (7, 5)"},
+      {"3:1 image with --layout auto", {"project", dir.file("wide.exr"), "-o", "OUT"}, ExitCode::invalid_input,
+       "cannot tell the layout of a 96x32 image"},
+      {"absurd header", {"project", dir.file("huge.hdr"), "-o", "OUT"}, ExitCode::limit, "--max-pixels"},
+      {"lmax negative", {"project", good, "-o", "OUT", "--lmax", "-1"}, ExitCode::usage, "--lmax"},
+      {"lmax too large", {"project", good, "-o", "OUT", "--lmax", "5000"}, ExitCode::usage, "--lmax"},
+      {"bad axes", {"project", good, "-o", "OUT", "--axes=x,x,z"}, ExitCode::usage, "--axes 'x,x,z'"},
+      {"unknown option", {"project", good, "-o", "OUT", "--frobnicate"}, ExitCode::usage, "frobnicate"},
+      {"missing output option", {"project", good}, ExitCode::usage, "--output"},
+      {"no command", {}, ExitCode::usage, "subcommand"},
+  };
+  for (const BadCase& c : cases) check_case(dir, c);
+
+  // An output folder that does not exist; and (when not root) one we may not write.
+  const t::RunResult r = t::run_shbake({"project", good, "-o", dir.file("no/such/dir/out.json")});
+  CHECK(r.exit_code == static_cast<int>(ExitCode::io));
+  CHECK(r.err.find("no/such/dir/out.json") != std::string::npos);
+  if (::geteuid() != 0) {
+    std::filesystem::create_directory(dir.file("ro"));
+    ::chmod(dir.file("ro").c_str(), 0500);
+    const t::RunResult ro = t::run_shbake({"project", good, "-o", dir.file("ro/out.json")});
+    CHECK(ro.exit_code == static_cast<int>(ExitCode::io));
+    CHECK(std::filesystem::is_empty(dir.file("ro")));
+  }
+}
+
+TEST_CASE("a failed run leaves an existing output untouched", "[cli][errors]") {
+  t::TempDir dir;
+  const std::string out = dir.file("keep.json");
+  t::write_bytes(out, "previous contents");
+  t::write_bytes(dir.file("text.exr"), "garbage");
+  const t::RunResult r = t::run_shbake({"project", dir.file("text.exr"), "-o", out});
+  CHECK(r.exit_code == static_cast<int>(ExitCode::invalid_input));
+  CHECK(t::read_bytes(out) == "previous contents");
+  CHECK(dir.entries().size() == 2);
+}
+
+TEST_CASE("project --nonfinite zero and clamp repair maps and say so", "[cli][errors]") {
+  t::TempDir dir;
+  std::vector<float> img(64 * 32 * 3, 1.0f);
+  img[3] = std::numeric_limits<float>::infinity();
+  img[100] = std::nanf("");
+  t::write_image(dir.file("bad.exr"), 64, 32, img);
+  for (const char* policy : {"zero", "clamp"}) {
+    const t::RunResult r = t::run_shbake({"project", dir.file("bad.exr"), "-o", "-", "--nonfinite", policy});
+    INFO(policy << " " << r.err);
+    REQUIRE(r.exit_code == 0);
+    const auto j = nlohmann::json::parse(r.out);
+    CHECK(j["projection"]["nonfinite_values"] == 2);
+    CHECK(j["projection"]["nonfinite_policy"] == policy);
+  }
+}

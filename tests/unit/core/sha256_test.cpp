@@ -1,0 +1,53 @@
+// SPDX-License-Identifier: MIT
+// SHA-256 against the FIPS 180-4 example vectors and against coreutils' sha256sum.
+#include <catch2/catch.hpp>
+
+#include <random>
+#include <string>
+
+#include "core/sha256.h"
+#include "io/files.h"
+#include "support/maps.h"
+#include "support/run.h"
+#include "support/temp_dir.h"
+
+namespace {
+std::string sha(const std::string& s) {
+  shbake::Sha256 h;
+  h.update(s);
+  return h.hex_digest();
+}
+}  // namespace
+
+TEST_CASE("sha256 matches the FIPS 180-4 example vectors", "[core][sha256]") {
+  CHECK(sha("") == "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  CHECK(sha("abc") == "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  CHECK(sha("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq") ==
+        "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+  CHECK(sha(std::string(1000000, 'a')) ==
+        "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+}
+
+TEST_CASE("sha256 is independent of how the data is split", "[core][sha256]") {
+  std::string data(10007, '\0');
+  std::mt19937 rng(5);
+  for (char& c : data) c = static_cast<char>(rng());
+  const std::string whole = sha(data);
+  for (std::size_t piece : {1u, 55u, 56u, 63u, 64u, 65u, 1000u}) {
+    shbake::Sha256 h;
+    for (std::size_t i = 0; i < data.size(); i += piece) h.update(std::string_view(data).substr(i, piece));
+    CHECK(h.hex_digest() == whole);
+  }
+}
+
+TEST_CASE("sha256 of a file equals coreutils sha256sum", "[core][sha256]") {
+  shbake::test::TempDir dir;
+  std::string data(123457, '\0');
+  std::mt19937 rng(9);
+  for (char& c : data) c = static_cast<char>(rng());
+  const std::string path = dir.file("blob.bin");
+  shbake::test::write_bytes(path, data);
+  const auto r = shbake::test::run_program("/usr/bin/sha256sum", {path});
+  REQUIRE(r.exit_code == 0);
+  CHECK(r.out.substr(0, 64) == shbake::io::sha256_file(path));
+}

@@ -1,0 +1,108 @@
+// SPDX-License-Identifier: MIT
+#include <catch2/catch.hpp>
+
+#include <cstring>
+#include <random>
+
+#include "core/error.h"
+#include "io/coeff_json.h"
+#include "support/schema.h"
+
+using shbake::io::CoeffDocument;
+using shbake::io::format_coeff_json;
+using shbake::io::parse_coeff_json;
+
+namespace {
+
+CoeffDocument sample_document(int lmax) {
+  CoeffDocument doc;
+  doc.coeffs = shbake::sh::ShCoeffs(lmax, 3);
+  std::mt19937_64 rng(42);
+  std::uniform_real_distribution<double> u(-10, 10);
+  for (double& v : doc.coeffs.data()) v = u(rng) * std::pow(10.0, static_cast<int>(u(rng)) * 3);
+  doc.coeffs(0, 0) = 0.1;
+  doc.coeffs(0, 1) = 1e-300;
+  doc.coeffs(0, 2) = -0.0;
+  doc.axes = "x,z,-y";
+  doc.color_space.input = "Linear";
+  doc.color_space.input_source = "metadata";
+  shbake::io::SourceRecord src;
+  src.path = "maps/sky.exr";
+  src.sha256 = std::string(64, 'a');
+  src.width = 64;
+  src.height = 32;
+  src.layout = "latlong";
+  src.layout_source = "aspect ratio";
+  src.channels = "R,G,B";
+  doc.source = src;
+  doc.projection = shbake::io::ProjectionRecord{2048, 12.566370614359172, 0, "keep", "error", 0};
+  return doc;
+}
+
+bool is_invalid_input(const shbake::Error& e) { return e.kind() == shbake::ErrorKind::invalid_input; }
+
+}  // namespace
+
+TEST_CASE("coefficient JSON round-trips every double exactly", "[io][json]") {
+  for (int lmax : {0, 2, 9}) {
+    const CoeffDocument doc = sample_document(lmax);
+    const std::string text = format_coeff_json(doc);
+    SHBAKE_CHECK_SCHEMA(text, "sh-coefficients.schema.json");
+    const CoeffDocument back = parse_coeff_json(text, "mem.json");
+    REQUIRE(back.coeffs.lmax() == lmax);
+    CHECK(std::memcmp(back.coeffs.data().data(), doc.coeffs.data().data(),
+                      doc.coeffs.data().size_bytes()) == 0);
+    CHECK(back.axes == "x,z,-y");
+    CHECK(back.channels == doc.channels);
+    CHECK(format_coeff_json(doc) == text);  // deterministic
+  }
+}
+
+TEST_CASE("coefficient JSON has a fixed key order and no absolute paths", "[io][json]") {
+  CoeffDocument doc = sample_document(1);
+  doc.source->path = "/some/where/sky.exr";
+  const std::string text = format_coeff_json(doc);
+  CHECK(text.find("/some/where") == std::string::npos);
+  CHECK(text.find("\"path\": \"sky.exr\"") != std::string::npos);
+  const char* keys[] = {"\"format\"", "\"schema_version\"", "\"kind\"", "\"lmax\"", "\"channels\"",
+                        "\"color_space\"", "\"convention\"", "\"coefficients\"", "\"source\"",
+                        "\"projection\"", "\"tool\""};
+  std::size_t last = 0;
+  for (const char* k : keys) {
+    const std::size_t at = text.find(k);
+    INFO(k);
+    REQUIRE(at != std::string::npos);
+    CHECK(at >= last);
+    last = at;
+  }
+  // One line per coefficient.
+  CHECK(text.find("[0.1, 1e-300, -0.0]") != std::string::npos);
+}
+
+TEST_CASE("malformed coefficient files are refused with the file and field named", "[io][json]") {
+  const std::string good = format_coeff_json(sample_document(1));
+  auto mutate = [&](const std::string& from, const std::string& to) {
+    std::string t = good;
+    const auto at = t.find(from);
+    REQUIRE(at != std::string::npos);
+    return t.replace(at, from.size(), to);
+  };
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"not json", "not valid JSON"},
+      {"[1, 2]", "expected a JSON object"},
+      {mutate("\"shbake.sh-coefficients\"", "\"other\""), "field 'format'"},
+      {mutate("\"schema_version\": 1", "\"schema_version\": 99"), "schema_version"},
+      {mutate("\"lmax\": 1", "\"lmax\": 2"), "(lmax+1)^2 = 9"},
+      {mutate("\"lmax\": 1", "\"lmax\": -3"), "out of range"},
+      {mutate("\"kind\"", "\"kin\""), "missing field 'kind'"},
+      {mutate("\"condon_shortley_phase\": false", "\"condon_shortley_phase\": true"), "Condon-Shortley"},
+      {mutate("\"axes\": \"x,z,-y\"", "\"axes\": \"x,x,y\""), "convention.frame.axes"},
+  };
+  for (const auto& [text, needle] : cases) {
+    INFO(needle);
+    CHECK_THROWS_MATCHES(parse_coeff_json(text, "bad.json"), shbake::Error,
+                         Catch::Predicate<shbake::Error>(is_invalid_input));
+    CHECK_THROWS_WITH(parse_coeff_json(text, "bad.json"),
+                      Catch::Contains("bad.json") && Catch::Contains(needle));
+  }
+}

@@ -1,0 +1,158 @@
+// SPDX-License-Identifier: MIT
+// The strip reader against files the test writes (known values) and the real maps.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "core/error.h"
+#include "io/image_reader.h"
+#include "support/hdri.h"
+#include "support/maps.h"
+#include "support/temp_dir.h"
+
+using shbake::ErrorKind;
+using shbake::io::ImageReader;
+using shbake::io::ReadOptions;
+namespace t = shbake::test;
+
+namespace {
+
+// Values exactly representable in half: k/8 for small k.
+std::vector<float> ramp(int w, int h, int nch) {
+  std::vector<float> v(static_cast<std::size_t>(w * h * nch));
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = static_cast<float>(i % 97) / 8.0f;
+  return v;
+}
+
+std::vector<float> read_all(ImageReader& r) {
+  const auto& h = r.header();
+  std::vector<float> all;
+  for (int y0 = 0; y0 < h.height; y0 += r.strip_rows()) {
+    const int y1 = std::min(h.height, y0 + r.strip_rows());
+    std::vector<float> strip(static_cast<std::size_t>(3 * h.width * (y1 - y0)));
+    r.read_rgb_rows(y0, y1, strip);
+    all.insert(all.end(), strip.begin(), strip.end());
+  }
+  return all;
+}
+
+auto kind_is(ErrorKind k) {
+  return Catch::Predicate<shbake::Error>([k](const shbake::Error& e) { return e.kind() == k; },
+                                         "error kind");
+}
+
+}  // namespace
+
+TEST_CASE("reader maps channels by name and reads scanline and tiled files in strips",
+          "[io][reader]") {
+  t::TempDir dir;
+  const int w = 70, h = 45;
+  struct Case {
+    std::vector<std::string> channels;
+    std::array<int, 3> expect;  // source channel for R, G, B
+    int tile;
+    bool half;
+  };
+  const std::vector<Case> cases{
+      {{"R", "G", "B"}, {0, 1, 2}, 0, false},
+      {{"B", "G", "R"}, {2, 1, 0}, 0, true},
+      {{"R", "G", "B", "A"}, {0, 1, 2}, 16, true},
+      {{"Y"}, {0, 0, 0}, 32, false},
+      {{"A", "B", "G", "R"}, {3, 2, 1}, 0, false},
+  };
+  int n = 0;
+  for (const Case& c : cases) {
+    const int nch = static_cast<int>(c.channels.size());
+    const std::vector<float> data = ramp(w, h, nch);
+    t::WriteOptions opt;
+    opt.channels = c.channels;
+    opt.tile = c.tile;
+    opt.half = c.half;
+    const std::string path = dir.file("img" + std::to_string(n++) + ".exr");
+    t::write_image(path, w, h, data, opt);
+    ImageReader reader(path, ReadOptions{});
+    CHECK(reader.header().tiled == (c.tile > 0));
+    if (c.tile > 0) CHECK((reader.strip_rows() % c.tile == 0 || reader.strip_rows() == h));
+    const std::vector<float> rgb = read_all(reader);
+    REQUIRE(rgb.size() == static_cast<std::size_t>(w * h * 3));
+    bool all_equal = true;
+    for (std::size_t p = 0; p < static_cast<std::size_t>(w * h); ++p) {
+      for (std::size_t k = 0; k < 3; ++k) {
+        all_equal &= rgb[3 * p + k] == data[p * static_cast<std::size_t>(nch) + static_cast<std::size_t>(c.expect[k])];
+      }
+    }
+    INFO("channels " << reader.header().channel_mapping);
+    CHECK(all_equal);
+  }
+}
+
+TEST_CASE("reader classifies bad files", "[io][reader]") {
+  t::TempDir dir;
+  CHECK_THROWS_MATCHES(ImageReader(dir.file("missing.exr"), {}), shbake::Error, kind_is(ErrorKind::io));
+  CHECK_THROWS_WITH(ImageReader(dir.file("missing.exr"), {}), Catch::Contains("missing.exr"));
+  CHECK_THROWS_MATCHES(ImageReader(dir.path().string(), {}), shbake::Error, kind_is(ErrorKind::io));
+
+  t::write_bytes(dir.file("notes.exr"), "this is not an image\n");
+  CHECK_THROWS_MATCHES(ImageReader(dir.file("notes.exr"), {}), shbake::Error,
+                       kind_is(ErrorKind::invalid_input));
+  t::write_bytes(dir.file("empty.hdr"), "");
+  CHECK_THROWS_MATCHES(ImageReader(dir.file("empty.hdr"), {}), shbake::Error,
+                       kind_is(ErrorKind::invalid_input));
+
+  // A truncated EXR: the header parses, the pixels do not.
+  const std::string whole = dir.file("whole.exr");
+  t::write_image(whole, 256, 128, ramp(256, 128, 3));
+  const std::string bytes = t::read_bytes(whole);
+  t::write_bytes(dir.file("cut.exr"), bytes.substr(0, bytes.size() / 2));
+  auto read_cut = [&] {
+    ImageReader r(dir.file("cut.exr"), {});
+    (void)read_all(r);
+  };
+  CHECK_THROWS_MATCHES(read_cut(), shbake::Error, kind_is(ErrorKind::invalid_input));
+  CHECK_THROWS_WITH(read_cut(), Catch::Contains("cut.exr"));
+
+  // A Radiance header claiming 1e6 x 1e6 pixels is refused before anything is allocated.
+  t::write_bytes(dir.file("huge.hdr"), "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 1000000 +X 1000000\n");
+  CHECK_THROWS_MATCHES(ImageReader(dir.file("huge.hdr"), {}), shbake::Error, kind_is(ErrorKind::limit));
+  CHECK_THROWS_WITH(ImageReader(dir.file("huge.hdr"), {}), Catch::Contains("--max-pixels"));
+
+  ReadOptions second;
+  second.subimage = 1;
+  CHECK_THROWS_WITH(ImageReader(whole, second), Catch::Contains("subimage 1 does not exist"));
+}
+
+TEST_CASE("reader opens every kind of real map in the shared folder", "[io][reader][hdri]") {
+  const auto root = t::hdri_dir();
+  if (!root) return;
+  struct Expect {
+    const char* file;
+    int width, height;
+    bool tiled;
+    const char* mapping;
+  };
+  const std::vector<Expect> cases{
+      {"blender-studiolights/city.exr", 1024, 512, false, "R,G,B"},           // float DWAB
+      {"polyhaven-512-dwab-exr/sky.exr", 512, 256, false, "R,G,B"},           // half DWAB
+      {"polyhaven-1k-hdr/sunrise.hdr", 1024, 512, false, "R,G,B"},            // RLE RGBE
+      {"openexr-images/KernerEnvLatLong.exr", 1024, 512, true, "R,G,B"},      // tiled, mip, RGBA
+      {"openexr-images/StageEnvLatLong.exr", 1000, 500, true, "R,G,B"},       // 1000x500
+      {"probulator/uffizi.hdr", 256, 128, false, "R,G,B"},
+  };
+  for (const Expect& e : cases) {
+    INFO(e.file);
+    ImageReader r((*root / e.file).string(), {});
+    CHECK(r.header().width == e.width);
+    CHECK(r.header().height == e.height);
+    CHECK(r.header().tiled == e.tiled);
+    CHECK(r.header().channel_mapping == e.mapping);
+    const std::vector<float> rgb = read_all(r);
+    std::size_t bad = 0;
+    double peak = 0;
+    for (float v : rgb) {
+      bad += std::isfinite(v) ? 0 : 1;
+      peak = std::max(peak, static_cast<double>(v));
+    }
+    CHECK(bad == 0);
+    CHECK(peak > 1.0);
+  }
+}
