@@ -11,6 +11,7 @@ add_library(shbake_core STATIC
   sh/basis_fixed.cpp
   sh/coeffs.cpp
   envmap/latlong.cpp
+  envmap/paraboloid.cpp
   envmap/project.cpp
   envmap/texel_policy.cpp
   io/coeff_json.cpp

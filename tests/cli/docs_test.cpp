@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// The man page stays in step with the command line: every long option that --help prints
-// for the tool and for each subcommand is documented in man/shbake.1, and EXIT STATUS lists
-// every code of src/cli/exit_codes.h.
+// The man pages stay in step with the command line: every long option that --help prints
+// for the tool is documented in man/shbake.1 and for each subcommand in
+// man/shbake-<command>.1, shbake.1 names every command, and its EXIT STATUS lists every
+// code of src/cli/exit_codes.h.
 #include <catch2/catch.hpp>
 
 #include <regex>
@@ -16,8 +17,8 @@ namespace t = shbake::test;
 
 namespace {
 
-std::string man_text() {
-  std::string text = t::read_bytes(t::source_dir() + "/man/shbake.1");
+std::string man_text(const std::string& page = "shbake") {
+  std::string text = t::read_bytes(t::source_dir() + "/man/" + page + ".1");
   // roff writes a literal minus as \- ; compare in plain text.
   std::string plain;
   for (std::size_t i = 0; i < text.size(); ++i) {
@@ -53,24 +54,25 @@ std::vector<std::string> subcommands(const std::string& help) {
 
 }  // namespace
 
-TEST_CASE("every long option in --help is documented in the man page", "[cli][docs]") {
-  const std::string man = man_text();
+TEST_CASE("every long option in --help is documented in the man pages", "[cli][docs]") {
+  const std::string overview = man_text();
   const t::RunResult top = t::run_shbake({"--help"});
   REQUIRE(top.exit_code == 0);
   const std::vector<std::string> commands = subcommands(top.out);
   REQUIRE_FALSE(commands.empty());
-  std::vector<std::pair<std::string, std::string>> helps{{"shbake", top.out}};
+  for (const auto& opt : long_options(top.out)) {
+    INFO("shbake " << opt);
+    CHECK(overview.find(opt) != std::string::npos);
+  }
   for (const auto& c : commands) {
+    INFO("subcommand " << c);
+    CHECK(overview.find(".B shbake-" + c + " (1)") != std::string::npos);
     const t::RunResult r = t::run_shbake({c, "--help"});
     REQUIRE(r.exit_code == 0);
-    helps.emplace_back(c, r.out);
-    INFO("subcommand " << c);
-    CHECK(man.find(".SS \"shbake " + c) != std::string::npos);
-  }
-  for (const auto& [who, help] : helps) {
-    for (const auto& opt : long_options(help)) {
-      INFO(who << " " << opt);
-      CHECK(man.find(opt) != std::string::npos);
+    const std::string page = man_text("shbake-" + c);
+    for (const auto& opt : long_options(r.out)) {
+      INFO(opt);
+      CHECK(page.find(opt) != std::string::npos);
     }
   }
 }
