@@ -14,6 +14,7 @@
 #include "cli/exit_codes.h"
 #include "support/maps.h"
 #include "support/run.h"
+#include "support/schema.h"
 #include "support/temp_dir.h"
 
 using shbake::cli::ExitCode;
@@ -114,6 +115,7 @@ TEST_CASE("project --nonfinite zero and clamp repair maps and say so", "[cli][er
     const t::RunResult r = t::run_shbake({"project", dir.file("bad.exr"), "-o", "-", "--nonfinite", policy});
     INFO(policy << " " << r.err);
     REQUIRE(r.exit_code == 0);
+    SHBAKE_CHECK_SCHEMA(r.out, "sh-coefficients.schema.json");
     const auto j = nlohmann::json::parse(r.out);
     CHECK(j["projection"]["nonfinite_values"] == 2);
     CHECK(j["projection"]["nonfinite_policy"] == policy);
