@@ -11,6 +11,7 @@ add_library(shbake_core STATIC
   sh/basis_fixed.cpp
   sh/coeffs.cpp
   envmap/latlong.cpp
+  envmap/latlong_transform.cpp
   envmap/paraboloid.cpp
   envmap/project.cpp
   envmap/texel_policy.cpp

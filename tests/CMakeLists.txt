@@ -13,6 +13,7 @@ add_executable(shbake_tests
   unit/core/sha256_test.cpp
   unit/sh/basis_test.cpp
   unit/envmap/latlong_test.cpp
+  unit/envmap/latlong_transform_test.cpp
   unit/envmap/paraboloid_test.cpp
   unit/envmap/project_test.cpp
   unit/io/coeff_json_test.cpp

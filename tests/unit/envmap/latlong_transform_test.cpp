@@ -1,0 +1,82 @@
+// SPDX-License-Identifier: MIT
+// The separable lat-long transform against the per-texel projector (a second algorithm
+// over the same quadrature): with axes "z,x,y" the projector evaluates exactly the basis
+// the transform factors, so the two agree to rounding.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstring>
+
+#include "core/axes.h"
+#include "envmap/latlong.h"
+#include "envmap/latlong_transform.h"
+#include "envmap/project.h"
+#include "support/maps.h"
+
+using shbake::Vec3;
+using shbake::envmap::LatLongTransform;
+using shbake::sh::ShCoeffs;
+using shbake::test::Rgb;
+
+namespace {
+
+std::vector<float> test_map(int w, int h) {
+  return shbake::test::render_latlong(w, h, [](Vec3 d) {
+    const double spot = std::exp(40.0 * (d.x * 0.6 + d.y * 0.64 + d.z * 0.48 - 1.0));
+    return Rgb{1.0 + 0.5 * d.x + d.y * d.z, 0.2 + 500.0 * spot, std::fabs(d.z) + (d.x > 0.3 ? 2.0 : 0.0)};
+  });
+}
+
+ShCoeffs per_texel(const std::vector<float>& img, int w, int h, int lmax) {
+  const shbake::envmap::LatLongLayout layout(w, h);
+  shbake::envmap::ProjectOptions opt;
+  opt.lmax = lmax;
+  opt.axes = shbake::Axes::parse("z,x,y");
+  shbake::envmap::Projector p(layout, opt);
+  p.add_rows(0, h, img);
+  return p.result();
+}
+
+ShCoeffs separable(const std::vector<float>& img, int w, int h, int lmax, int threads, int strip) {
+  LatLongTransform t(w, h, lmax, shbake::Exec{threads});
+  for (int y0 = 0; y0 < h; y0 += strip) {
+    const int rows = std::min(strip, h - y0);
+    t.add_rows(y0, rows, std::span<const float>(img.data() + static_cast<std::size_t>(y0) * w * 3,
+                                                static_cast<std::size_t>(rows) * w * 3));
+  }
+  return t.result();
+}
+
+}  // namespace
+
+TEST_CASE("separable lat-long transform equals the per-texel projection", "[envmap][transform]") {
+  // Same quadrature, different summation order and trigonometry: the difference is
+  // rounding, a few ulp of the largest partial sums; 1e-12 of the largest coefficient.
+  constexpr double kRelative = 1e-12;
+  for (auto [w, h, lmax] : std::vector<std::tuple<int, int, int>>{
+           {64, 32, 0}, {64, 32, 8}, {257, 129, 12}, {100, 50, 24}, {511, 256, 40}, {20, 10, 15}}) {
+    const std::vector<float> img = test_map(w, h);
+    const ShCoeffs a = per_texel(img, w, h, lmax);
+    const ShCoeffs b = separable(img, w, h, lmax, 2, 16);
+    double scale = 0, worst = 0;
+    for (std::size_t i = 0; i < a.data().size(); ++i) {
+      scale = std::max(scale, std::fabs(a.data()[i]));
+      worst = std::max(worst, std::fabs(a.data()[i] - b.data()[i]));
+    }
+    INFO(w << "x" << h << " lmax " << lmax << ": worst " << worst << " of " << scale);
+    CHECK(worst <= kRelative * scale);
+  }
+}
+
+TEST_CASE("separable transform is byte-identical for any thread count and strip size",
+          "[envmap][transform]") {
+  const int w = 130, h = 65, lmax = 20;
+  const std::vector<float> img = test_map(w, h);
+  const ShCoeffs reference = separable(img, w, h, lmax, 1, h);
+  for (int threads : {2, 3}) {
+    for (int strip : {1, 9, 64}) {
+      const ShCoeffs c = separable(img, w, h, lmax, threads, strip);
+      CHECK(std::memcmp(c.data().data(), reference.data().data(), c.data().size_bytes()) == 0);
+    }
+  }
+}
