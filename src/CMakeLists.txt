@@ -4,6 +4,7 @@ configure_file(core/version.h.in "${CMAKE_CURRENT_BINARY_DIR}/generated/core/ver
 # OpenColorIO or nlohmann-json; those are PRIVATE dependencies of this target.
 add_library(shbake_core STATIC
   core/axes.cpp
+  core/colorimetry.cpp
   core/error.cpp
   core/parallel.cpp
   core/sha256.cpp

@@ -9,6 +9,7 @@ add_executable(shbake_tests
   support/schema.cpp
   support/temp_dir.cpp
   unit/core/axes_test.cpp
+  unit/core/colorimetry_test.cpp
   unit/core/parallel_test.cpp
   unit/core/sha256_test.cpp
   unit/sh/basis_test.cpp
