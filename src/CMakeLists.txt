@@ -16,6 +16,7 @@ add_library(shbake_core STATIC
   envmap/project.cpp
   envmap/texel_policy.cpp
   io/coeff_json.cpp
+  io/color.cpp
   io/json_text.cpp
   io/files.cpp
   io/image_reader.cpp
@@ -26,7 +27,7 @@ target_include_directories(shbake_core PUBLIC
 target_compile_features(shbake_core PUBLIC cxx_std_20)
 target_link_libraries(shbake_core
   PUBLIC Threads::Threads
-  PRIVATE shbake_warnings shbake_fp PkgConfig::OIIO nlohmann_json::nlohmann_json)
+  PRIVATE shbake_warnings shbake_fp PkgConfig::OIIO PkgConfig::OCIO nlohmann_json::nlohmann_json)
 shbake_sanitize(shbake_core)
 
 add_executable(shbake

@@ -17,16 +17,18 @@ add_executable(shbake_tests
   unit/envmap/paraboloid_test.cpp
   unit/envmap/project_test.cpp
   unit/io/coeff_json_test.cpp
+  unit/io/color_test.cpp
   unit/io/files_test.cpp
   unit/io/image_reader_test.cpp
   cli/docs_test.cpp
   cli/errors_cli_test.cpp
+  cli/color_cli_test.cpp
   cli/project_cli_test.cpp
 )
 target_include_directories(shbake_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(shbake_tests PRIVATE
   shbake_core shbake_test_warnings shbake_fp Catch2::Catch2
-  PkgConfig::OIIO PkgConfig::OPENEXR nlohmann_json::nlohmann_json)
+  PkgConfig::OIIO PkgConfig::OPENEXR PkgConfig::OCIO nlohmann_json::nlohmann_json)
 target_compile_definitions(shbake_tests PRIVATE
   SHBAKE_TEST_EXE="$<TARGET_FILE:shbake>"
   SHBAKE_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -34,4 +36,5 @@ target_compile_definitions(shbake_tests PRIVATE
 shbake_sanitize(shbake_tests)
 add_dependencies(shbake_tests shbake)
 
-catch_discover_tests(shbake_tests)
+# A developer's own $OCIO must not change what the tests see; tests that want it set it.
+catch_discover_tests(shbake_tests PROPERTIES ENVIRONMENT "OCIO=")

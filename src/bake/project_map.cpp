@@ -44,28 +44,44 @@ ChosenLayout choose_layout(const MapInput& input, const io::ImageHeader& h,
   throw Error(ErrorKind::internal, "choose_layout: unknown layout choice");
 }
 
+// File values -> working-space values for one strip: the non-finite policy on the file's
+// values (so counts and coordinates are the file's), the colour conversion, then the
+// negative policy on working-space values (what is integrated). Returns false, converting
+// nothing, once a non-finite value waits for an error.
+bool condition_strip(std::span<float> rgb, int width, int y0, const MapInput& input,
+                     const io::ColorConversion& colour, ProjectedMap& out,
+                     std::int64_t& saturated) {
+  envmap::apply_nonfinite_policy(rgb, width, y0, input.texels, out.texels);
+  if (input.texels.nonfinite == envmap::NonFinitePolicy::error && out.texels.nonfinite() > 0) {
+    return false;
+  }
+  saturated += colour.apply(rgb);
+  envmap::apply_negative_policy(rgb, width, y0, input.texels, out.texels);
+  return true;
+}
+
 }  // namespace
 
 ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& options) {
   ProjectedMap out;
+  const io::ColorContext colour_context(input.color);
   io::ImageReader reader(input.path, input.read);
   const io::ImageHeader& h = reader.header();
   for (const auto& w : h.warnings) out.warnings.push_back(input.path + ": " + w);
   ChosenLayout chosen = choose_layout(input, h, out.warnings);
+  const io::ColorConversion colour = colour_context.conversion(io::file_color(h), input.path);
 
   envmap::Projector projector(*chosen.layout, options);
   const int strip = reader.strip_rows();
   std::vector<float> rgb;
   bool poisoned = false;  // a non-finite value is pending an error: stop projecting
+  std::int64_t saturated = 0;  // values the colour conversion took beyond the float range
   for (int y0 = 0; y0 < h.height; y0 += strip) {
     const int y1 = std::min(h.height, y0 + strip);
     rgb.resize(static_cast<std::size_t>(3) * static_cast<std::size_t>(h.width) *
                static_cast<std::size_t>(y1 - y0));
     reader.read_rgb_rows(y0, y1, rgb);
-    envmap::apply_texel_policy(rgb, h.width, y0, input.texels, out.texels);
-    if (input.texels.nonfinite == envmap::NonFinitePolicy::error && out.texels.nonfinite() > 0) {
-      poisoned = true;
-    }
+    if (!condition_strip(rgb, h.width, y0, input, colour, out, saturated)) poisoned = true;
     if (!poisoned) projector.add_rows(y0, y1 - y0, rgb);
   }
   if (poisoned) {
@@ -83,10 +99,13 @@ ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& op
   doc.channels = {"R", "G", "B"};
   doc.coeffs = projector.result();
   doc.axes = options.axes.to_string();
-  doc.color_space.working = "lin_rec709";
-  doc.color_space.input = h.color_space.empty() ? "unknown" : h.color_space;
-  doc.color_space.input_source = h.color_space.empty() ? "none" : "oiio:ColorSpace metadata";
-  doc.color_space.conversion = "none";
+  doc.color_space = colour.record();
+  if (saturated > 0) {
+    out.warnings.push_back(input.path + ": the colour conversion " + colour.record().input +
+                           " -> " + colour.record().working + " took " +
+                           std::to_string(saturated) +
+                           " values beyond the float range; they were saturated to +-FLT_MAX");
+  }
 
   io::SourceRecord src;
   src.path = input.path;

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // From an image file on disk to SH coefficients: open, choose the layout, read strips,
-// apply the texel policy, project. The one place that strings the stages together, used by
+// apply the texel policy and the colour conversion (io/color.h), project. The one place that strings the stages together, used by
 // every command that reads an environment map.
 #pragma once
 
@@ -11,6 +11,7 @@
 #include "envmap/project.h"
 #include "envmap/texel_policy.h"
 #include "io/coeff_json.h"
+#include "io/color.h"
 #include "io/image_reader.h"
 
 namespace shbake::bake {
@@ -22,6 +23,7 @@ struct MapInput {
   LayoutChoice layout = LayoutChoice::automatic;
   io::ReadOptions read;
   envmap::TexelPolicy texels;
+  io::ColorOptions color;
 };
 
 struct ProjectedMap {
@@ -33,7 +35,9 @@ struct ProjectedMap {
 /// Projects the map at `input.path`. Throws shbake::Error for every failure, with a message
 /// naming the file and the stage (see io::ImageReader for the I/O cases); non-finite
 /// texels under NonFinitePolicy::error give Error(invalid_input) with their count and the
-/// first pixel.
+/// first pixel. Colour errors are those of io::ColorContext: an unknown
+/// --input-colorspace or --working-colorspace is Error(invalid_argument), raised before the
+/// image is opened.
 ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& options);
 
 }  // namespace shbake::bake

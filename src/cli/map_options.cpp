@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "cli/map_options.h"
 
+#include <cstdlib>
 #include <utility>
 #include <vector>
 
@@ -27,6 +28,19 @@ void add_map_input_options(CLI::App& app, bake::MapInput& input) {
   add_choice(app, "--negative", input.texels.negative,
              {{"keep", envmap::NegativePolicy::keep}, {"clamp", envmap::NegativePolicy::clamp}},
              "Negative texel values: keep (counted and reported) or clamp to 0");
+  add_color_options(app, input.color);
+}
+
+void add_color_options(CLI::App& app, io::ColorOptions& color) {
+  app.add_option("--input-colorspace", color.input_space,
+                 "Colour space of the input (overrides the file's metadata, chromaticities and "
+                 "format default); raw skips colour management");
+  app.add_option("--working-colorspace", color.working_space,
+                 "Linear colour space the coefficients are computed in")
+      ->default_str(io::kDefaultWorkingSpace);
+  app.add_option("--ocio-config", color.config_file,
+                 "OpenColorIO config file (default: $OCIO, else the built-in config)");
+  if (const char* env = std::getenv("OCIO")) color.config_env = env;
 }
 
 void add_exec_options(CLI::App& app, Exec& exec) {

@@ -11,8 +11,13 @@
 
 namespace shbake::cli {
 
-/// --layout, --subimage, --max-pixels, --nonfinite, --negative, bound to `input`.
+/// --layout, --subimage, --max-pixels, --nonfinite, --negative and the colour options,
+/// bound to `input`.
 void add_map_input_options(CLI::App& app, bake::MapInput& input);
+
+/// --input-colorspace, --working-colorspace, --ocio-config, bound to `color`; also reads
+/// $OCIO into color.config_env (the library reads no environment).
+void add_color_options(CLI::App& app, io::ColorOptions& color);
 
 /// --threads, bound to `exec`.
 void add_exec_options(CLI::App& app, Exec& exec);

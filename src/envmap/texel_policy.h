@@ -45,7 +45,16 @@ struct TexelReport {
 /// Applies `policy` in place to rows [y0, y0 + rows) of float RGB (3 per texel) and adds
 /// what it saw to `report`. Never throws: whether non-finite values are an error is the
 /// caller's decision, after the whole image was seen (so the count is complete).
+/// Equivalent to apply_nonfinite_policy followed by apply_negative_policy.
 void apply_texel_policy(std::span<float> rgb, int width, int y0, const TexelPolicy& policy,
                         TexelReport& report) noexcept;
+
+/// The two halves of apply_texel_policy, for callers that convert colours in between:
+/// non-finite values are judged on the file's values, negative ones on working-space values
+/// (a gamut conversion creates and removes negatives; see formats/conventions.md, Colour).
+void apply_nonfinite_policy(std::span<float> rgb, int width, int y0, const TexelPolicy& policy,
+                            TexelReport& report) noexcept;
+void apply_negative_policy(std::span<float> rgb, int width, int y0, const TexelPolicy& policy,
+                           TexelReport& report) noexcept;
 
 }  // namespace shbake::envmap

@@ -34,6 +34,37 @@ Json convention_block(const std::string& axes) {
   return c;
 }
 
+Json xy(Chromaticity c) { return Json::array({c.x, c.y}); }
+
+Json color_space_block(const ColorSpaceRecord& r) {
+  Json cs;
+  cs["working"] = r.working;
+  cs["input"] = r.input;
+  cs["input_source"] = r.input_source;
+  cs["conversion"] = r.conversion;
+  cs["config"] = portable_path(r.config);
+  cs["config_source"] = r.config_source;
+  if (!r.file_color_space.empty()) cs["file_color_space"] = r.file_color_space;
+  if (r.chromaticities) {
+    const Primaries& p = *r.chromaticities;
+    Json c;
+    c["red"] = xy(p.red);
+    c["green"] = xy(p.green);
+    c["blue"] = xy(p.blue);
+    c["white"] = xy(p.white);
+    cs["chromaticities"] = c;
+  }
+  if (r.matrix) {
+    Json m = Json::array();
+    for (int i = 0; i < 3; ++i) {
+      m.push_back(Json::array({(*r.matrix)(i, 0), (*r.matrix)(i, 1), (*r.matrix)(i, 2)}));
+    }
+    cs["matrix"] = m;
+  }
+  if (!r.ocio_ops.empty()) cs["ocio_ops"] = r.ocio_ops;
+  return cs;
+}
+
 [[noreturn]] void bad(const std::string& name, const std::string& what) {
   throw Error(ErrorKind::invalid_input, name + ": reading SH coefficients: " + what);
 }
@@ -63,12 +94,7 @@ std::string format_coeff_json(const CoeffDocument& doc) {
   j["lmax"] = c.lmax();
   j["num_coeffs"] = c.size();
   j["channels"] = doc.channels;
-  Json cs;
-  cs["working"] = doc.color_space.working;
-  cs["input"] = doc.color_space.input;
-  cs["input_source"] = doc.color_space.input_source;
-  cs["conversion"] = doc.color_space.conversion;
-  j["color_space"] = cs;
+  j["color_space"] = color_space_block(doc.color_space);
   j["convention"] = convention_block(doc.axes);
   j["units"] = doc.kind == "radiance"
                    ? "L_lm = integral over the sphere of L(w) Y_lm(w) dw, L in the input's "
@@ -194,6 +220,27 @@ CoeffDocument parse_checked(std::string_view text, const std::string& name) {
     doc.color_space.input = cs->value("input", std::string());
     doc.color_space.input_source = cs->value("input_source", std::string());
     doc.color_space.conversion = cs->value("conversion", std::string("none"));
+    doc.color_space.config = cs->value("config", std::string("built-in"));
+    doc.color_space.config_source = cs->value("config_source", std::string("built-in"));
+    doc.color_space.file_color_space = cs->value("file_color_space", std::string());
+    if (const auto m = cs->find("matrix"); m != cs->end()) {
+      Mat3 mat;
+      for (std::size_t i = 0; i < 3; ++i) {
+        for (std::size_t k = 0; k < 3; ++k) mat.m[i][k] = m->at(i).at(k).get<double>();
+      }
+      doc.color_space.matrix = mat;
+    }
+    if (const auto c = cs->find("chromaticities"); c != cs->end()) {
+      auto get = [&](const char* key) {
+        const Json& v = c->at(key);
+        return Chromaticity{v.at(0).get<double>(), v.at(1).get<double>()};
+      };
+      doc.color_space.chromaticities =
+          Primaries{get("red"), get("green"), get("blue"), get("white")};
+    }
+    if (const auto ops = cs->find("ocio_ops"); ops != cs->end()) {
+      doc.color_space.ocio_ops = ops->get<std::vector<std::string>>();
+    }
   }
   return doc;
 }

@@ -10,6 +10,8 @@
 #include <string_view>
 #include <vector>
 
+#include "core/colorimetry.h"
+#include "core/mat3.h"
 #include "sh/coeffs.h"
 
 namespace shbake::io {
@@ -18,10 +20,18 @@ inline constexpr const char* kCoeffFormat = "shbake.sh-coefficients";
 inline constexpr int kCoeffSchemaVersion = 1;
 
 struct ColorSpaceRecord {
-  std::string working = "lin_rec709";  ///< the working space the coefficients are in
-  std::string input;                   ///< the input's colour space
-  std::string input_source;            ///< where `input` came from: flag, metadata, ...
-  std::string conversion = "none";     ///< what was applied between them
+  std::string working = "lin_rec709";  ///< canonical name of the working space
+  std::string input;         ///< the input's colour space (see io/color.h for the names)
+  std::string input_source;  ///< "flag", "oiio:ColorSpace metadata", "chromaticities
+                             ///< attribute" or "format default"
+  std::string conversion = "none";  ///< what was applied: "none", "matrix" or "ocio"
+  // Optional in the schema (added with colour management; io/color.h fills them all).
+  std::string config = "built-in";         ///< "built-in" or the config file (portable_path)
+  std::string config_source = "built-in";  ///< "built-in", "--ocio-config" or "$OCIO"
+  std::string file_color_space;  ///< the file's oiio:ColorSpace as found; empty when none
+  std::optional<Primaries> chromaticities;  ///< the file's attribute, when it chose `input`
+  std::optional<Mat3> matrix;               ///< working = matrix * input, for "matrix"
+  std::vector<std::string> ocio_ops;        ///< the OpenColorIO transforms, for "ocio"
 };
 
 struct SourceRecord {

@@ -92,6 +92,11 @@ ImageReader::ImageReader(const std::string& path, const ReadOptions& options)
   h.tile_height = spec.tile_height;
   h.texture_format = std::string(spec.get_string_attribute("textureformat"));
   h.color_space = std::string(spec.get_string_attribute("oiio:ColorSpace"));
+  const OIIO::TypeDesc chromaticities_type(OIIO::TypeDesc::FLOAT, 8);
+  if (const OIIO::ParamValue* c = spec.find_attribute("chromaticities", chromaticities_type)) {
+    const auto* v = static_cast<const float*>(c->data());
+    h.chromaticities.assign(v, v + 8);
+  }
   s.origin_x = spec.x;
   s.origin_y = spec.y;
   int levels = 1;

@@ -39,6 +39,8 @@ struct ImageHeader {
   int tile_height = 0;
   std::string texture_format;  ///< OIIO "textureformat" (from an EXR envmap attribute)
   std::string color_space;     ///< OIIO "oiio:ColorSpace" metadata, may be empty
+  /// The EXR "chromaticities" attribute (red, green, blue, white as x, y), empty if absent.
+  std::vector<float> chromaticities;
   /// How R, G, B are taken from the file's channels, e.g. "R,G,B" or "Y,Y,Y".
   std::string channel_mapping;
   std::vector<std::string> warnings;

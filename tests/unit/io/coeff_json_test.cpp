@@ -25,7 +25,7 @@ CoeffDocument sample_document(int lmax) {
   doc.coeffs(0, 2) = -0.0;
   doc.axes = "x,z,-y";
   doc.color_space.input = "Linear";
-  doc.color_space.input_source = "metadata";
+  doc.color_space.input_source = "oiio:ColorSpace metadata";
   shbake::io::SourceRecord src;
   src.path = "maps/sky.exr";
   src.sha256 = std::string(64, 'a');
@@ -105,4 +105,51 @@ TEST_CASE("malformed coefficient files are refused with the file and field named
     CHECK_THROWS_WITH(parse_coeff_json(text, "bad.json"),
                       Catch::Contains("bad.json") && Catch::Contains(needle));
   }
+}
+
+TEST_CASE("the colour record round-trips and the schema ties each conversion to its fields",
+          "[io][json][color]") {
+  CoeffDocument doc = sample_document(0);
+  auto& cs = doc.color_space;
+  cs.input = "exr_chromaticities";
+  cs.input_source = "chromaticities attribute";
+  cs.conversion = "matrix";
+  cs.config = "/studio/configs/show.ocio";
+  cs.config_source = "--ocio-config";
+  cs.file_color_space = "Linear";
+  cs.chromaticities = shbake::Primaries{{0.7, 0.3}, {0.2, 0.7}, {0.1, 0.05}, {0.3457, 0.3585}};
+  cs.matrix = shbake::Mat3::from_rows({1.5, -0.25, -0.25}, {0, 1, 0}, {-1e-17, 0.125, 0.875});
+  const std::string text = format_coeff_json(doc);
+  SHBAKE_CHECK_SCHEMA(text, "sh-coefficients.schema.json");
+  CHECK(text.find("/studio") == std::string::npos);  // config path reduced to its name
+  const CoeffDocument back = parse_coeff_json(text, "mem.json");
+  CHECK(back.color_space.input == cs.input);
+  CHECK(back.color_space.input_source == cs.input_source);
+  CHECK(back.color_space.config == "show.ocio");
+  CHECK(back.color_space.config_source == "--ocio-config");
+  CHECK(back.color_space.file_color_space == "Linear");
+  REQUIRE(back.color_space.matrix);
+  CHECK(*back.color_space.matrix == *cs.matrix);
+  REQUIRE(back.color_space.chromaticities);
+  CHECK(back.color_space.chromaticities->blue.y == 0.05);
+  CHECK(back.color_space.chromaticities->white.x == 0.3457);
+
+  // A matrix conversion without its matrix, or a chromaticities source without the
+  // attribute's values, is not a valid file.
+  CoeffDocument no_matrix = doc;
+  no_matrix.color_space.matrix.reset();
+  CHECK_FALSE(shbake::test::schema_violations(format_coeff_json(no_matrix),
+                                              "sh-coefficients.schema.json").empty());
+  CoeffDocument no_chroma = doc;
+  no_chroma.color_space.chromaticities.reset();
+  CHECK_FALSE(shbake::test::schema_violations(format_coeff_json(no_chroma),
+                                              "sh-coefficients.schema.json").empty());
+  CoeffDocument ocio = doc;
+  ocio.color_space.conversion = "ocio";
+  ocio.color_space.matrix.reset();
+  ocio.color_space.ocio_ops = {"<ExponentWithLinearTransform direction=forward>"};
+  SHBAKE_CHECK_SCHEMA(format_coeff_json(ocio), "sh-coefficients.schema.json");
+  ocio.color_space.conversion = "none";
+  CHECK_FALSE(shbake::test::schema_violations(format_coeff_json(ocio),
+                                              "sh-coefficients.schema.json").empty());
 }
