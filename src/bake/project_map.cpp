@@ -49,13 +49,13 @@ ChosenLayout choose_layout(const MapInput& input, const io::ImageHeader& h,
 // negative policy on working-space values (what is integrated). Returns false, converting
 // nothing, once a non-finite value waits for an error.
 bool condition_strip(std::span<float> rgb, int width, int y0, const MapInput& input,
-                     const io::ColorConversion& colour, ProjectedMap& out,
+                     const io::ColorConversion& colour, const Exec& exec, ProjectedMap& out,
                      std::int64_t& saturated) {
   envmap::apply_nonfinite_policy(rgb, width, y0, input.texels, out.texels);
   if (input.texels.nonfinite == envmap::NonFinitePolicy::error && out.texels.nonfinite() > 0) {
     return false;
   }
-  saturated += colour.apply(rgb);
+  saturated += colour.apply(rgb, exec);
   envmap::apply_negative_policy(rgb, width, y0, input.texels, out.texels);
   return true;
 }
@@ -81,7 +81,9 @@ ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& op
     rgb.resize(static_cast<std::size_t>(3) * static_cast<std::size_t>(h.width) *
                static_cast<std::size_t>(y1 - y0));
     reader.read_rgb_rows(y0, y1, rgb);
-    if (!condition_strip(rgb, h.width, y0, input, colour, out, saturated)) poisoned = true;
+    if (!condition_strip(rgb, h.width, y0, input, colour, options.exec, out, saturated)) {
+      poisoned = true;
+    }
     if (!poisoned) projector.add_rows(y0, y1 - y0, rgb);
   }
   if (poisoned) {

@@ -8,9 +8,9 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
-#include <regex>
 #include <sstream>
 #include <system_error>
+#include <vector>
 
 #include <unistd.h>
 
@@ -163,18 +163,27 @@ bool is_generic_linear(const std::string& name) { return name == "Linear" || nam
 // "Gamma2.2" (OIIO <= 2.4) or "g22_rec709" (OIIO 2.5): a pure power function on Rec.709
 // primaries. Returns the exponent, or nullopt.
 std::optional<double> power_law_gamma(const std::string& name) {
-  static const std::regex old_style("[Gg]amma([0-9]+(\\.[0-9]+)?)");
-  static const std::regex new_style("g([0-9])([0-9])_rec709");
-  std::smatch m;
-  double g = 0;
-  if (std::regex_match(name, m, old_style)) {
-    g = std::stod(m[1].str());
-  } else if (std::regex_match(name, m, new_style)) {
-    g = std::stod(m[1].str() + "." + m[2].str());
+  auto is_digit = [](char c) { return c >= '0' && c <= '9'; };
+  std::string number;
+  if (name.size() > 5 && (name.compare(0, 5, "Gamma") == 0 || name.compare(0, 5, "gamma") == 0)) {
+    number = name.substr(5);  // digits, optionally '.' and more digits
+    const auto dot = number.find('.');
+    auto digits = [&](const std::string& s) {
+      return !s.empty() && std::all_of(s.begin(), s.end(), is_digit);
+    };
+    if (!digits(number.substr(0, dot)) ||
+        (dot != std::string::npos && !digits(number.substr(dot + 1)))) {
+      return std::nullopt;
+    }
+  } else if (name.size() == 10 && name[0] == 'g' && is_digit(name[1]) && is_digit(name[2]) &&
+             name.compare(3, 7, "_rec709") == 0) {
+    number = std::string{name[1], '.', name[2]};
   } else {
     return std::nullopt;
   }
-  if (!(g >= 0.1 && g <= 10)) return std::nullopt;
+  double g = 0;
+  const auto res = std::from_chars(number.data(), number.data() + number.size(), g);
+  if (res.ec != std::errc() || !(g >= 0.1 && g <= 10)) return std::nullopt;
   return g;
 }
 
@@ -274,49 +283,72 @@ struct ColorConversion::Cpu {
   OCIO::ConstCPUProcessorRcPtr processor;
 };
 
-std::int64_t ColorConversion::apply(std::span<float> rgb) const {
+namespace {
+
+// working = m * input for every texel, in double, rounded to float once; values beyond the
+// float range are saturated and counted.
+std::int64_t apply_matrix(const Mat3& m, std::span<float> rgb) {
   constexpr double kMax = std::numeric_limits<float>::max();
+  const double m00 = m(0, 0), m01 = m(0, 1), m02 = m(0, 2);
+  const double m10 = m(1, 0), m11 = m(1, 1), m12 = m(1, 2);
+  const double m20 = m(2, 0), m21 = m(2, 1), m22 = m(2, 2);
   std::int64_t saturated = 0;
+  auto store = [&](float& out, double v) {
+    if (!(std::fabs(v) <= kMax)) {
+      v = std::copysign(kMax, v);
+      ++saturated;
+    }
+    out = static_cast<float>(v);
+  };
+  for (std::size_t t = 0; t + 2 < rgb.size(); t += 3) {
+    const double r = rgb[t], g = rgb[t + 1], b = rgb[t + 2];
+    store(rgb[t], m00 * r + m01 * g + m02 * b);
+    store(rgb[t + 1], m10 * r + m11 * g + m12 * b);
+    store(rgb[t + 2], m20 * r + m21 * g + m22 * b);
+  }
+  return saturated;
+}
+
+// Texels per part of the OCIO path: parts are converted independently (the result does not
+// depend on how they are spread over threads).
+constexpr std::size_t kOcioPartTexels = 8192;
+
+}  // namespace
+
+std::int64_t ColorConversion::apply(std::span<float> rgb, const Exec& exec) const {
   switch (kind_) {
     case Kind::none:
       return 0;
-    case Kind::matrix: {
-      const Mat3& m = matrix_;
-      for (std::size_t t = 0; t + 2 < rgb.size(); t += 3) {
-        const Vec3 v{rgb[t], rgb[t + 1], rgb[t + 2]};
-        const Vec3 w = m * v;
-        for (std::size_t c = 0; c < 3; ++c) {
-          double d = w[static_cast<int>(c)];
-          if (std::fabs(d) > kMax) {
-            d = std::copysign(kMax, d);
-            ++saturated;
-          }
-          rgb[t + c] = static_cast<float>(d);
-        }
-      }
-      return saturated;
-    }
+    case Kind::matrix:
+      return apply_matrix(matrix_, rgb);
     case Kind::ocio: {
-      const long texels = static_cast<long>(rgb.size() / 3);
-      OCIO::PackedImageDesc desc(rgb.data(), texels, 1, 3);
-      cpu_->processor->apply(desc);
-      for (std::size_t i = 0; i < rgb.size(); ++i) {
-        float& v = rgb[i];
-        if (std::isnan(v)) {
-          throw Error(ErrorKind::unsupported,
-                      "colour conversion " + record_.input + " -> " + record_.working +
-                          " turned a finite value into NaN (texel " + std::to_string(i / 3) +
-                          " of a strip); give another --input-colorspace");
+      const std::size_t texels = rgb.size() / 3;
+      const std::size_t parts = (texels + kOcioPartTexels - 1) / kOcioPartTexels;
+      std::vector<std::int64_t> saturated(parts, 0);
+      parallel_for(exec, parts, [&](std::size_t p) {
+        const std::size_t t0 = p * kOcioPartTexels;
+        const std::size_t n = std::min(kOcioPartTexels, texels - t0);
+        const std::span<float> part = rgb.subspan(3 * t0, 3 * n);
+        OCIO::PackedImageDesc desc(part.data(), static_cast<long>(n), 1, 3);
+        cpu_->processor->apply(desc);
+        for (float& v : part) {
+          if (std::isnan(v)) {
+            throw Error(ErrorKind::unsupported,
+                        "colour conversion " + record_.input + " -> " + record_.working +
+                            " turned a finite value into NaN; give another --input-colorspace");
+          }
+          if (std::isinf(v)) {
+            v = std::copysign(std::numeric_limits<float>::max(), v);
+            ++saturated[p];
+          }
         }
-        if (std::isinf(v)) {
-          v = std::copysign(std::numeric_limits<float>::max(), v);
-          ++saturated;
-        }
-      }
-      return saturated;
+      });
+      std::int64_t total = 0;
+      for (const std::int64_t s : saturated) total += s;
+      return total;
     }
   }
-  return saturated;
+  return 0;
 }
 
 // ---------------------------------------------------------------------------------------

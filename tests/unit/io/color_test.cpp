@@ -269,6 +269,13 @@ TEST_CASE("unknown colour-space names are refused, naming the space and the know
   CHECK_THROWS_WITH(convert_file({"Rec709", std::nullopt, true}),
                     Catch::Contains("map.exr") && Catch::Contains("'Rec709'") &&
                         Catch::Contains("--input-colorspace"));
+  // Near misses of the power-law names are not power laws.
+  for (const char* name : {"Gamma", "Gamma2.", "Gamma.5", "Gamma2.2x", "Gamma-2", "Gamma99",
+                           "g2_rec709", "g22_rec2020"}) {
+    INFO(name);
+    CHECK_THROWS_MATCHES(convert_file({name, std::nullopt, true}), Error,
+                         has_kind(ErrorKind::unsupported));
+  }
 }
 
 TEST_CASE("identity conversions leave every float value untouched", "[io][color]") {
