@@ -193,7 +193,7 @@ std::string format_gamma(double g) {
   return std::string(buf, res.ptr);
 }
 
-std::string quoted_list(const std::vector<std::string>& names) {
+std::string name_list(const std::vector<std::string>& names) {
   std::string s;
   for (std::size_t i = 0; i < names.size() && i < kMaxListed; ++i) s += (i ? ", " : "") + names[i];
   if (names.size() > kMaxListed) {
@@ -309,46 +309,42 @@ std::int64_t apply_matrix(const Mat3& m, std::span<float> rgb) {
   return saturated;
 }
 
-// Texels per part of the OCIO path: parts are converted independently (the result does not
-// depend on how they are spread over threads).
-constexpr std::size_t kOcioPartTexels = 8192;
+// Texels per part: parts are converted independently, each texel on its own, so the result
+// does not depend on how parts are spread over threads.
+constexpr std::size_t kPartTexels = 8192;
 
 }  // namespace
 
 std::int64_t ColorConversion::apply(std::span<float> rgb, const Exec& exec) const {
-  switch (kind_) {
-    case Kind::none:
-      return 0;
-    case Kind::matrix:
-      return apply_matrix(matrix_, rgb);
-    case Kind::ocio: {
-      const std::size_t texels = rgb.size() / 3;
-      const std::size_t parts = (texels + kOcioPartTexels - 1) / kOcioPartTexels;
-      std::vector<std::int64_t> saturated(parts, 0);
-      parallel_for(exec, parts, [&](std::size_t p) {
-        const std::size_t t0 = p * kOcioPartTexels;
-        const std::size_t n = std::min(kOcioPartTexels, texels - t0);
-        const std::span<float> part = rgb.subspan(3 * t0, 3 * n);
-        OCIO::PackedImageDesc desc(part.data(), static_cast<long>(n), 1, 3);
-        cpu_->processor->apply(desc);
-        for (float& v : part) {
-          if (std::isnan(v)) {
-            throw Error(ErrorKind::unsupported,
-                        "colour conversion " + record_.input + " -> " + record_.working +
-                            " turned a finite value into NaN; give another --input-colorspace");
-          }
-          if (std::isinf(v)) {
-            v = std::copysign(std::numeric_limits<float>::max(), v);
-            ++saturated[p];
-          }
-        }
-      });
-      std::int64_t total = 0;
-      for (const std::int64_t s : saturated) total += s;
-      return total;
+  if (kind_ == Kind::none) return 0;
+  const std::size_t texels = rgb.size() / 3;
+  const std::size_t parts = (texels + kPartTexels - 1) / kPartTexels;
+  std::vector<std::int64_t> saturated(parts, 0);
+  parallel_for(exec, parts, [&](std::size_t p) {
+    const std::size_t t0 = p * kPartTexels;
+    const std::size_t n = std::min(kPartTexels, texels - t0);
+    const std::span<float> part = rgb.subspan(3 * t0, 3 * n);
+    if (kind_ == Kind::matrix) {
+      saturated[p] = apply_matrix(matrix_, part);
+      return;
     }
-  }
-  return 0;
+    OCIO::PackedImageDesc desc(part.data(), static_cast<long>(n), 1, 3);
+    cpu_->processor->apply(desc);
+    for (float& v : part) {
+      if (std::isnan(v)) {
+        throw Error(ErrorKind::unsupported,
+                    "colour conversion " + record_.input + " -> " + record_.working +
+                        " turned a finite value into NaN; give another --input-colorspace");
+      }
+      if (std::isinf(v)) {
+        v = std::copysign(std::numeric_limits<float>::max(), v);
+        ++saturated[p];
+      }
+    }
+  });
+  std::int64_t total = 0;
+  for (const std::int64_t s : saturated) total += s;
+  return total;
 }
 
 // ---------------------------------------------------------------------------------------
@@ -374,7 +370,7 @@ struct ColorContext::Impl {
     return out;
   }
   std::string known() const {
-    return "known: " + quoted_list(names()) + "; aliases and roles are accepted";
+    return "known: " + name_list(names()) + "; aliases and roles are accepted";
   }
 
   OCIO::ConstColorSpaceRcPtr find(const std::string& name) const {

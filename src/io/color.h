@@ -74,8 +74,8 @@ class ColorConversion {
   /// Converts float R, G, B texels (3 per texel) in place. Precondition: every value is
   /// finite (the non-finite texel policy runs first). Returns how many values left the
   /// float range and were saturated to +-FLT_MAX. Throws Error(unsupported) if an OCIO
-  /// transform turns a finite value into NaN. The OCIO path spreads fixed parts of the
-  /// strip over exec's threads (per-texel work: the result does not depend on them).
+  /// transform turns a finite value into NaN. Fixed parts of the strip are spread over
+  /// exec's threads (per-texel work: the result does not depend on them).
   std::int64_t apply(std::span<float> rgb, const Exec& exec = Exec{1}) const;
 
   /// Everything the output file records about colour (coeff_json.h ColorSpaceRecord).
