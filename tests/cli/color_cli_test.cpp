@@ -118,6 +118,24 @@ TEST_CASE("an 8-bit sRGB PNG is linearised before projection", "[cli][project][c
   CHECK(l00(raw, 0) == Approx(kSqrt4Pi * 200 / 255.0).epsilon(2e-7));
 }
 
+TEST_CASE("converted maps are byte-identical for any thread count", "[cli][project][color]") {
+  // 256 x 128 texels: two conversion parts of 8192 texels in each 64-row strip.
+  t::TempDir dir;
+  const std::string png = dir.file("srgb.png");
+  write_8bit(png, 256, 128, {180, 90, 20});
+  for (const char* working : {"lin_rec709", "ACEScg"}) {
+    INFO(working);
+    std::string text[2];
+    for (int i = 0; i < 2; ++i) {
+      const t::RunResult r = t::run_shbake({"project", png, "-o", "-", "--lmax", "4", "--threads",
+                                            std::to_string(i + 1), "--working-colorspace", working});
+      REQUIRE(r.exit_code == 0);
+      text[i] = r.out;
+    }
+    CHECK(text[0] == text[1]);
+  }
+}
+
 TEST_CASE("8-bit files without colour metadata default to sRGB, gamma tags are honoured",
           "[cli][project][color]") {
   t::TempDir dir;
