@@ -6,10 +6,14 @@ add_library(shbake_core STATIC
   core/axes.cpp
   core/error.cpp
   core/parallel.cpp
+  core/rotation.cpp
   core/sha256.cpp
   sh/basis.cpp
   sh/basis_fixed.cpp
   sh/coeffs.cpp
+  sh/rotation.cpp
+  sh/rotation_ir.cpp
+  sh/rotation_zxzxz.cpp
   envmap/latlong.cpp
   envmap/paraboloid.cpp
   envmap/project.cpp

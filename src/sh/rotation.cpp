@@ -1,0 +1,118 @@
+// SPDX-License-Identifier: MIT
+// Band matrices, dense apply, mirrors, the method policy and the one-call rotate().
+#include "sh/rotation.h"
+
+#include <algorithm>
+#include <string>
+
+#include "core/error.h"
+
+namespace shbake::sh {
+namespace {
+
+void check_lmax(int lmax, const char* what) {
+  if (lmax < 0 || lmax > kMaxRotationLmax) {
+    throw Error(ErrorKind::invalid_argument,
+                std::string(what) + ": lmax " + std::to_string(lmax) +
+                    " is out of range for rotation (expected 0.." +
+                    std::to_string(kMaxRotationLmax) + ")");
+  }
+}
+
+// Vectors sharing one rotation from which dense matrices pay off (provisional).
+std::int64_t dense_break_even(int lmax) noexcept { return lmax <= 4 ? 2 : 8; }
+
+}  // namespace
+
+BandMatrices::BandMatrices(int lmax) : lmax_(lmax) {
+  check_lmax(lmax, "BandMatrices");
+  values_.assign(band_matrices_size(lmax), 0.0);
+  for (int l = 0; l <= lmax; ++l) {
+    for (int m = -l; m <= l; ++m) (*this)(l, m, m) = 1.0;
+  }
+}
+
+std::span<double> BandMatrices::band(int l) noexcept {
+  const auto n = static_cast<std::size_t>(2 * l + 1);
+  return std::span<double>(values_).subspan(band_offset(l), n * n);
+}
+
+std::span<const double> BandMatrices::band(int l) const noexcept {
+  const auto n = static_cast<std::size_t>(2 * l + 1);
+  return std::span<const double>(values_).subspan(band_offset(l), n * n);
+}
+
+void apply(const BandMatrices& d, int lmax, int channels, std::span<const double> in,
+           std::span<double> out) noexcept {
+  const auto nc = static_cast<std::size_t>(channels);
+  for (int l = 0; l <= lmax; ++l) {
+    const auto width = static_cast<std::size_t>(2 * l + 1);
+    const std::span<const double> b = d.band(l);
+    const std::size_t base = static_cast<std::size_t>(l * l) * nc;
+    for (std::size_t r = 0; r < width; ++r) {
+      double* dst = out.data() + base + r * nc;
+      for (std::size_t c = 0; c < nc; ++c) dst[c] = 0.0;
+      for (std::size_t k = 0; k < width; ++k) {
+        const double w = b[r * width + k];
+        const double* src = in.data() + base + k * nc;
+        for (std::size_t c = 0; c < nc; ++c) dst[c] += w * src[c];
+      }
+    }
+  }
+}
+
+void apply_inversion(int lmax, int channels, std::span<double> coeffs) noexcept {
+  const auto nc = static_cast<std::size_t>(channels);
+  for (int l = 1; l <= lmax; l += 2) {
+    const std::size_t begin = static_cast<std::size_t>(l * l) * nc;
+    const std::size_t end = static_cast<std::size_t>((l + 1) * (l + 1)) * nc;
+    for (std::size_t i = begin; i < end; ++i) coeffs[i] = -coeffs[i];
+  }
+}
+
+ProperSplit split_proper(const Mat3& m) noexcept {
+  if (determinant(m) >= 0.0) return {m, false};
+  Mat3 r;
+  for (std::size_t i = 0; i < 3; ++i) {
+    for (std::size_t j = 0; j < 3; ++j) r.m[i][j] = -m.m[i][j];
+  }
+  return {r, true};
+}
+
+std::string_view method_name(RotationMethod method) noexcept {
+  return method == RotationMethod::ivanic_ruedenberg ? "ivanic-ruedenberg" : "zxzxz";
+}
+
+RotationPlan choose_rotation_plan(int lmax, std::int64_t vectors) noexcept {
+  // Break-even counts of vectors sharing one rotation above which building dense
+  // matrices once beats applying zxzxz to each vector (bench/bench_rotation.cpp).
+  if (lmax <= kIrStableLmax && vectors >= dense_break_even(lmax)) {
+    return {RotationMethod::ivanic_ruedenberg, true};
+  }
+  return {RotationMethod::zxzxz, false};
+}
+
+ShCoeffs rotate(const ShCoeffs& c, const Mat3& m, const RotationPlan& plan,
+                const std::optional<EulerZyz>& exact) {
+  const int lmax = c.lmax();
+  check_lmax(lmax, "sh::rotate");
+  ShCoeffs out(lmax, c.channels());
+  if (plan.method == RotationMethod::ivanic_ruedenberg) {
+    apply(ivanic_ruedenberg(m, lmax), lmax, c.channels(), c.data(), out.data());
+    return out;
+  }
+  const ProperSplit split = split_proper(m);
+  const EulerZyz e = exact && !split.inversion ? *exact : zyz_from_matrix(split.rotation);
+  const X90Table x90(lmax);
+  if (plan.dense) {
+    apply(zxzxz_band_matrices(x90, e, lmax), lmax, c.channels(), c.data(), out.data());
+  } else {
+    std::copy(c.data().begin(), c.data().end(), out.data().begin());
+    std::vector<double> scratch(zxzxz_scratch_size(lmax, c.channels()));
+    rotate_zxzxz(x90, e, lmax, c.channels(), out.data(), scratch);
+  }
+  if (split.inversion) apply_inversion(lmax, c.channels(), out.data());
+  return out;
+}
+
+}  // namespace shbake::sh

@@ -1,0 +1,190 @@
+// SPDX-License-Identifier: MIT
+// Rotation of real SH coefficient vectors by two independent methods.
+//
+// Convention: for an orthogonal 3x3 M (core/mat3.h, w' = M w) the coefficient vector
+// g = D(M) f is that of the function g(w) = f(M^T w): a lobe of f about s becomes a lobe
+// about M s. Equivalently, g holds the same environment in coordinates w' = M w (this is
+// what `project --axes` and `project --rotation` compute). D is a representation,
+// D(M1 M2) = D(M1) D(M2), block diagonal with one orthogonal (2l+1)x(2l+1) block D^l per
+// degree l; entry D^l_mn maps input coefficient (l, n) to output coefficient (l, m), and
+// sum_m D^l_mn Y_lm(w) = Y_ln(M^T w). In the basis of sh/coeffs.h (no Condon-Shortley
+// phase) the l = 1 block is M itself with rows and columns in the order y, z, x
+// (m = -1, 0, 1): D^1_mn = M[p(m)][p(n)], p(-1) = 1, p(0) = 2, p(1) = 0.
+//
+// Mirrors: an orthogonal M with det M = -1 is the proper rotation R = -M followed by the
+// inversion w -> -w, and Y_lm(-w) = (-1)^l Y_lm(w), so D(M) = (-1)^l D(R) on band l.
+// Both methods accept any orthogonal M.
+//
+// Methods
+//  * Ivanic-Ruedenberg (IR) [1, 2]: band l from band l-1 and the l = 1 block by a
+//    three-term recurrence, with the 1998 corrections [2] and the V-term erratum for
+//    m < 0 documented by google/spherical-harmonics [3]; terms whose coefficient vanishes
+//    are skipped (they would read outside band l-1). Builds dense matrices in O(lmax^3)
+//    with a large constant. Unstable: in double, max |D D^T - I| is 3e-14 at lmax 32,
+//    1e-11 at 64, 1e-8 at 96 and 1e-5 at 128 [4, sec. 5.3].
+//  * zxzxz [4, sec. 5.2; 5]: R = Rz(alpha) Ry(beta) Rz(gamma) and
+//    Ry(beta) = Rx(-90) Rz(beta) Rx(+90) give
+//      D(R) = Dz(alpha) X^T Dz(beta) X Dz(gamma),   X = D(Rx(+90 deg)),  X^T = D(Rx(-90)).
+//    Dz(t) acts on each pair (m, -m), m > 0, as g_m = cos(mt) f_m - sin(mt) f_-m,
+//    g_-m = sin(mt) f_m + cos(mt) f_-m. X is fixed and sparse (about a quarter of its
+//    entries are non-zero); X90Table computes it once in long double from the
+//    Trapani-Navaza recurrence for the Wigner d-matrix at pi/2 [6], which is stable (its
+//    long-double result agrees with a binary128 run to 1.5e-18 up to l = 1024). The only
+//    rotation-dependent work is 2x2 rotations, so the error stays at rounding for any
+//    lmax: max |D D^T - I| <= 1.2e-14 up to lmax 128 [4]. cos(mt) and sin(mt) are taken at
+//    the exact multiple m t (the angle is split into two halves whose products with m are
+//    exact), so D is that of the given double angles, not of rounded multiples.
+//    Applying it costs two sparse products, O(lmax^3 / 3) per vector.
+//  * Dense apply of prebuilt band matrices costs sum (2l+1)^2 ~ 4/3 lmax^3 per vector.
+//
+// Choosing (choose_rotation_plan; measured by bench/bench_rotation.cpp, README "Rotation"):
+// zxzxz is the default everywhere: it is accurate at every lmax and, applied from its
+// sparse table, cheaper per vector than a dense matrix above lmax 4. When many vectors
+// share one rotation at small lmax, building the dense matrices once and applying them
+// densely is cheaper; they are then built with IR while lmax <= kIrStableLmax (where IR
+// is as accurate as zxzxz and cheaper to build) and by zxzxz otherwise.
+//
+// References:
+//   [1] J. Ivanic, K. Ruedenberg, "Rotation Matrices for Real Spherical Harmonics. Direct
+//       Determination by Recursion", J. Phys. Chem. 100 (1996) 6342-6347.
+//   [2] J. Ivanic, K. Ruedenberg, "Additions and Corrections", J. Phys. Chem. A 102 (1998)
+//       9099-9100.
+//   [3] google/spherical-harmonics, sh/spherical_harmonics.cc (V-term note).
+//   [4] research/numerics.md, sec. 5.
+//   [5] P.-P. Sloan, J. Kautz, J. Snyder, SIGGRAPH 2002; pbrt-v2 SHRotate (zxzxz).
+//   [6] S. Trapani, J. Navaza, "Calculation of spherical harmonics and Wigner d functions
+//       by FFT", Acta Cryst. A62 (2006) 262-269, eqs. for Delta = d(pi/2).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "core/mat3.h"
+#include "core/rotation.h"
+#include "sh/coeffs.h"
+
+namespace shbake::sh {
+
+/// Highest lmax the rotation routines accept. The X90 table holds about lmax^3 / 3
+/// non-zeros: 45 million (0.5 GiB) at this degree.
+inline constexpr int kMaxRotationLmax = 512;
+
+/// Highest lmax at which IR in double stays within 3e-14 of orthogonal [4, sec. 5.3].
+inline constexpr int kIrStableLmax = 32;
+
+/// sum_{k < l} (2k+1)^2: where band l starts in a dense band-matrix array.
+constexpr std::size_t band_offset(int l) noexcept {
+  const auto u = static_cast<std::size_t>(l);
+  return u * (2 * u + 1) * (2 * u - 1) / 3;
+}
+/// Entries of the dense band matrices of degrees 0..lmax.
+constexpr std::size_t band_matrices_size(int lmax) noexcept { return band_offset(lmax + 1); }
+
+/// Dense per-band matrices D^l, l <= lmax. Band l is row-major (2l+1)x(2l+1), rows m (the
+/// output coefficient), columns n (the input), both running from -l to l.
+class BandMatrices {
+ public:
+  /// The identity. Throws Error(invalid_argument) for lmax outside [0, kMaxRotationLmax].
+  explicit BandMatrices(int lmax);
+
+  int lmax() const noexcept { return lmax_; }
+  double operator()(int l, int m, int n) const noexcept { return values_[at(l, m, n)]; }
+  double& operator()(int l, int m, int n) noexcept { return values_[at(l, m, n)]; }
+  std::span<double> band(int l) noexcept;
+  std::span<const double> band(int l) const noexcept;
+  /// Every band in order, band l at band_offset(l).
+  std::span<const double> values() const noexcept { return values_; }
+
+ private:
+  std::size_t at(int l, int m, int n) const noexcept {
+    return band_offset(l) + static_cast<std::size_t>((m + l) * (2 * l + 1) + (n + l));
+  }
+  int lmax_;
+  std::vector<double> values_;
+};
+
+/// out = D in, per channel, for index-major arrays (the ShCoeffs layout) of degree lmax.
+/// Preconditions: lmax <= d.lmax(); in and out hold num_coeffs(lmax) * channels values
+/// and do not overlap.
+void apply(const BandMatrices& d, int lmax, int channels, std::span<const double> in,
+           std::span<double> out) noexcept;
+
+/// Dense D(m) by the Ivanic-Ruedenberg recurrence. Precondition: m is orthogonal
+/// (rotation or mirror) to rounding. Throws Error(invalid_argument) for a bad lmax.
+BandMatrices ivanic_ruedenberg(const Mat3& m, int lmax);
+
+/// X = D(Rx(+90 deg)) for l <= lmax, stored sparse: CSR over the coefficient index, row
+/// i = sh_index(l, m) holds X_ij for the columns j = sh_index(l, n) of the same band whose
+/// entry is non-zero, in ascending j. Zeros are exact (by symmetry of l + m + n), or
+/// entries below 2^-56 in long double (accidental zeros, their noise dropped).
+class X90Table {
+ public:
+  /// Throws Error(invalid_argument) for lmax outside [0, kMaxRotationLmax].
+  explicit X90Table(int lmax);
+
+  int lmax() const noexcept { return lmax_; }
+  std::size_t nonzeros() const noexcept { return values_.size(); }
+  /// num_coeffs(lmax) + 1 offsets into column() and value().
+  std::span<const std::uint32_t> row_start() const noexcept { return row_start_; }
+  std::span<const std::uint32_t> column() const noexcept { return column_; }
+  std::span<const double> value() const noexcept { return values_; }
+
+ private:
+  int lmax_;
+  std::vector<std::uint32_t> row_start_;
+  std::vector<std::uint32_t> column_;
+  std::vector<double> values_;
+};
+
+/// Doubles of scratch space rotate_zxzxz needs.
+std::size_t zxzxz_scratch_size(int lmax, int channels) noexcept;
+
+/// coeffs <- D(Rz(a) Ry(b) Rz(g)) coeffs by zxzxz, in place, for index-major arrays of
+/// degree lmax with `channels` values per index. Preconditions: lmax <= x90.lmax();
+/// coeffs.size() == num_coeffs(lmax) * channels;
+/// scratch.size() >= zxzxz_scratch_size(lmax, channels).
+void rotate_zxzxz(const X90Table& x90, const EulerZyz& e, int lmax, int channels,
+                  std::span<double> coeffs, std::span<double> scratch) noexcept;
+
+/// Dense D(Rz(a) Ry(b) Rz(g)) by zxzxz (each band's columns rotated as vectors).
+/// Precondition: lmax <= x90.lmax().
+BandMatrices zxzxz_band_matrices(const X90Table& x90, const EulerZyz& e, int lmax);
+
+/// coeffs <- (-1)^l coeffs on band l: the action of the inversion w -> -w.
+void apply_inversion(int lmax, int channels, std::span<double> coeffs) noexcept;
+
+/// m = (inversion ? -1 : 1) * rotation with rotation proper (det +1).
+struct ProperSplit {
+  Mat3 rotation;
+  bool inversion = false;
+};
+ProperSplit split_proper(const Mat3& m) noexcept;
+
+enum class RotationMethod { ivanic_ruedenberg, zxzxz };
+
+/// "ivanic-ruedenberg" or "zxzxz", as used on the command line and in outputs.
+std::string_view method_name(RotationMethod method) noexcept;
+
+struct RotationPlan {
+  RotationMethod method = RotationMethod::zxzxz;
+  /// Build dense band matrices once (by `method`) and apply them to every vector;
+  /// otherwise zxzxz is applied to each vector directly from the X90 table.
+  bool dense = false;
+};
+
+/// The plan for rotating `vectors` coefficient vectors of degree lmax by one rotation
+/// (see "Choosing" above).
+RotationPlan choose_rotation_plan(int lmax, std::int64_t vectors) noexcept;
+
+/// D(m) c for every channel of c, following `plan`. m is orthogonal (a mirror is handled
+/// as above). `exact` may carry the ZYZ angles of a proper m when they are known, so that
+/// zxzxz does not extract them from the matrix. Builds the X90 table it needs.
+/// Throws Error(invalid_argument) when c.lmax() > kMaxRotationLmax.
+ShCoeffs rotate(const ShCoeffs& c, const Mat3& m, const RotationPlan& plan,
+                const std::optional<EulerZyz>& exact = std::nullopt);
+
+}  // namespace shbake::sh
