@@ -10,8 +10,10 @@ add_executable(shbake_tests
   support/temp_dir.cpp
   unit/core/axes_test.cpp
   unit/core/parallel_test.cpp
+  unit/core/rotation_test.cpp
   unit/core/sha256_test.cpp
   unit/sh/basis_test.cpp
+  unit/sh/rotation_test.cpp
   unit/envmap/latlong_test.cpp
   unit/envmap/paraboloid_test.cpp
   unit/envmap/project_test.cpp
