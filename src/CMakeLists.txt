@@ -16,13 +16,17 @@ add_library(shbake_core STATIC
   sh/rotation_zxzxz.cpp
   envmap/latlong.cpp
   envmap/paraboloid.cpp
+  envmap/direction_grid.cpp
   envmap/project.cpp
   envmap/texel_policy.cpp
   io/coeff_json.cpp
+  io/rotation_table_io.cpp
   io/json_text.cpp
   io/files.cpp
   io/image_reader.cpp
   bake/project_map.cpp
+  bake/rotate_coeffs.cpp
+  bake/rotation_table.cpp
 )
 target_include_directories(shbake_core PUBLIC
   "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/generated")
@@ -36,6 +40,8 @@ add_executable(shbake
   cli/main.cpp
   cli/map_options.cpp
   cli/cmd_project.cpp
+  cli/cmd_rotate.cpp
+  cli/cmd_rotation_table.cpp
 )
 target_link_libraries(shbake PRIVATE shbake_core shbake_warnings shbake_fp CLI11::CLI11)
 shbake_sanitize(shbake)

@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: MIT
 #include "bake/project_map.h"
 
+#include <cstdio>
 #include <memory>
 
+#include "bake/rotate_coeffs.h"
 #include "core/error.h"
 #include "envmap/latlong.h"
 #include "io/files.h"
@@ -44,9 +46,22 @@ ChosenLayout choose_layout(const MapInput& input, const io::ImageHeader& h,
   throw Error(ErrorKind::internal, "choose_layout: unknown layout choice");
 }
 
+std::string matrix_text(const Mat3& m) {
+  std::string s = "matrix:";
+  char buf[32];
+  for (int k = 0; k < 9; ++k) {
+    std::snprintf(buf, sizeof buf, "%.17g", m(k / 3, k % 3));
+    s += (k ? "," : "") + std::string(buf);
+  }
+  return s;
+}
+
 }  // namespace
 
-ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& options) {
+ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& base_options,
+                         std::span<const RotationSpec> rotations) {
+  envmap::ProjectOptions options = base_options;
+  for (const RotationSpec& r : rotations) options.rotation = r.matrix * options.rotation;
   ProjectedMap out;
   io::ImageReader reader(input.path, input.read);
   const io::ImageHeader& h = reader.header();
@@ -83,6 +98,13 @@ ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& op
   doc.channels = {"R", "G", "B"};
   doc.coeffs = projector.result();
   doc.axes = options.axes.to_string();
+  if (!(base_options.rotation == Mat3::identity())) {
+    record_frame_rotation(doc, {matrix_text(base_options.rotation), base_options.rotation,
+                                "project", "texel directions"});
+  }
+  for (const RotationSpec& r : rotations) {
+    record_frame_rotation(doc, {r.text, r.matrix, "project", "texel directions"});
+  }
   doc.color_space.working = "lin_rec709";
   doc.color_space.input = h.color_space.empty() ? "unknown" : h.color_space;
   doc.color_space.input_source = h.color_space.empty() ? "none" : "oiio:ColorSpace metadata";

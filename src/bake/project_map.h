@@ -5,9 +5,11 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
+#include "core/rotation.h"
 #include "envmap/project.h"
 #include "envmap/texel_policy.h"
 #include "io/coeff_json.h"
@@ -34,6 +36,11 @@ struct ProjectedMap {
 /// naming the file and the stage (see io::ImageReader for the I/O cases); non-finite
 /// texels under NonFinitePolicy::error give Error(invalid_input) with their count and the
 /// first pixel.
-ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& options);
+///
+/// `rotations` are applied to the texel directions after options.axes and
+/// options.rotation, in order, and recorded in the document's frame and `rotations`
+/// (as is a non-identity options.rotation, as a matrix: step).
+ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& options,
+                         std::span<const RotationSpec> rotations = {});
 
 }  // namespace shbake::bake

@@ -6,6 +6,7 @@
 #include "cli/command.h"
 #include "cli/map_options.h"
 #include "core/axes.h"
+#include "core/rotation.h"
 #include "io/coeff_json.h"
 #include "io/files.h"
 #include "sh/coeffs.h"
@@ -17,13 +18,16 @@ struct ProjectArgs {
   bake::MapInput input;
   envmap::ProjectOptions project;
   std::string axes = "x,y,z";
+  std::vector<std::string> rotations;
   std::string output;
 };
 
 void run_project(const ProjectArgs& args, const Diagnostics& diag) {
   envmap::ProjectOptions options = args.project;
   options.axes = Axes::parse(args.axes);
-  bake::ProjectedMap result = bake::project_map(args.input, options);
+  std::vector<RotationSpec> rotations;
+  for (const auto& r : args.rotations) rotations.push_back(parse_rotation(r));
+  bake::ProjectedMap result = bake::project_map(args.input, options, rotations);
   for (const auto& w : result.warnings) diag.warn(w);
   if (result.texels.negative > 0) {
     diag.warn(args.input.path + ": " + std::to_string(result.texels.negative) +
@@ -51,6 +55,9 @@ Command setup_project(CLI::App& parent) {
                   "Re-express directions in another frame: a signed permutation such as "
                   "-x,-y,z or x,z,-y")
       ->default_str("x,y,z");
+  add_rotation_option(*app, args->rotations,
+                      "Then rotate directions: quat:W,X,Y,Z, axis-angle-deg:X,Y,Z,A, "
+                      "zyz-deg:A,B,C, matrix:M00,...,M22 or axes:SPEC (repeatable; applied in order)");
   add_map_input_options(*app, args->input);
   add_exec_options(*app, args->project.exec);
   return {app, [args](const Diagnostics& diag) { run_project(*args, diag); }};

@@ -24,5 +24,7 @@ struct Command {
 };
 
 Command setup_project(CLI::App& parent);
+Command setup_rotate(CLI::App& parent);
+Command setup_rotation_table(CLI::App& parent);
 
 }  // namespace shbake::cli

@@ -42,6 +42,8 @@ int run(int argc, char** argv) {
 
   std::vector<Command> commands;
   commands.push_back(setup_project(app));
+  commands.push_back(setup_rotate(app));
+  commands.push_back(setup_rotation_table(app));
 
   try {
     app.parse(argc, argv);

@@ -36,4 +36,11 @@ void add_exec_options(CLI::App& app, Exec& exec) {
       ->default_str("0");
 }
 
+void add_rotation_option(CLI::App& app, std::vector<std::string>& specs, const std::string& help) {
+  app.add_option("--rotation", specs, help)
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->type_name("SPEC");
+}
+
 }  // namespace shbake::cli

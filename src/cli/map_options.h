@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -16,5 +17,9 @@ void add_map_input_options(CLI::App& app, bake::MapInput& input);
 
 /// --threads, bound to `exec`.
 void add_exec_options(CLI::App& app, Exec& exec);
+
+/// --rotation SPEC, repeatable (one value per occurrence, kept in order), bound to `specs`.
+/// The syntax is core/rotation.h's; parsing happens when the command runs.
+void add_rotation_option(CLI::App& app, std::vector<std::string>& specs, const std::string& help);
 
 }  // namespace shbake::cli

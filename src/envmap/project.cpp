@@ -31,7 +31,7 @@ int Projector::lane_count(int lmax) noexcept {
 
 Projector::Projector(const Layout& layout, const ProjectOptions& options)
     : layout_(layout), options_(options), basis_(options.lmax),
-      lane_count_(lane_count(options.lmax)) {
+      rotate_(!(options.rotation == Mat3::identity())), lane_count_(lane_count(options.lmax)) {
   lanes_ = std::make_unique<Lane[]>(static_cast<std::size_t>(lane_count_));
   const auto n = static_cast<std::size_t>(basis_.size()) * 3;
   for (int k = 0; k < lane_count_; ++k) lanes_[static_cast<std::size_t>(k)].acc.assign(n, 0.0);
@@ -66,7 +66,8 @@ void Projector::add_rows(int y0, int rows, std::span<const float> rgb) {
       for (std::size_t x = 0; x < w; ++x) {
         const double dw = omega[x];
         if (dw == 0.0) continue;
-        basis_.eval(options_.axes.apply(dirs[x]), y);
+        const Vec3 d = options_.axes.apply(dirs[x]);
+        basis_.eval(rotate_ ? options_.rotation * d : d, y);
         const double r = dw * static_cast<double>(px[3 * x]);
         const double g = dw * static_cast<double>(px[3 * x + 1]);
         const double b = dw * static_cast<double>(px[3 * x + 2]);

@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: MIT
-// Projection of an environment map onto SH: L_lm = sum over texels of L(t) Y_lm(A d_t) dOmega_t,
-// with d_t the texel-centre direction of the layout, A the --axes frame change and dOmega_t
-// the exact texel solid angle (envmap/layout.h), accumulated in double.
+// Projection of an environment map onto SH: L_lm = sum over texels of L(t) Y_lm(Q A d_t) dOmega_t,
+// with d_t the texel-centre direction of the layout, A the --axes frame change, Q an optional
+// rotation (identity by default; then no multiply is done) and dOmega_t the exact texel
+// solid angle (envmap/layout.h), accumulated in double. Since Y_l(Q d) is a combination of
+// the same band's Y_l(d), the result with Q equals D(Q) (sh/rotation.h) times the result
+// without it, up to rounding.
 //
 // Determinism: rows are dealt to a fixed number of lanes (row y goes to lane y mod P, with P
 // a function of lmax only, never of the thread count). Each lane sums every row into a
@@ -18,6 +21,7 @@
 #include <span>
 
 #include "core/axes.h"
+#include "core/mat3.h"
 #include "core/parallel.h"
 #include "envmap/layout.h"
 #include "sh/basis.h"
@@ -28,6 +32,7 @@ namespace shbake::envmap {
 struct ProjectOptions {
   int lmax = 2;
   Axes axes;  ///< directions are re-expressed by this before the basis is evaluated
+  Mat3 rotation;  ///< then by this orthogonal matrix (w' = rotation w)
   Exec exec;
 };
 
@@ -64,6 +69,7 @@ class Projector {
   const Layout& layout_;
   ProjectOptions options_;
   sh::Basis basis_;
+  bool rotate_;  // options_.rotation is not the identity
   int next_row_ = 0;
   std::unique_ptr<Lane[]> lanes_;
   int lane_count_;

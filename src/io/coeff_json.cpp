@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "core/axes.h"
+#include "core/mat3.h"
 #include "core/error.h"
 #include "core/version.h"
 #include "io/json_text.h"
@@ -14,15 +15,28 @@
 namespace shbake::io {
 namespace {
 
-Json convention_block(const std::string& axes) {
-  const Axes a = Axes::parse(axes);
+Json matrix_json(const Mat3& m) {
+  Json a = Json::array();
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) a.push_back(m(i, j) + 0.0);  // no negative zeros
+  }
+  return a;
+}
+
+Json convention_block(const CoeffDocument& doc) {
+  const Axes a = Axes::parse(doc.axes);
   Json frame;
   frame["base"] = "openexr-envmap";
   frame["base_description"] =
       "right-handed, +Y up; lat-long image centre = +Z; moving right in a lat-long image "
       "turns towards -X (OpenEXR ImfEnvmap)";
   frame["axes"] = a.to_string();
-  frame["handedness"] = a.determinant() > 0 ? "right" : "left";
+  double det = a.determinant();
+  if (doc.frame_rotation) {
+    frame["rotation"] = matrix_json(*doc.frame_rotation);
+    det *= determinant(*doc.frame_rotation) > 0 ? 1.0 : -1.0;
+  }
+  frame["handedness"] = det > 0 ? "right" : "left";
   Json c;
   c["basis"] = "real spherical harmonics";
   c["normalization"] = "orthonormal";
@@ -69,7 +83,7 @@ std::string format_coeff_json(const CoeffDocument& doc) {
   cs["input_source"] = doc.color_space.input_source;
   cs["conversion"] = doc.color_space.conversion;
   j["color_space"] = cs;
-  j["convention"] = convention_block(doc.axes);
+  j["convention"] = convention_block(doc);
   j["units"] = doc.kind == "radiance"
                    ? "L_lm = integral over the sphere of L(w) Y_lm(w) dw, L in the input's "
                      "linear radiance units, w in steradians"
@@ -113,6 +127,18 @@ std::string format_coeff_json(const CoeffDocument& doc) {
     pr["nonfinite_policy"] = p.nonfinite_policy;
     j["projection"] = pr;
   }
+  if (!doc.rotations.empty()) {
+    Json steps = Json::array();
+    for (const RotationStep& r : doc.rotations) {
+      Json step;
+      step["rotation"] = r.spec;
+      step["matrix"] = matrix_json(r.matrix);
+      step["applied_by"] = r.applied_by;
+      step["method"] = r.method;
+      steps.push_back(std::move(step));
+    }
+    j["rotations"] = std::move(steps);
+  }
   Json tool;
   tool["name"] = kToolName;
   tool["version"] = kToolVersion;
@@ -121,6 +147,78 @@ std::string format_coeff_json(const CoeffDocument& doc) {
 }
 
 namespace {
+
+/// A 3x3 matrix written as 9 numbers, orthogonal to kStoredOrthoTolerance.
+Mat3 parse_matrix(const Json& v, const std::string& name, const std::string& field) {
+  // Written by shbake to 17 digits: orthogonal to rounding; anything far from that was
+  // edited or damaged.
+  constexpr double kStoredOrthoTolerance = 1e-9;
+  if (!v.is_array() || v.size() != 9) bad(name, field + " must hold 9 numbers");
+  Mat3 m;
+  for (std::size_t k = 0; k < 9; ++k) {
+    if (!v[k].is_number()) bad(name, field + " must hold 9 numbers");
+    m.m[k / 3][k % 3] = v[k].get<double>();
+  }
+  if (!(orthogonality_error(m) <= kStoredOrthoTolerance)) {
+    bad(name, field + " is not an orthogonal matrix");
+  }
+  return m;
+}
+
+std::string string_field(const Json& obj, const char* key, const std::string& name,
+                         const std::string& where) {
+  const Json& v = require(obj, key, name);
+  if (!v.is_string()) bad(name, where + "." + key + " must be a string");
+  return v.get<std::string>();
+}
+
+std::int64_t int_field(const Json& obj, const char* key, const std::string& name,
+                       const std::string& where) {
+  const Json& v = require(obj, key, name);
+  if (!v.is_number_integer()) bad(name, where + "." + key + " must be an integer");
+  return v.get<std::int64_t>();
+}
+
+void parse_records(const Json& j, CoeffDocument& doc, const std::string& name) {
+  if (const auto it = j.find("source"); it != j.end()) {
+    if (!it->is_object()) bad(name, "field 'source' must be an object");
+    SourceRecord s;
+    s.path = string_field(*it, "path", name, "source");
+    s.sha256 = string_field(*it, "sha256", name, "source");
+    s.width = static_cast<int>(int_field(*it, "width", name, "source"));
+    s.height = static_cast<int>(int_field(*it, "height", name, "source"));
+    s.subimage = static_cast<int>(int_field(*it, "subimage", name, "source"));
+    s.layout = string_field(*it, "layout", name, "source");
+    s.layout_source = string_field(*it, "layout_source", name, "source");
+    s.channels = string_field(*it, "channels", name, "source");
+    doc.source = s;
+  }
+  if (const auto it = j.find("projection"); it != j.end()) {
+    if (!it->is_object()) bad(name, "field 'projection' must be an object");
+    ProjectionRecord p;
+    p.texels = int_field(*it, "texels", name, "projection");
+    const Json& sa = require(*it, "solid_angle_sum", name);
+    if (!sa.is_number()) bad(name, "projection.solid_angle_sum must be a number");
+    p.solid_angle_sum = sa.get<double>();
+    p.negative_values = int_field(*it, "negative_values", name, "projection");
+    p.negative_policy = string_field(*it, "negative_policy", name, "projection");
+    p.nonfinite_values = int_field(*it, "nonfinite_values", name, "projection");
+    p.nonfinite_policy = string_field(*it, "nonfinite_policy", name, "projection");
+    doc.projection = p;
+  }
+  if (const auto it = j.find("rotations"); it != j.end()) {
+    if (!it->is_array()) bad(name, "field 'rotations' must be an array");
+    for (const Json& r : *it) {
+      if (!r.is_object()) bad(name, "field 'rotations' must hold objects");
+      RotationStep step;
+      step.spec = string_field(r, "rotation", name, "rotations[]");
+      step.matrix = parse_matrix(require(r, "matrix", name), name, "rotations[].matrix");
+      step.applied_by = string_field(r, "applied_by", name, "rotations[]");
+      step.method = string_field(r, "method", name, "rotations[]");
+      doc.rotations.push_back(std::move(step));
+    }
+  }
+}
 
 CoeffDocument parse_checked(std::string_view text, const std::string& name) {
   Json j;
@@ -188,7 +286,12 @@ CoeffDocument parse_checked(std::string_view text, const std::string& name) {
         bad(name, "convention.frame.axes must be a string");
       }
     }
+    if (conv->contains("frame") && (*conv)["frame"].contains("rotation")) {
+      doc.frame_rotation =
+          parse_matrix((*conv)["frame"]["rotation"], name, "convention.frame.rotation");
+    }
   }
+  parse_records(j, doc, name);
   if (const auto cs = j.find("color_space"); cs != j.end() && cs->is_object()) {
     doc.color_space.working = cs->value("working", doc.color_space.working);
     doc.color_space.input = cs->value("input", std::string());

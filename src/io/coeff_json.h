@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/mat3.h"
 #include "sh/coeffs.h"
 
 namespace shbake::io {
@@ -44,11 +45,26 @@ struct ProjectionRecord {
   std::int64_t nonfinite_values = 0;
 };
 
+/// One rotation of the frame: applied to texel directions after --axes (`project
+/// --rotation`) or to the coefficients (`shbake rotate`); both give coefficients of the
+/// same environment in coordinates w' = matrix w.
+struct RotationStep {
+  std::string spec;        ///< as given, e.g. "zyz-deg:10,20,30"
+  Mat3 matrix;             ///< orthogonal, row-major, w' = matrix w
+  std::string applied_by;  ///< "project" or "rotate"
+  std::string method;      ///< "texel directions", "zxzxz" or "ivanic-ruedenberg"
+};
+
 struct CoeffDocument {
   std::string kind = "radiance";
   std::vector<std::string> channels{"R", "G", "B"};
   sh::ShCoeffs coeffs{0, 3};
   std::string axes = "x,y,z";  ///< the --axes frame the directions were expressed in
+  /// Q: after the --axes permutation A, directions were re-expressed as w' = Q A w
+  /// (convention.frame.rotation). Absent when Q A is itself a signed permutation, which
+  /// is then recorded in `axes` alone.
+  std::optional<Mat3> frame_rotation;
+  std::vector<RotationStep> rotations;  ///< every rotation applied, in order
   ColorSpaceRecord color_space;
   std::optional<SourceRecord> source;
   std::optional<ProjectionRecord> projection;
@@ -57,8 +73,10 @@ struct CoeffDocument {
 /// Serialises a document, ending in a newline.
 std::string format_coeff_json(const CoeffDocument& doc);
 
-/// Parses and checks a coefficient file. `name` is used in error messages.
-/// Throws Error(invalid_input) naming the file and the offending field.
+/// Parses and checks a coefficient file, including the optional records (source,
+/// projection, frame rotation, rotations) so that a rewritten file keeps them. `name` is
+/// used in error messages. Throws Error(invalid_input) naming the file and the offending
+/// field.
 CoeffDocument parse_coeff_json(std::string_view text, const std::string& name);
 
 /// Relative paths as given; absolute ones reduced to their file name (outputs must not

@@ -1,0 +1,39 @@
+// SPDX-License-Identifier: MIT
+// Rotating a coefficient document and recording the change of frame.
+//
+// A rotation M applied to a document gives the coefficients of the same environment in
+// coordinates w' = M w (sh/rotation.h: g = D(M) f, g(w') = f(M^T w')). The document's frame
+// is the --axes permutation A followed by the rotation Q (io::CoeffDocument); applying M
+// makes it Q' = M Q. When Q' A is a signed permutation (for example after `axes:` steps),
+// the frame is recorded as that permutation alone, exactly as `project --axes` would.
+#pragma once
+
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/rotation.h"
+#include "io/coeff_json.h"
+#include "sh/rotation.h"
+
+namespace shbake::bake {
+
+/// Appends `step` to doc.rotations and composes step.matrix into the frame (see above).
+/// Does not touch the coefficients.
+void record_frame_rotation(io::CoeffDocument& doc, io::RotationStep step);
+
+struct RotateOptions {
+  /// The method; nullopt lets sh::choose_rotation_plan decide per rotation.
+  std::optional<sh::RotationMethod> method;
+};
+
+/// Rotates every channel of doc.coeffs by each of `rotations` in order and records each
+/// step (applied_by "rotate"). Returns warnings for the user (IR chosen above
+/// sh::kIrStableLmax). Throws Error(unsupported) when the document's lmax exceeds
+/// sh::kMaxRotationLmax.
+std::vector<std::string> rotate_document(io::CoeffDocument& doc,
+                                         std::span<const RotationSpec> rotations,
+                                         const RotateOptions& options);
+
+}  // namespace shbake::bake

@@ -1,0 +1,125 @@
+// SPDX-License-Identifier: MIT
+// shbake rotation-table: precomputed SH rotation data for engines (JSON + binary sidecar).
+#include <filesystem>
+#include <memory>
+
+#include "bake/rotation_table.h"
+#include "cli/choice.h"
+#include "cli/command.h"
+#include "cli/map_options.h"
+#include "core/error.h"
+#include "io/files.h"
+#include "io/rotation_table_io.h"
+#include "sh/rotation.h"
+
+namespace shbake::cli {
+namespace {
+
+struct TableArgs {
+  bake::TableKind kind = bake::TableKind::x90;
+  int lmax = 2;
+  std::string output;
+  std::string data;
+  io::TablePrecision precision = io::TablePrecision::float32;
+  std::string rotations;
+  bake::GridOptions grid{envmap::DirectionGrid::paraboloid, 32, bake::FrameStorage::angles};
+  Exec exec;
+};
+
+[[noreturn]] void usage(const std::string& what) {
+  throw Error(ErrorKind::invalid_argument, what);
+}
+
+std::vector<bake::NamedRotation> read_rotation_list(const std::string& path) {
+  std::vector<bake::NamedRotation> out;
+  for (const io::RotationListEntry& e : io::parse_rotation_list(io::read_text_file(path), path)) {
+    try {
+      out.push_back({e.name, parse_rotation(e.rotation)});
+    } catch (const Error& err) {
+      throw Error(ErrorKind::invalid_input,
+                  path + ": reading the rotation list: '" + e.name + "': " + err.what());
+    }
+  }
+  return out;
+}
+
+void run_rotation_table(const TableArgs& args, const CLI::App& app) {
+  const std::filesystem::path out(args.output);
+  if (args.output == "-") usage("-o: rotation tables need a file (they come with a binary sidecar)");
+  std::string data = args.data;
+  if (data.empty()) data = out.stem().string() + ".bin";
+  if (data.find('/') != std::string::npos || data == "." || data == "..") {
+    usage("--data '" + data + "': expected a file name; the sidecar is written next to the JSON");
+  }
+  const bool matrices = args.kind == bake::TableKind::matrices;
+  const bool frames = args.kind == bake::TableKind::frames;
+  if (matrices != !args.rotations.empty()) {
+    usage(matrices ? "--kind matrices needs --rotations FILE" : "--rotations is only for --kind matrices");
+  }
+  if (!frames) {
+    for (const char* opt : {"--grid", "--resolution", "--storage"}) {
+      if (app.count(opt) > 0) usage(std::string(opt) + " is only for --kind frames");
+    }
+  }
+  io::RotationTableDocument doc;
+  switch (args.kind) {
+    case bake::TableKind::x90: doc = bake::build_x90_table(args.lmax); break;
+    case bake::TableKind::matrices:
+      doc = bake::build_matrices_table(args.lmax, read_rotation_list(args.rotations));
+      break;
+    case bake::TableKind::frames: doc = bake::build_frames_table(args.lmax, args.grid, args.exec); break;
+  }
+  const io::EncodedTable encoded = io::encode_rotation_table(doc, args.precision, data);
+  const std::string data_path = (out.parent_path() / data).string();
+  io::write_file_atomically(data_path, encoded.sidecar);
+  try {
+    io::write_file_atomically(args.output, encoded.json);
+  } catch (...) {
+    std::error_code ignored;
+    std::filesystem::remove(data_path, ignored);  // no sidecar without its description
+    throw;
+  }
+}
+
+}  // namespace
+
+Command setup_rotation_table(CLI::App& parent) {
+  auto args = std::make_shared<TableArgs>();
+  CLI::App* app = parent.add_subcommand(
+      "rotation-table",
+      "Write precomputed SH rotation tables (x90, matrices, frames) as JSON plus a binary sidecar");
+  add_choice(*app, "--kind", args->kind,
+             {{"x90", bake::TableKind::x90},
+              {"matrices", bake::TableKind::matrices},
+              {"frames", bake::TableKind::frames}},
+             "x90: the sparse X(+90) table of zxzxz; matrices: dense band matrices for the "
+             "rotations of --rotations; frames: per-texel world-to-local frames of a grid")
+      ->required();
+  app->add_option("--lmax", args->lmax, "Highest SH degree")
+      ->check(CLI::Range(0, sh::kMaxRotationLmax))
+      ->default_str("2");
+  app->add_option("-o,--output", args->output, "Output JSON file")->required();
+  app->add_option("--data", args->data,
+                  "Sidecar file name, written next to the JSON (default: OUT with .bin)");
+  add_choice(*app, "--precision", args->precision,
+             {{"float32", io::TablePrecision::float32}, {"float64", io::TablePrecision::float64}},
+             "Real values in the sidecar: float32 or float64 (indices are always uint32)");
+  app->add_option("--rotations", args->rotations,
+                  "Rotation list JSON for --kind matrices (formats/sh-rotation-list.schema.json)");
+  add_choice(*app, "--grid", args->grid.grid,
+             {{"paraboloid", envmap::DirectionGrid::paraboloid},
+              {"octahedral", envmap::DirectionGrid::octahedral},
+              {"cube", envmap::DirectionGrid::cube}},
+             "Direction grid of --kind frames: paraboloid hemisphere, octahedral sphere, cube strip");
+  app->add_option("--resolution", args->grid.resolution,
+                  "Grid resolution R (R x R, or R x 6R for cube)")
+      ->check(CLI::Range(1, bake::kMaxGridResolution))
+      ->default_str("32");
+  add_choice(*app, "--storage", args->grid.storage,
+             {{"angles", bake::FrameStorage::angles}, {"matrices", bake::FrameStorage::matrices}},
+             "Per texel: ZYZ angles plus the x90 table, or dense band matrices (lmax <= 8)");
+  add_exec_options(*app, args->exec);
+  return {app, [args, app](const Diagnostics&) { run_rotation_table(*args, *app); }};
+}
+
+}  // namespace shbake::cli
