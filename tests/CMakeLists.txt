@@ -16,13 +16,18 @@ add_executable(shbake_tests
   unit/sh/rotation_test.cpp
   unit/envmap/latlong_test.cpp
   unit/envmap/paraboloid_test.cpp
+  unit/envmap/direction_grid_test.cpp
+  unit/envmap/project_rotation_test.cpp
   unit/envmap/project_test.cpp
   unit/io/coeff_json_test.cpp
+  unit/io/rotation_io_test.cpp
   unit/io/files_test.cpp
   unit/io/image_reader_test.cpp
   cli/docs_test.cpp
   cli/errors_cli_test.cpp
   cli/project_cli_test.cpp
+  cli/rotate_cli_test.cpp
+  cli/rotation_table_cli_test.cpp
 )
 target_include_directories(shbake_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(shbake_tests PRIVATE

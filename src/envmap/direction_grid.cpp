@@ -73,7 +73,9 @@ Mat3 tangent_frame(Vec3 n) noexcept {
   if (n.x == 0.0 && n.y == 0.0 && n.z < 0.0) {
     return Mat3::from_rows({-1, 0, 0}, {0, 1, 0}, {0, 0, -1});
   }
-  const double k = 1.0 / (1.0 + n.z);
+  // k = 1 / (1 + nz); below the equator 1 + nz cancels, so it is taken as
+  // (1 - nz) / (nx^2 + ny^2), equal for a unit vector and accurate up to -z.
+  const double k = n.z >= 0.0 ? 1.0 / (1.0 + n.z) : (1.0 - n.z) / (n.x * n.x + n.y * n.y);
   const double xy = -n.x * n.y * k;
   return Mat3::from_rows({1.0 - n.x * n.x * k, xy, -n.x}, {xy, 1.0 - n.y * n.y * k, -n.y}, n);
 }

@@ -22,8 +22,10 @@
 // shortest-arc rotation taking +z to n (about the axis z x n):
 //   t = (1 - nx^2 / (1 + nz), -nx ny / (1 + nz), -nx),
 //   b = (-nx ny / (1 + nz), 1 - ny^2 / (1 + nz), -ny).
-// It is smooth everywhere except at n = -z, where it is defined as the limit approached
-// from +x: t = -x, b = +y (W = diag(-1, 1, -1)); close to -z the frame turns quickly with n.
+// For nz < 0, 1 / (1 + nz) is computed as (1 - nz) / (nx^2 + ny^2) (equal for unit n),
+// which does not cancel. The frame is smooth everywhere except at n = -z, where it is
+// defined as the limit approached from +x: t = -x, b = +y (W = diag(-1, 1, -1)); close to
+// -z the frame turns quickly with n.
 // In ZYZ angles, with theta = atan2(hypot(nx, ny), nz) and phi = atan2(ny, nx) (phi = 0
 // when nx = ny = 0): W = Rz(phi + pi) Ry(theta) Rz(-phi - pi).
 //

@@ -1,0 +1,209 @@
+// SPDX-License-Identifier: MIT
+// `shbake rotate` and `shbake project --rotation` end to end: the real binary.
+#include <catch2/catch.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+
+#include "bake/rotate_coeffs.h"
+#include "cli/exit_codes.h"
+#include "core/error.h"
+#include "io/coeff_json.h"
+#include "support/maps.h"
+#include "support/run.h"
+#include "support/schema.h"
+#include "support/temp_dir.h"
+
+namespace t = shbake::test;
+using shbake::cli::ExitCode;
+using nlohmann::json;
+
+namespace {
+
+std::string sample_map() { return t::source_dir() + "/data/sample/studio.exr"; }
+
+/// Runs shbake and returns the output file's JSON, validated against the schema.
+json run_to(const std::vector<std::string>& args, const std::string& out) {
+  const t::RunResult r = t::run_shbake(args);
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const std::string text = t::read_bytes(out);
+  SHBAKE_CHECK_SCHEMA(text, "sh-coefficients.schema.json");
+  return json::parse(text);
+}
+
+double max_coeff(const json& j) {
+  double m = 0;
+  for (const auto& row : j["coefficients"]) {
+    for (const auto& v : row) m = std::fmax(m, std::fabs(v.get<double>()));
+  }
+  return m;
+}
+
+double max_diff(const json& a, const json& b) {
+  double e = 0;
+  REQUIRE(a["coefficients"].size() == b["coefficients"].size());
+  for (std::size_t i = 0; i < a["coefficients"].size(); ++i) {
+    for (std::size_t c = 0; c < a["coefficients"][i].size(); ++c) {
+      e = std::fmax(e, std::fabs(a["coefficients"][i][c].get<double>() - b["coefficients"][i][c].get<double>()));
+    }
+  }
+  return e;
+}
+
+}  // namespace
+
+TEST_CASE("rotate by R and then by R^-1 returns the input to 1e-12", "[cli][rotate]") {
+  t::TempDir dir;
+  const std::string a = dir.file("a.json"), b = dir.file("b.json"), c = dir.file("c.json");
+  const json orig = run_to({"project", sample_map(), "-o", a, "--lmax", "12"}, a);
+  // Each pair is a rotation and its inverse, in different forms.
+  const std::vector<std::pair<std::string, std::string>> pairs{
+      {"quat:0.9,0.1,-0.3,0.2", "quat:-0.9,0.1,-0.3,0.2"},
+      {"zyz-deg:30,1e-10,-75", "zyz-deg:75,-1e-10,-30"},
+      {"axis-angle-rad:1,2,3,0.7", "axis-angle-rad:-1,-2,-3,0.7"},
+      {"matrix:0,-1,0,1,0,0,0,0,1", "axis-angle-deg:0,0,1,-90"},
+      {"axes:-x,y,z", "axes:-x,y,z"},
+  };
+  for (const auto& [fwd, inv] : pairs) {
+    for (const char* method : {"zxzxz", "ivanic-ruedenberg"}) {
+      INFO(fwd << " then " << inv << " by " << method);
+      const json there = run_to({"rotate", a, "-o", b, "--rotation", fwd, "--method", method}, b);
+      CHECK(max_diff(there, orig) > 1e-3 * max_coeff(orig));  // it did move
+      const json back = run_to({"rotate", b, "-o", c, "--rotation", inv, "--method", method}, c);
+      CHECK(max_diff(back, orig) <= 1e-12 * max_coeff(orig));
+      REQUIRE(back["rotations"].size() == 2);
+      CHECK(back["rotations"][0]["rotation"] == fwd);
+      CHECK(back["rotations"][1]["rotation"] == inv);
+      CHECK(back["rotations"][0]["applied_by"] == "rotate");
+      CHECK(back["source"] == orig["source"]);        // provenance is kept
+      CHECK(back["projection"] == orig["projection"]);
+      CHECK(back["convention"]["frame"]["handedness"] == "right");
+    }
+  }
+  // A mirror makes the frame left-handed.
+  const json mirrored = run_to({"rotate", a, "-o", b, "--rotation", "axes:-x,y,z"}, b);
+  CHECK(mirrored["convention"]["frame"]["handedness"] == "left");
+  CHECK(mirrored["convention"]["frame"]["axes"] == "-x,y,z");
+  CHECK_FALSE(mirrored["convention"]["frame"].contains("rotation"));
+}
+
+TEST_CASE("rotate with axes equals project with --axes; project --rotation equals project then rotate",
+          "[cli][rotate]") {
+  t::TempDir dir;
+  const std::string plain = dir.file("plain.json"), axes = dir.file("axes.json"),
+                    rot = dir.file("rot.json"), direct = dir.file("direct.json");
+  const json p = run_to({"project", sample_map(), "-o", plain, "--lmax", "6"}, plain);
+  const json pa = run_to({"project", sample_map(), "-o", axes, "--lmax", "6", "--axes=x,z,-y"}, axes);
+  const json ra = run_to({"rotate", plain, "-o", rot, "--rotation", "axes:x,z,-y"}, rot);
+  // Equal up to rounding (1e-13 of the largest coefficient), with the same frame record.
+  CHECK(max_diff(ra, pa) <= 1e-13 * max_coeff(p));
+  CHECK(ra["convention"]["frame"] == pa["convention"]["frame"]);
+
+  const std::string spec = "zyz-deg:40,65,-20";
+  const json pr = run_to({"project", sample_map(), "-o", direct, "--lmax", "6", "--axes=x,z,-y", "--rotation", spec}, direct);
+  const json rr = run_to({"rotate", axes, "-o", rot, "--rotation", spec}, rot);
+  CHECK(max_diff(pr, rr) <= 1e-13 * max_coeff(p));
+  CHECK(pr["convention"]["frame"] == rr["convention"]["frame"]);
+  REQUIRE(pr["rotations"].size() == 1);
+  CHECK(pr["rotations"][0]["applied_by"] == "project");
+  CHECK(pr["rotations"][0]["method"] == "texel directions");
+  CHECK(pr["convention"]["frame"].contains("rotation"));
+  // Two --rotation options are applied in order: first A then B is the matrix B A.
+  const json two = run_to({"project", sample_map(), "-o", direct, "--lmax", "6",
+                           "--rotation", "axis-angle-deg:1,0,0,90", "--rotation", "axis-angle-deg:0,0,1,90"}, direct);
+  const json one = run_to({"project", sample_map(), "-o", rot, "--lmax", "6", "--axes=z,x,y"}, rot);
+  // Rz(90) Rx(90) maps (x, y, z) to (z, x, y): exactly the signed permutation z,x,y.
+  CHECK(two["convention"]["frame"]["axes"] == "z,x,y");
+  CHECK_FALSE(two["convention"]["frame"].contains("rotation"));
+  CHECK(max_diff(two, one) <= 1e-13 * max_coeff(p));
+}
+
+TEST_CASE("rotate handles any lmax and channel count; band 1 is the permuted matrix",
+          "[cli][rotate]") {
+  t::TempDir dir;
+  shbake::io::CoeffDocument doc;
+  doc.channels = {"A", "B", "C", "D", "E"};
+  doc.coeffs = shbake::sh::ShCoeffs(20, 5);
+  for (int i = 0; i < doc.coeffs.size(); ++i) {
+    for (int c = 0; c < 5; ++c) doc.coeffs(i, c) = std::sin(1.0 + i * 0.37 + c);
+  }
+  const std::string in = dir.file("in.json"), out = dir.file("out.json");
+  t::write_bytes(in, shbake::io::format_coeff_json(doc));
+  const json j = run_to({"rotate", in, "-o", out, "--rotation", "axes:x,z,-y"}, out);
+  CHECK(j["lmax"] == 20);
+  CHECK(j["channels"].size() == 5);
+  // (x, y, z) -> (x, z, -y): the output's y' (m = -1) is the input's z (m = 0), its z'
+  // (m = 0) is minus the input's y (m = -1), and x (m = 1) stays.
+  for (int c = 0; c < 5; ++c) {
+    CHECK(j["coefficients"][0][c].get<double>() == Approx(doc.coeffs(0, c)).margin(1e-15));
+    CHECK(j["coefficients"][1][c].get<double>() == Approx(doc.coeffs(2, c)).margin(1e-15));
+    CHECK(j["coefficients"][2][c].get<double>() == Approx(-doc.coeffs(1, c)).margin(1e-15));
+    CHECK(j["coefficients"][3][c].get<double>() == Approx(doc.coeffs(3, c)).margin(1e-15));
+  }
+  // Stdout works too.
+  const t::RunResult r = t::run_shbake({"rotate", in, "-o", "-", "--rotation", "quat:1,0,0,0"});
+  REQUIRE(r.exit_code == 0);
+  SHBAKE_CHECK_SCHEMA(r.out, "sh-coefficients.schema.json");
+  // IR above its stable degree works but warns.
+  const t::RunResult ir = t::run_shbake({"rotate", in, "-o", out, "--rotation", "quat:1,2,3,4", "--method", "ivanic-ruedenberg"});
+  CHECK(ir.exit_code == 0);
+  CHECK(ir.err.empty());  // lmax 20 is within the stable range
+}
+
+TEST_CASE("rotate refuses bad input with documented exit codes and no output", "[cli][rotate][errors]") {
+  t::TempDir dir;
+  const std::string good = dir.file("good.json"), out = dir.file("out.json");
+  {
+    const t::RunResult r = t::run_shbake({"project", sample_map(), "-o", good, "--lmax", "2"});
+    REQUIRE(r.exit_code == 0);
+  }
+  t::write_bytes(dir.file("text.json"), "not json");
+  t::write_bytes(dir.file("wrong.json"), R"({"format": "something else"})");
+  struct Case {
+    std::vector<std::string> args;
+    ExitCode code;
+    std::string message;
+  };
+  const std::vector<Case> cases{
+      {{"rotate", good, "-o", out, "--rotation", "quat:1,2"}, ExitCode::usage, "rotation 'quat:1,2': 4 numbers are needed"},
+      {{"rotate", good, "-o", out, "--rotation", "matrix:1,0,0,0,2,0,0,0,1"}, ExitCode::usage, "not orthonormal"},
+      {{"rotate", good, "-o", out}, ExitCode::usage, "--rotation"},
+      {{"rotate", good, "-o", out, "--rotation", "quat:1,0,0,0", "--method", "fast"}, ExitCode::usage, "--method"},
+      {{"rotate", dir.file("missing.json"), "-o", out, "--rotation", "quat:1,0,0,0"}, ExitCode::io, "missing.json"},
+      {{"rotate", dir.file("text.json"), "-o", out, "--rotation", "quat:1,0,0,0"}, ExitCode::invalid_input, "text.json: reading SH coefficients: not valid JSON"},
+      {{"rotate", dir.file("wrong.json"), "-o", out, "--rotation", "quat:1,0,0,0"}, ExitCode::invalid_input, "wrong.json: reading SH coefficients: field 'format'"},
+      {{"project", sample_map(), "-o", out, "--rotation", "zyz-deg:1,2"}, ExitCode::usage, "3 numbers are needed"},
+  };
+  for (const Case& c : cases) {
+    const t::RunResult r = t::run_shbake(c.args);
+    INFO(c.args[0] << " " << c.message << "\nstderr: " << r.err);
+    CHECK(r.exit_code == static_cast<int>(c.code));
+    CHECK(r.err.find(c.message) != std::string::npos);
+    CHECK(r.out.empty());
+    CHECK_FALSE(std::filesystem::exists(out));
+  }
+  for (const auto& e : dir.entries()) CHECK(e.find(".tmp-") == std::string::npos);
+}
+
+TEST_CASE("rotate_document refuses degrees beyond the rotation limit and warns for unstable IR",
+          "[bake][rotate]") {
+  shbake::io::CoeffDocument doc;
+  doc.channels = {"Y"};
+  doc.coeffs = shbake::sh::ShCoeffs(shbake::sh::kMaxRotationLmax + 1, 1);
+  const std::vector<shbake::RotationSpec> r{shbake::parse_rotation("quat:1,0,0,1")};
+  try {
+    shbake::bake::rotate_document(doc, r, {});
+    FAIL("accepted");
+  } catch (const shbake::Error& e) {
+    CHECK(e.kind() == shbake::ErrorKind::unsupported);
+  }
+  doc.coeffs = shbake::sh::ShCoeffs(40, 1);
+  doc.coeffs(0, 0) = 1.0;
+  const auto warnings = shbake::bake::rotate_document(doc, r, {shbake::sh::RotationMethod::ivanic_ruedenberg});
+  REQUIRE(warnings.size() == 1);
+  CHECK(warnings[0].find("unstable above lmax 32") != std::string::npos);
+  CHECK(doc.rotations.at(0).method == "ivanic-ruedenberg");
+}
