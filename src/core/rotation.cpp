@@ -64,7 +64,9 @@ std::vector<double> parse_numbers(std::string_view text, const Form& form, std::
     double v = 0.0;
     const auto [ptr, ec] = std::from_chars(item.data(), item.data() + item.size(), v);
     if (item.empty() || ec != std::errc() || ptr != item.data() + item.size()) {
-      bad(text, "'" + std::string(list.substr(pos, end - pos)) + "' is not a number");
+      std::string why(1, '\'');
+      why.append(list.substr(pos, end - pos)).append("' is not a number");
+      bad(text, why);
     }
     if (!std::isfinite(v)) bad(text, "numbers must be finite");
     out.push_back(v);

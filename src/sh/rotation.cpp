@@ -3,6 +3,7 @@
 #include "sh/rotation.h"
 
 #include <algorithm>
+#include <limits>
 #include <string>
 
 #include "core/error.h"
@@ -19,8 +20,16 @@ void check_lmax(int lmax, const char* what) {
   }
 }
 
-// Vectors sharing one rotation from which dense matrices pay off (provisional).
-std::int64_t dense_break_even(int lmax) noexcept { return lmax <= 4 ? 2 : 8; }
+// Vectors (interleaved channels) sharing one rotation from which an IR build plus dense
+// applies beat zxzxz applies, measured by bench/bench_rotation.cpp: 7 at lmax 2, 19 at 4,
+// 101 at 8, never from 16 (zxzxz applies faster than a dense matrix there). Rounded up.
+std::int64_t dense_break_even(int lmax) noexcept {
+  if (lmax <= 1) return 1;  // band 1 is R itself: nothing to build
+  if (lmax == 2) return 8;
+  if (lmax <= 4) return 20;
+  if (lmax <= 8) return 110;
+  return std::numeric_limits<std::int64_t>::max();
+}
 
 }  // namespace
 
@@ -42,21 +51,37 @@ std::span<const double> BandMatrices::band(int l) const noexcept {
   return std::span<const double>(values_).subspan(band_offset(l), n * n);
 }
 
+namespace {
+
+/// One band of the dense apply; N is the channel count when known at compile time (0 if
+/// not). Every N performs the same operations in the same order.
+template <std::size_t N>
+void apply_band(const double* b, std::size_t width, std::size_t nc_runtime, const double* src,
+                double* dst) noexcept {
+  const std::size_t nc = N ? N : nc_runtime;
+  for (std::size_t r = 0; r < width; ++r) {
+    const double* row = b + r * width;
+    for (std::size_t c = 0; c < nc; ++c) {
+      double acc = 0.0;
+      for (std::size_t k = 0; k < width; ++k) acc += row[k] * src[k * nc + c];
+      dst[r * nc + c] = acc;
+    }
+  }
+}
+
+}  // namespace
+
 void apply(const BandMatrices& d, int lmax, int channels, std::span<const double> in,
            std::span<double> out) noexcept {
   const auto nc = static_cast<std::size_t>(channels);
   for (int l = 0; l <= lmax; ++l) {
     const auto width = static_cast<std::size_t>(2 * l + 1);
-    const std::span<const double> b = d.band(l);
+    const double* b = d.band(l).data();
     const std::size_t base = static_cast<std::size_t>(l * l) * nc;
-    for (std::size_t r = 0; r < width; ++r) {
-      double* dst = out.data() + base + r * nc;
-      for (std::size_t c = 0; c < nc; ++c) dst[c] = 0.0;
-      for (std::size_t k = 0; k < width; ++k) {
-        const double w = b[r * width + k];
-        const double* src = in.data() + base + k * nc;
-        for (std::size_t c = 0; c < nc; ++c) dst[c] += w * src[c];
-      }
+    switch (nc) {
+      case 1: apply_band<1>(b, width, nc, in.data() + base, out.data() + base); break;
+      case 3: apply_band<3>(b, width, nc, in.data() + base, out.data() + base); break;
+      default: apply_band<0>(b, width, nc, in.data() + base, out.data() + base); break;
     }
   }
 }

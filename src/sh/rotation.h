@@ -34,15 +34,27 @@
 //    lmax: max |D D^T - I| <= 1.2e-14 up to lmax 128 [4]. cos(mt) and sin(mt) are taken at
 //    the exact multiple m t (the angle is split into two halves whose products with m are
 //    exact), so D is that of the given double angles, not of rounded multiples.
-//    Applying it costs two sparse products, O(lmax^3 / 3) per vector.
+//    Applying it costs two sparse products of about lmax^3 / 3 multiply-adds each.
 //  * Dense apply of prebuilt band matrices costs sum (2l+1)^2 ~ 4/3 lmax^3 per vector.
 //
-// Choosing (choose_rotation_plan; measured by bench/bench_rotation.cpp, README "Rotation"):
-// zxzxz is the default everywhere: it is accurate at every lmax and, applied from its
-// sparse table, cheaper per vector than a dense matrix above lmax 4. When many vectors
-// share one rotation at small lmax, building the dense matrices once and applying them
-// densely is cheaper; they are then built with IR while lmax <= kIrStableLmax (where IR
-// is as accurate as zxzxz and cheaper to build) and by zxzxz otherwise.
+// Choosing (choose_rotation_plan), from bench/bench_rotation.cpp (README "Rotation";
+// double, one thread, microseconds per vector, provisional):
+//
+//   lmax                         2      4      8     16     32     64    128
+//   IR build (per rotation)    0.22   1.46   9.6     69    660   8200 126000
+//   zxzxz apply, 1 channel     0.14   0.36   1.3    3.1     16    163   1430
+//   dense apply, 1 channel     0.02   0.06   0.3    2.4     22    188   1860
+//   zxzxz apply, RGB, per vec  0.06   0.14   0.43   1.9     11     72    580
+//   dense apply, RGB, per vec  0.02   0.06   0.34   2.6     27    207   3350
+//   IR max |D D^T - I|         2e-16  1e-15  4e-15  6e-15  3e-14  1e-11  9e-6
+//   zxzxz max |D D^T - I|      4e-16  4e-16  7e-16  7e-16  9e-16  1e-15  2e-15
+//
+// zxzxz is accurate at every lmax and, from lmax 16 on, cheaper per vector than even a
+// prebuilt dense matrix, so it is the default. Below that a dense matrix applies faster,
+// and when enough vectors share one rotation (8 at lmax 2, 20 at lmax 4, 110 at lmax 8)
+// building it once by IR (exact enough there, and cheaper to build than by zxzxz columns)
+// and applying it densely wins. IR is never chosen above kIrStableLmax. The X90 table is
+// built once per lmax (its cost is comparable to one IR build) and reused.
 //
 // References:
 //   [1] J. Ivanic, K. Ruedenberg, "Rotation Matrices for Real Spherical Harmonics. Direct
@@ -176,8 +188,8 @@ struct RotationPlan {
   bool dense = false;
 };
 
-/// The plan for rotating `vectors` coefficient vectors of degree lmax by one rotation
-/// (see "Choosing" above).
+/// The plan for rotating `vectors` coefficient vectors of degree lmax (interleaved, as the
+/// channels of ShCoeffs) by one rotation (see "Choosing" above).
 RotationPlan choose_rotation_plan(int lmax, std::int64_t vectors) noexcept;
 
 /// D(m) c for every channel of c, following `plan`. m is orthogonal (a mirror is handled

@@ -96,10 +96,15 @@ void real_dy90(int l, const std::vector<LD>& delta, std::vector<LD>& dy) {
 /// Exact cos(k t) and sin(k t) for k = 0..lmax: t = hi + lo (Veltkamp split, 26 bits
 /// each), so k hi and k lo are exact products and only the final sin/cos round.
 void multiples(double t, int lmax, double* c, double* s) noexcept {
+  c[0] = 1.0;
+  s[0] = 0.0;
+  if (lmax < 1) return;
+  c[1] = std::cos(t);
+  s[1] = std::sin(t);
   const double split = 134217729.0 * t;  // 2^27 + 1
   const double hi = split - (split - t);
   const double lo = t - hi;
-  for (int k = 0; k <= lmax; ++k) {
+  for (int k = 2; k <= lmax; ++k) {
     const double a = k * hi, b = k * lo;
     const double ca = std::cos(a), sa = std::sin(a);
     // |b| <= k 2^-26 |t| < 1e-4: Taylor terms beyond b^4 are below 1e-20.
@@ -108,19 +113,6 @@ void multiples(double t, int lmax, double* c, double* s) noexcept {
     const double sb = b * (1.0 - b2 / 6.0);
     c[k] = ca * cb - sa * sb;
     s[k] = sa * cb + ca * sb;
-  }
-}
-
-/// Dz on band l of an index-major block (2l+1 rows of `nc` values, row m + l).
-void rotate_z(int l, std::size_t nc, const double* c, const double* s, double* block) noexcept {
-  for (int m = 1; m <= l; ++m) {
-    double* pos = block + static_cast<std::size_t>(l + m) * nc;
-    double* neg = block + static_cast<std::size_t>(l - m) * nc;
-    for (std::size_t ch = 0; ch < nc; ++ch) {
-      const double fp = pos[ch], fn = neg[ch];
-      pos[ch] = c[m] * fp - s[m] * fn;
-      neg[ch] = s[m] * fp + c[m] * fn;
-    }
   }
 }
 
@@ -208,16 +200,34 @@ Multiples fill_multiples(const EulerZyz& e, int lmax, double* scratch) noexcept 
   return {p, p + n1, p + 2 * n1, p + 3 * n1, p + 4 * n1, p + 5 * n1};
 }
 
+/// Dz on band l of an index-major block (2l+1 rows of nc values, row m + l).
+template <std::size_t N>
+void rotate_z(int l, std::size_t nc_runtime, const double* c, const double* s, double* block) noexcept {
+  const std::size_t nc = N ? N : nc_runtime;
+  for (int m = 1; m <= l; ++m) {
+    double* pos = block + static_cast<std::size_t>(l + m) * nc;
+    double* neg = block + static_cast<std::size_t>(l - m) * nc;
+    for (std::size_t ch = 0; ch < nc; ++ch) {
+      const double fp = pos[ch], fn = neg[ch];
+      pos[ch] = c[m] * fp - s[m] * fn;
+      neg[ch] = s[m] * fp + c[m] * fn;
+    }
+  }
+}
+
 /// D^l applied in place to `block`: band l of an index-major array, 2l+1 rows of nc
-/// values. tmp holds (2l+1) nc doubles.
-void rotate_band(const X90Table& x90, int l, const Multiples& t, std::size_t nc, double* block,
-                 double* tmp) noexcept {
+/// values. tmp holds (2l+1) nc doubles. N is nc when known at compile time (0 if not);
+/// every N performs the same operations in the same order.
+template <std::size_t N>
+void rotate_band(const X90Table& x90, int l, const Multiples& t, std::size_t nc_runtime,
+                 double* block, double* tmp) noexcept {
+  const std::size_t nc = N ? N : nc_runtime;
   const auto first = static_cast<std::size_t>(l * l);
   const auto width = static_cast<std::size_t>(2 * l + 1);
   const std::uint32_t* rs = x90.row_start().data() + first;
   const std::uint32_t* col = x90.column().data();
   const double* val = x90.value().data();
-  rotate_z(l, nc, t.cg, t.sg, block);
+  rotate_z<N>(l, nc, t.cg, t.sg, block);
   for (std::size_t r = 0; r < width; ++r) {  // tmp = X block
     double* dst = tmp + r * nc;
     for (std::size_t ch = 0; ch < nc; ++ch) dst[ch] = 0.0;
@@ -227,7 +237,7 @@ void rotate_band(const X90Table& x90, int l, const Multiples& t, std::size_t nc,
       for (std::size_t ch = 0; ch < nc; ++ch) dst[ch] += v * src[ch];
     }
   }
-  rotate_z(l, nc, t.cb, t.sb, tmp);
+  rotate_z<N>(l, nc, t.cb, t.sb, tmp);
   for (std::size_t i = 0; i < width * nc; ++i) block[i] = 0.0;
   for (std::size_t r = 0; r < width; ++r) {  // block = X^T tmp
     const double* src = tmp + r * nc;
@@ -237,7 +247,17 @@ void rotate_band(const X90Table& x90, int l, const Multiples& t, std::size_t nc,
       for (std::size_t ch = 0; ch < nc; ++ch) dst[ch] += v * src[ch];
     }
   }
-  rotate_z(l, nc, t.ca, t.sa, block);
+  rotate_z<N>(l, nc, t.ca, t.sa, block);
+}
+
+void rotate_band_any(const X90Table& x90, int l, const Multiples& t, std::size_t nc,
+                     double* block, double* tmp) noexcept {
+  switch (nc) {
+    case 1: rotate_band<1>(x90, l, t, nc, block, tmp); break;
+    case 3: rotate_band<3>(x90, l, t, nc, block, tmp); break;
+    case 4: rotate_band<4>(x90, l, t, nc, block, tmp); break;
+    default: rotate_band<0>(x90, l, t, nc, block, tmp); break;
+  }
 }
 
 }  // namespace
@@ -248,7 +268,7 @@ void rotate_zxzxz(const X90Table& x90, const EulerZyz& e, int lmax, int channels
   const Multiples t = fill_multiples(e, lmax, scratch.data());
   double* tmp = scratch.data() + 6 * static_cast<std::size_t>(lmax + 1);
   for (int l = 1; l <= lmax; ++l) {
-    rotate_band(x90, l, t, nc, coeffs.data() + static_cast<std::size_t>(l * l) * nc, tmp);
+    rotate_band_any(x90, l, t, nc, coeffs.data() + static_cast<std::size_t>(l * l) * nc, tmp);
   }
 }
 
@@ -260,7 +280,7 @@ BandMatrices zxzxz_band_matrices(const X90Table& x90, const EulerZyz& e, int lma
   // Band l stored row-major is an index-major block of 2l+1 rows with 2l+1 channels (its
   // columns), so rotating the identity block in place as vectors gives D^l.
   for (int l = 1; l <= lmax; ++l) {
-    rotate_band(x90, l, t, static_cast<std::size_t>(2 * l + 1), d.band(l).data(), tmp);
+    rotate_band_any(x90, l, t, static_cast<std::size_t>(2 * l + 1), d.band(l).data(), tmp);
   }
   return d;
 }
