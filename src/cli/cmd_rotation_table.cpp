@@ -94,7 +94,8 @@ Command setup_rotation_table(CLI::App& parent) {
               {"frames", bake::TableKind::frames}},
              "x90: the sparse X(+90) table of zxzxz; matrices: dense band matrices for the "
              "rotations of --rotations; frames: per-texel world-to-local frames of a grid")
-      ->required();
+      ->required()
+      ->default_str("");
   app->add_option("--lmax", args->lmax, "Highest SH degree")
       ->check(CLI::Range(0, sh::kMaxRotationLmax))
       ->default_str("2");
