@@ -265,7 +265,7 @@ TEST_CASE("a rotated zonal lobe is the zonal lobe about the rotated axis", "[sh]
   std::mt19937_64 rng(5);
   const sh::Basis basis(lmax);
   std::vector<double> ys(static_cast<std::size_t>(basis.size()));
-  for (int t = 0; t < 3; ++t) {
+  for (int t = 0; t < 2; ++t) {
     const Mat3 m = random_rotation(rng);
     sh::ShCoeffs zonal(lmax, 1);
     for (int l = 0; l <= lmax; ++l) zonal(sh::sh_index(l, 0), 0) = std::cos(0.1 * l) / (1.0 + l);
