@@ -28,12 +28,14 @@
 //    Dz(t) acts on each pair (m, -m), m > 0, as g_m = cos(mt) f_m - sin(mt) f_-m,
 //    g_-m = sin(mt) f_m + cos(mt) f_-m. X is fixed and sparse (about a quarter of its
 //    entries are non-zero); X90Table computes it once in long double from the
-//    Trapani-Navaza recurrence for the Wigner d-matrix at pi/2 [6], which is stable (its
-//    long-double result agrees with a binary128 run to 1.5e-18 up to l = 1024). The only
+//    Trapani-Navaza recurrence for the Wigner d-matrix at pi/2 [6], which is stable (a
+//    probe run while writing this found the long-double result within 1.5e-18 of a
+//    binary128 run up to l = 1024; the tests check X by the point identity at l = 256).
+//    The only
 //    rotation-dependent work is 2x2 rotations, so the error stays at rounding for any
 //    lmax: max |D D^T - I| <= 1.2e-14 up to lmax 128 [4]. cos(mt) and sin(mt) are taken at
-//    the exact multiple m t (the angle is split into two halves whose products with m are
-//    exact), so D is that of the given double angles, not of rounded multiples.
+//    the exact multiple m t (the angle is split into two 26-bit parts whose products with
+//    m are exact), so D is that of the given double angles, not of rounded multiples.
 //    Applying it costs two sparse products of about lmax^3 / 3 multiply-adds each.
 //  * Dense apply of prebuilt band matrices costs sum (2l+1)^2 ~ 4/3 lmax^3 per vector.
 //
@@ -63,7 +65,9 @@
 //       9099-9100.
 //   [3] google/spherical-harmonics, sh/spherical_harmonics.cc (V-term note).
 //   [4] research/numerics.md, sec. 5.
-//   [5] P.-P. Sloan, J. Kautz, J. Snyder, SIGGRAPH 2002; pbrt-v2 SHRotate (zxzxz).
+//   [5] pbrt-v2 SHRotate (zxzxz with hard-coded X(90) tables for l <= 9); the
+//       factorisation is usually credited to Kautz, Sloan & Snyder 2002 (not verified,
+//       research/numerics.md sec. 10).
 //   [6] S. Trapani, J. Navaza, "Calculation of spherical harmonics and Wigner d functions
 //       by FFT", Acta Cryst. A62 (2006) 262-269, eqs. for Delta = d(pi/2).
 #pragma once
