@@ -8,3 +8,6 @@ target_compile_definitions(bench_project PRIVATE
 add_executable(bench_color bench_color.cpp bench_util.cpp)
 target_include_directories(bench_color PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(bench_color PRIVATE shbake_core shbake_test_warnings shbake_fp)
+add_executable(bench_rotation bench_rotation.cpp bench_util.cpp)
+target_include_directories(bench_rotation PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(bench_rotation PRIVATE shbake_core shbake_test_warnings shbake_fp)

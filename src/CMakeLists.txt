@@ -7,21 +7,29 @@ add_library(shbake_core STATIC
   core/colorimetry.cpp
   core/error.cpp
   core/parallel.cpp
+  core/rotation.cpp
   core/sha256.cpp
   sh/basis.cpp
   sh/basis_fixed.cpp
   sh/coeffs.cpp
+  sh/rotation.cpp
+  sh/rotation_ir.cpp
+  sh/rotation_zxzxz.cpp
   envmap/latlong.cpp
   envmap/latlong_transform.cpp
   envmap/paraboloid.cpp
+  envmap/direction_grid.cpp
   envmap/project.cpp
   envmap/texel_policy.cpp
   io/coeff_json.cpp
   io/color.cpp
+  io/rotation_table_io.cpp
   io/json_text.cpp
   io/files.cpp
   io/image_reader.cpp
   bake/project_map.cpp
+  bake/rotate_coeffs.cpp
+  bake/rotation_table.cpp
 )
 target_include_directories(shbake_core PUBLIC
   "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/generated")
@@ -35,6 +43,8 @@ add_executable(shbake
   cli/main.cpp
   cli/map_options.cpp
   cli/cmd_project.cpp
+  cli/cmd_rotate.cpp
+  cli/cmd_rotation_table.cpp
 )
 target_link_libraries(shbake PRIVATE shbake_core shbake_warnings shbake_fp CLI11::CLI11)
 shbake_sanitize(shbake)

@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: MIT
 #include "bake/project_map.h"
 
+#include <cstdio>
 #include <memory>
 
+#include "bake/rotate_coeffs.h"
 #include "core/error.h"
 #include "envmap/latlong.h"
 #include "io/files.h"
@@ -60,9 +62,22 @@ bool condition_strip(std::span<float> rgb, int width, int y0, const MapInput& in
   return true;
 }
 
+std::string matrix_text(const Mat3& m) {
+  std::string s = "matrix:";
+  char buf[32];
+  for (int k = 0; k < 9; ++k) {
+    std::snprintf(buf, sizeof buf, "%.17g", m(k / 3, k % 3));
+    s += (k ? "," : "") + std::string(buf);
+  }
+  return s;
+}
+
 }  // namespace
 
-ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& options) {
+ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& base_options,
+                         std::span<const RotationSpec> rotations) {
+  envmap::ProjectOptions options = base_options;
+  for (const RotationSpec& r : rotations) options.rotation = r.matrix * options.rotation;
   ProjectedMap out;
   const io::ColorContext colour_context(input.color);
   io::ImageReader reader(input.path, input.read);
@@ -101,6 +116,13 @@ ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& op
   doc.channels = {"R", "G", "B"};
   doc.coeffs = projector.result();
   doc.axes = options.axes.to_string();
+  if (!(base_options.rotation == Mat3::identity())) {
+    record_frame_rotation(doc, {matrix_text(base_options.rotation), base_options.rotation,
+                                "project", "texel directions"});
+  }
+  for (const RotationSpec& r : rotations) {
+    record_frame_rotation(doc, {r.text, r.matrix, "project", "texel directions"});
+  }
   doc.color_space = colour.record();
   if (saturated > 0) {
     out.warnings.push_back(input.path + ": the colour conversion " + colour.record().input +

@@ -5,9 +5,11 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
+#include "core/rotation.h"
 #include "envmap/project.h"
 #include "envmap/texel_policy.h"
 #include "io/coeff_json.h"
@@ -38,6 +40,11 @@ struct ProjectedMap {
 /// first pixel. Colour errors are those of io::ColorContext: an unknown
 /// --input-colorspace or --working-colorspace is Error(invalid_argument), raised before the
 /// image is opened.
-ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& options);
+///
+/// `rotations` are applied to the texel directions after options.axes and
+/// options.rotation, in order, and recorded in the document's frame and `rotations`
+/// (as is a non-identity options.rotation, as a matrix: step).
+ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& options,
+                         std::span<const RotationSpec> rotations = {});
 
 }  // namespace shbake::bake
