@@ -10,14 +10,19 @@ add_library(shbake_core STATIC
   sh/basis.cpp
   sh/basis_fixed.cpp
   sh/coeffs.cpp
+  envmap/cube.cpp
   envmap/latlong.cpp
   envmap/paraboloid.cpp
+  envmap/probe.cpp
   envmap/project.cpp
   envmap/texel_policy.cpp
   io/coeff_json.cpp
   io/json_text.cpp
   io/files.cpp
   io/image_reader.cpp
+  io/info_report.cpp
+  bake/inspect_map.cpp
+  bake/layout_choice.cpp
   bake/project_map.cpp
 )
 target_include_directories(shbake_core PUBLIC
@@ -32,6 +37,7 @@ add_executable(shbake
   cli/main.cpp
   cli/map_options.cpp
   cli/cmd_project.cpp
+  cli/cmd_info.cpp
 )
 target_link_libraries(shbake PRIVATE shbake_core shbake_warnings shbake_fp CLI11::CLI11)
 shbake_sanitize(shbake)

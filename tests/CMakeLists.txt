@@ -4,6 +4,7 @@ include(Catch)
 add_executable(shbake_tests
   support/main.cpp
   support/hdri.cpp
+  support/layout_dirs.cpp
   support/maps.cpp
   support/run.cpp
   support/schema.cpp
@@ -12,8 +13,12 @@ add_executable(shbake_tests
   unit/core/parallel_test.cpp
   unit/core/sha256_test.cpp
   unit/sh/basis_test.cpp
+  unit/bake/layout_choice_test.cpp
+  unit/envmap/cube_test.cpp
   unit/envmap/latlong_test.cpp
+  unit/envmap/layout_agreement_test.cpp
   unit/envmap/paraboloid_test.cpp
+  unit/envmap/probe_test.cpp
   unit/envmap/project_test.cpp
   unit/io/coeff_json_test.cpp
   unit/io/files_test.cpp

@@ -4,74 +4,82 @@
 #include <memory>
 
 #include "core/error.h"
-#include "envmap/latlong.h"
 #include "io/files.h"
 
 namespace shbake::bake {
-namespace {
 
-struct ChosenLayout {
-  std::unique_ptr<envmap::Layout> layout;
-  std::string source;  // why this layout
-};
-
-ChosenLayout choose_layout(const MapInput& input, const io::ImageHeader& h,
-                           std::vector<std::string>& warnings) {
-  const std::string size = std::to_string(h.width) + "x" + std::to_string(h.height);
-  switch (input.layout) {
-    case LayoutChoice::latlong:
-      if (h.width != 2 * h.height) {
-        warnings.push_back(input.path + ": lat-long map is " + size +
-                           ", not 2:1; texels are not square in angle");
-      }
-      return {std::make_unique<envmap::LatLongLayout>(h.width, h.height), "flag"};
-    case LayoutChoice::automatic:
-      if (h.texture_format == "LatLong Environment") {
-        return {std::make_unique<envmap::LatLongLayout>(h.width, h.height), "envmap attribute"};
-      }
-      if (!h.texture_format.empty() && h.texture_format != "Plain Texture") {
-        throw Error(ErrorKind::unsupported,
-                    input.path + ": choosing the layout: the file says '" + h.texture_format +
-                        "', which this version cannot read (supported: latlong)");
-      }
-      if (h.width == 2 * h.height) {
-        return {std::make_unique<envmap::LatLongLayout>(h.width, h.height), "aspect ratio"};
-      }
-      throw Error(ErrorKind::invalid_input,
-                  input.path + ": choosing the layout: cannot tell the layout of a " + size +
-                      " image (latlong needs 2:1); give --layout");
+std::vector<std::string> input_files(const MapInput& input) {
+  if (input.face_paths.size() == 6) return input.face_paths;
+  if (!input.face_paths.empty()) {
+    throw Error(ErrorKind::invalid_argument,
+                "give one input image, or six face images for --layout faces");
   }
-  throw Error(ErrorKind::internal, "choose_layout: unknown layout choice");
+  if (input.layout == LayoutChoice::automatic || input.layout == LayoutChoice::faces) {
+    std::vector<std::string> faces = expand_face_pattern(input.path);
+    if (!faces.empty()) return faces;
+  }
+  if (input.layout == LayoutChoice::faces) {
+    throw Error(ErrorKind::invalid_argument,
+                input.path + ": --layout faces needs six face files or a pattern holding "
+                             "{face} (replaced by px, nx, py, ny, pz, nz)");
+  }
+  return {input.path};
 }
-
-}  // namespace
 
 ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& options) {
   ProjectedMap out;
-  io::ImageReader reader(input.path, input.read);
-  const io::ImageHeader& h = reader.header();
-  for (const auto& w : h.warnings) out.warnings.push_back(input.path + ": " + w);
-  ChosenLayout chosen = choose_layout(input, h, out.warnings);
+  const std::vector<std::string> files = input_files(input);
+  // Every header is read and checked before any pixel.
+  std::vector<std::unique_ptr<io::ImageReader>> readers;
+  for (const std::string& f : files) {
+    readers.push_back(std::make_unique<io::ImageReader>(f, input.read));
+    for (const auto& w : readers.back()->header().warnings) out.warnings.push_back(f + ": " + w);
+  }
+  const io::ImageHeader& h = readers.front()->header();
+  const LayoutRequest request{input.layout, input.cube_convention, files.size() == 6};
+  const ChosenLayout chosen = choose_layout(files.front(), request, h, out.warnings);
+  for (std::size_t k = 1; k < readers.size(); ++k) {
+    const io::ImageHeader& hk = readers[k]->header();
+    if (hk.width != h.width || hk.height != h.height) {
+      throw Error(ErrorKind::invalid_input,
+                  files[k] + ": reading header: face is " + std::to_string(hk.width) + "x" +
+                      std::to_string(hk.height) + ", expected " + std::to_string(h.width) +
+                      "x" + std::to_string(h.height) + " like " + files.front());
+    }
+  }
+  out.notes.push_back((files.size() == 6 ? input.path : files.front()) + ": layout " +
+                      std::string(chosen.layout->name()) + " (" + chosen.reason + ")");
 
   envmap::Projector projector(*chosen.layout, options);
-  const int strip = reader.strip_rows();
   std::vector<float> rgb;
   bool poisoned = false;  // a non-finite value is pending an error: stop projecting
-  for (int y0 = 0; y0 < h.height; y0 += strip) {
-    const int y1 = std::min(h.height, y0 + strip);
-    rgb.resize(static_cast<std::size_t>(3) * static_cast<std::size_t>(h.width) *
-               static_cast<std::size_t>(y1 - y0));
-    reader.read_rgb_rows(y0, y1, rgb);
-    envmap::apply_texel_policy(rgb, h.width, y0, input.texels, out.texels);
-    if (input.texels.nonfinite == envmap::NonFinitePolicy::error && out.texels.nonfinite() > 0) {
-      poisoned = true;
+  std::size_t bad_file = 0;
+  int row0 = 0;  // first layout row of the current file
+  for (std::size_t k = 0; k < readers.size(); ++k) {
+    io::ImageReader& reader = *readers[k];
+    const int width = reader.header().width, height = reader.header().height;
+    const int strip = reader.strip_rows();
+    for (int y0 = 0; y0 < height; y0 += strip) {
+      const int y1 = std::min(height, y0 + strip);
+      rgb.resize(static_cast<std::size_t>(3) * static_cast<std::size_t>(width) *
+                 static_cast<std::size_t>(y1 - y0));
+      reader.read_rgb_rows(y0, y1, rgb);
+      const std::int64_t negative_before = out.texels.negative;
+      envmap::apply_texel_policy(rgb, width, y0, input.texels, out.texels);
+      if (negative_before == 0 && out.texels.negative > 0) out.negative_file = files[k];
+      if (input.texels.nonfinite == envmap::NonFinitePolicy::error &&
+          out.texels.nonfinite() > 0 && !poisoned) {
+        poisoned = true;
+        bad_file = k;
+      }
+      if (!poisoned) projector.add_rows(row0 + y0, y1 - y0, rgb);
     }
-    if (!poisoned) projector.add_rows(y0, y1 - y0, rgb);
+    row0 += height;
   }
   if (poisoned) {
     const auto& t = out.texels;
     throw Error(ErrorKind::invalid_input,
-                input.path + ": checking texels: " + std::to_string(t.nan) + " NaN and " +
+                files[bad_file] + ": checking texels: " + std::to_string(t.nan) + " NaN and " +
                     std::to_string(t.inf) + " infinite values, the first at pixel (" +
                     std::to_string(t.first_nonfinite.x) + ", " +
                     std::to_string(t.first_nonfinite.y) +
@@ -89,14 +97,18 @@ ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& op
   doc.color_space.conversion = "none";
 
   io::SourceRecord src;
-  src.path = input.path;
-  src.sha256 = io::sha256_file(input.path);
+  src.path = files.front();
+  src.sha256 = io::sha256_file(files.front());
   src.width = h.width;
   src.height = h.height;
   src.subimage = h.subimage;
   src.layout = std::string(chosen.layout->name());
   src.layout_source = chosen.source;
+  src.cube_convention = chosen.cube_convention;
   src.channels = h.channel_mapping;
+  if (files.size() == 6) {
+    for (const std::string& f : files) src.faces.push_back({f, io::sha256_file(f)});
+  }
   doc.source = src;
 
   io::ProjectionRecord pr;

@@ -2,12 +2,18 @@
 // From an image file on disk to SH coefficients: open, choose the layout, read strips,
 // apply the texel policy, project. The one place that strings the stages together, used by
 // every command that reads an environment map.
+//
+// Memory: every layout streams. Rows are read in strips (io::ImageReader) and projected as
+// they arrive, because each layout gives the geometry of any row on its own
+// (envmap/layout.h); six face files are read one after the other as the rows of one
+// virtual 1x6 strip. Peak memory is one strip plus the accumulators, whatever the height.
 #pragma once
 
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "bake/layout_choice.h"
 #include "envmap/project.h"
 #include "envmap/texel_policy.h"
 #include "io/coeff_json.h"
@@ -15,19 +21,28 @@
 
 namespace shbake::bake {
 
-enum class LayoutChoice { automatic, latlong };
-
 struct MapInput {
+  /// The image; for the faces layout either a pattern holding "{face}" (see
+  /// expand_face_pattern) or, when face_paths is set, its first entry.
   std::string path;
+  /// Six face files (+X, -X, +Y, -Y, +Z, -Z) when given one by one, else empty.
+  std::vector<std::string> face_paths;
   LayoutChoice layout = LayoutChoice::automatic;
+  envmap::CubeConvention cube_convention = envmap::CubeConvention::openexr;
   io::ReadOptions read;
   envmap::TexelPolicy texels;
 };
 
+/// The files `input` names: one, or six for the faces layout. Throws
+/// Error(invalid_argument) for --layout faces without six files or a "{face}" pattern.
+std::vector<std::string> input_files(const MapInput& input);
+
 struct ProjectedMap {
   io::CoeffDocument document;   ///< coefficients with every record filled in
   envmap::TexelReport texels;
+  std::string negative_file;    ///< the file holding texels.first_negative
   std::vector<std::string> warnings;  ///< for the user, printed by the CLI on stderr
+  std::vector<std::string> notes;     ///< e.g. which layout was chosen and why
 };
 
 /// Projects the map at `input.path`. Throws shbake::Error for every failure, with a message

@@ -24,9 +24,10 @@ void run_project(const ProjectArgs& args, const Diagnostics& diag) {
   envmap::ProjectOptions options = args.project;
   options.axes = Axes::parse(args.axes);
   bake::ProjectedMap result = bake::project_map(args.input, options);
+  for (const auto& n : result.notes) diag.note(n);
   for (const auto& w : result.warnings) diag.warn(w);
   if (result.texels.negative > 0) {
-    diag.warn(args.input.path + ": " + std::to_string(result.texels.negative) +
+    diag.warn(result.negative_file + ": " + std::to_string(result.texels.negative) +
               " negative texel values (first at pixel (" +
               std::to_string(result.texels.first_negative.x) + ", " +
               std::to_string(result.texels.first_negative.y) + "), policy " +
@@ -41,8 +42,7 @@ Command setup_project(CLI::App& parent) {
   auto args = std::make_shared<ProjectArgs>();
   CLI::App* app = parent.add_subcommand(
       "project", "Project an environment map onto real SH and write the coefficient JSON");
-  app->add_option("INPUT", args->input.path, "Environment map (any format OpenImageIO reads)")
-      ->required();
+  add_map_input_argument(*app, args->input);
   app->add_option("-o,--output", args->output, "Output JSON file, or - for stdout")->required();
   app->add_option("--lmax", args->project.lmax, "Highest SH degree to compute")
       ->check(CLI::Range(0, sh::kMaxLmax))

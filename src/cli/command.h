@@ -16,6 +16,8 @@ struct Diagnostics {
   std::string command;
   bool quiet = false;
   void warn(const std::string& message) const;
+  /// Information such as the chosen layout ("shbake <verb>: note: ").
+  void note(const std::string& message) const;
 };
 
 struct Command {
@@ -24,5 +26,6 @@ struct Command {
 };
 
 Command setup_project(CLI::App& parent);
+Command setup_info(CLI::App& parent);
 
 }  // namespace shbake::cli

@@ -17,6 +17,10 @@ void Diagnostics::warn(const std::string& message) const {
   if (!quiet) std::cerr << "shbake " << command << ": warning: " << message << '\n';
 }
 
+void Diagnostics::note(const std::string& message) const {
+  if (!quiet) std::cerr << "shbake " << command << ": note: " << message << '\n';
+}
+
 namespace {
 
 int fail(const std::string& command, const std::string& message, ExitCode code) {
@@ -42,6 +46,7 @@ int run(int argc, char** argv) {
 
   std::vector<Command> commands;
   commands.push_back(setup_project(app));
+  commands.push_back(setup_info(app));
 
   try {
     app.parse(argc, argv);

@@ -8,13 +8,42 @@
 
 namespace shbake::cli {
 
+CLI::Option* add_map_input_argument(CLI::App& app, bake::MapInput& input) {
+  return app
+      .add_option_function<std::vector<std::string>>(
+          "INPUT",
+          [&input](const std::vector<std::string>& files) {
+            if (files.size() != 1 && files.size() != 6) {
+              throw CLI::ValidationError("INPUT", "give one image, or six face images (+X, -X, "
+                                                  "+Y, -Y, +Z, -Z) for --layout faces");
+            }
+            input.path = files.front();
+            input.face_paths.clear();
+            if (files.size() == 6) input.face_paths = files;
+          },
+          "Environment map (any format OpenImageIO reads), or six face images; a name "
+          "holding {face} stands for the six files with px, nx, py, ny, pz, nz in its place")
+      ->required()
+      ->expected(1, 6)
+      ->type_name("FILE");
+}
+
 void add_map_input_options(CLI::App& app, bake::MapInput& input) {
-  add_choice(app, "--layout", input.layout,
-             {{"auto", bake::LayoutChoice::automatic}, {"latlong", bake::LayoutChoice::latlong}},
+  std::vector<std::pair<std::string, bake::LayoutChoice>> layouts;
+  for (const bake::LayoutName& n : bake::layout_names()) {
+    layouts.emplace_back(std::string(n.name), n.choice);
+  }
+  add_choice(app, "--layout", input.layout, std::move(layouts),
              "Environment layout; auto uses the EXR envmap attribute, then the aspect ratio");
+  add_choice(app, "--cube-convention", input.cube_convention,
+             {{"openexr", envmap::CubeConvention::openexr}, {"gl", envmap::CubeConvention::gl}},
+             "Face orientation of strip-h, strip-v and faces: OpenEXR's, or OpenGL/Direct3D's");
   app.add_option("--subimage", input.read.subimage, "Subimage (EXR part) to read")
       ->check(CLI::NonNegativeNumber)
       ->default_str("0");
+  app.add_option("--layer", input.read.layer,
+                 "EXR layer to read: a part name, or a channel prefix such as 'diffuse' for "
+                 "diffuse.R, diffuse.G, diffuse.B");
   app.add_option("--max-pixels", input.read.max_pixels,
                  "Refuse images with more pixels than this, before reading them")
       ->check(CLI::PositiveNumber)

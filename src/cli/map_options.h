@@ -11,7 +11,12 @@
 
 namespace shbake::cli {
 
-/// --layout, --subimage, --max-pixels, --nonfinite, --negative, bound to `input`.
+/// The INPUT argument: one image, or six face images (+X, -X, +Y, -Y, +Z, -Z) for the
+/// faces layout, bound to input.path and input.face_paths.
+CLI::Option* add_map_input_argument(CLI::App& app, bake::MapInput& input);
+
+/// --layout, --cube-convention, --subimage, --layer, --max-pixels, --nonfinite,
+/// --negative, bound to `input`.
 void add_map_input_options(CLI::App& app, bake::MapInput& input);
 
 /// --threads, bound to `exec`.

@@ -98,7 +98,18 @@ std::string format_coeff_json(const CoeffDocument& doc) {
     src["subimage"] = s.subimage;
     src["layout"] = s.layout;
     src["layout_source"] = s.layout_source;
+    if (!s.cube_convention.empty()) src["cube_convention"] = s.cube_convention;
     src["channels"] = s.channels;
+    if (!s.faces.empty()) {
+      Json faces = Json::array();
+      for (const FaceFileRecord& f : s.faces) {
+        Json face;
+        face["path"] = portable_path(f.path);
+        face["sha256"] = f.sha256;
+        faces.push_back(std::move(face));
+      }
+      src["faces"] = std::move(faces);
+    }
     j["source"] = src;
   }
   if (doc.projection) {

@@ -24,6 +24,11 @@ struct ColorSpaceRecord {
   std::string conversion = "none";     ///< what was applied between them
 };
 
+struct FaceFileRecord {
+  std::string path;  ///< as SourceRecord::path
+  std::string sha256;
+};
+
 struct SourceRecord {
   std::string path;    ///< as given when relative; only the file name when absolute
   std::string sha256;
@@ -31,8 +36,10 @@ struct SourceRecord {
   int height = 0;
   int subimage = 0;
   std::string layout;          ///< e.g. "latlong"
-  std::string layout_source;   ///< "flag", "envmap attribute", "aspect ratio"
+  std::string layout_source;   ///< "flag", "envmap attribute", "aspect ratio", "input files"
+  std::string cube_convention; ///< "openexr" or "gl" for strips and faces, else empty
   std::string channels;        ///< channel mapping, e.g. "R,G,B"
+  std::vector<FaceFileRecord> faces;  ///< the six files of the faces layout, else empty
 };
 
 struct ProjectionRecord {

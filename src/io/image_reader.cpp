@@ -51,11 +51,101 @@ struct ImageReader::Impl {
   ImageHeader header;
   std::unique_ptr<OIIO::ImageInput> input;
   std::array<int, 3> source_channel{0, 1, 2};
+  int first_channel = 0;  // channels [first_channel, end_channel) are read
+  int end_channel = 3;
   int strip_rows = 64;
   int origin_x = 0;
   int origin_y = 0;
-  std::vector<float> raw;  // one strip, all channels
+  std::vector<float> raw;  // one strip, channels [first_channel, end_channel)
+
+  void map_channels(const OIIO::ImageSpec& spec, const std::string& layer,
+                    const std::vector<std::string>& part_names);
 };
+
+// Chooses source_channel (and records header.channel_mapping's inputs) as described in
+// image_reader.h. `layer` is a channel prefix, or empty.
+void ImageReader::Impl::map_channels(const OIIO::ImageSpec& spec, const std::string& layer,
+                                     const std::vector<std::string>& part_names) {
+  ImageHeader& h = header;
+  const std::vector<std::string>& names = h.channel_names;
+  auto find = [&](const std::string& name) {
+    const auto it = std::find(names.begin(), names.end(), name);
+    return it == names.end() ? -1 : static_cast<int>(it - names.begin());
+  };
+  // Channel-prefix layers that hold R, G and B, in the order they first appear.
+  for (const std::string& n : names) {
+    const auto dot = n.rfind('.');
+    if (dot == std::string::npos || dot == 0) continue;
+    const std::string prefix = n.substr(0, dot);
+    if (std::find(h.layers.begin(), h.layers.end(), prefix) == h.layers.end() &&
+        find(prefix + ".R") >= 0 && find(prefix + ".G") >= 0 && find(prefix + ".B") >= 0) {
+      h.layers.push_back(prefix);
+    }
+  }
+  auto list = [](const std::vector<std::string>& v) {
+    std::string out;
+    for (const std::string& x : v) {
+      if (x.empty()) continue;
+      out += (out.empty() ? "" : ", ") + x;
+    }
+    return out.empty() ? std::string("none") : out;
+  };
+
+  if (!layer.empty()) {
+    const int r = find(layer + ".R"), g = find(layer + ".G"), b = find(layer + ".B");
+    std::vector<int> in_layer;
+    for (int c = 0; c < spec.nchannels; ++c) {
+      const std::string& n = names[static_cast<std::size_t>(c)];
+      if (n.rfind(layer + ".", 0) == 0 && !is_alpha_name(n.substr(layer.size() + 1))) {
+        in_layer.push_back(c);
+      }
+    }
+    if (r >= 0 && g >= 0 && b >= 0) {
+      source_channel = {r, g, b};
+    } else if (find(layer + ".Y") >= 0 || in_layer.size() == 1) {
+      const int y = find(layer + ".Y") >= 0 ? find(layer + ".Y") : in_layer.front();
+      source_channel = {y, y, y};
+    } else {
+      throw Error(ErrorKind::invalid_input,
+                  path + ": reading header: no layer '" + layer + "' (parts: " +
+                      list(part_names) + "; channel layers: " + list(h.layers) + ")");
+    }
+    h.layer = layer;
+    return;
+  }
+
+  std::vector<int> colour;
+  for (int c = 0; c < spec.nchannels; ++c) {
+    if (c != spec.alpha_channel && !is_alpha_name(names[static_cast<std::size_t>(c)])) {
+      colour.push_back(c);
+    }
+  }
+  const int r = find("R"), g = find("G"), b = find("B");
+  if (r >= 0 && g >= 0 && b >= 0) {
+    source_channel = {r, g, b};
+  } else if (find("Y") >= 0 || colour.size() == 1) {
+    const int y = find("Y") >= 0 ? find("Y") : colour.front();
+    source_channel = {y, y, y};
+  } else if (h.layers.size() == 1) {
+    const std::string& l = h.layers.front();
+    source_channel = {find(l + ".R"), find(l + ".G"), find(l + ".B")};
+    h.layer = l;
+    h.warnings.push_back("no plain R, G, B channels; using layer " + l);
+  } else if (h.layers.size() > 1) {
+    throw Error(ErrorKind::invalid_input,
+                path + ": reading header: the file holds several layers (" + list(h.layers) +
+                    "); choose one with --layer");
+  } else if (colour.size() >= 3) {
+    source_channel = {colour[0], colour[1], colour[2]};
+    h.warnings.push_back("no R, G, B channels; using " + names[static_cast<std::size_t>(colour[0])] +
+                         ", " + names[static_cast<std::size_t>(colour[1])] + ", " +
+                         names[static_cast<std::size_t>(colour[2])] + " as R, G, B");
+  } else {
+    throw Error(ErrorKind::invalid_input,
+                path + ": reading header: cannot find colour channels (expected R,G,B, Y or a "
+                       "single channel)");
+  }
+}
 
 ImageReader::ImageReader(const std::string& path, const ReadOptions& options)
     : impl_(std::make_unique<Impl>()) {
@@ -69,13 +159,32 @@ ImageReader::ImageReader(const std::string& path, const ReadOptions& options)
                     oiio_error(nullptr) + ")");
   }
   int count = 0;
-  while (s.input->seek_subimage(count, 0)) ++count;
+  std::vector<std::string> part_names;
+  while (s.input->seek_subimage(count, 0)) {
+    part_names.emplace_back(s.input->spec().get_string_attribute("oiio:subimagename"));
+    ++count;
+  }
   if (options.subimage < 0 || options.subimage >= count) {
     throw Error(ErrorKind::invalid_input,
                 path + ": subimage " + std::to_string(options.subimage) +
                     " does not exist (the file has " + std::to_string(count) + ")");
   }
-  if (!s.input->seek_subimage(options.subimage, 0)) {
+  int subimage = options.subimage;
+  bool layer_is_part = false;
+  if (!options.layer.empty()) {
+    const auto it = std::find(part_names.begin(), part_names.end(), options.layer);
+    if (it != part_names.end()) {
+      const int part = static_cast<int>(it - part_names.begin());
+      if (options.subimage != 0 && options.subimage != part) {
+        throw Error(ErrorKind::invalid_argument,
+                    path + ": --layer " + options.layer + " is part " + std::to_string(part) +
+                        ", but --subimage asks for " + std::to_string(options.subimage));
+      }
+      subimage = part;
+      layer_is_part = true;
+    }
+  }
+  if (!s.input->seek_subimage(subimage, 0)) {
     throw Error(ErrorKind::invalid_input,
                 path + ": selecting subimage: " + oiio_error(s.input.get()));
   }
@@ -84,8 +193,10 @@ ImageReader::ImageReader(const std::string& path, const ReadOptions& options)
   h.width = spec.width;
   h.height = spec.height;
   h.nchannels = spec.nchannels;
-  h.subimage = options.subimage;
+  h.subimage = subimage;
   h.subimage_count = count;
+  h.subimage_name = part_names[static_cast<std::size_t>(subimage)];
+  if (layer_is_part) h.layer = options.layer;
   h.format_name = s.input->format_name();
   h.tiled = spec.tile_width > 0;
   h.tile_width = spec.tile_width;
@@ -95,9 +206,9 @@ ImageReader::ImageReader(const std::string& path, const ReadOptions& options)
   s.origin_x = spec.x;
   s.origin_y = spec.y;
   int levels = 1;
-  while (s.input->seek_subimage(options.subimage, levels)) ++levels;
+  while (s.input->seek_subimage(subimage, levels)) ++levels;
   h.miplevel_count = levels;
-  s.input->seek_subimage(options.subimage, 0);
+  s.input->seek_subimage(subimage, 0);
 
   if (spec.width < 1 || spec.height < 1 || spec.nchannels < 1) {
     throw Error(ErrorKind::invalid_input, path + ": reading header: empty image (" +
@@ -126,37 +237,14 @@ ImageReader::ImageReader(const std::string& path, const ReadOptions& options)
     h.channel_types.push_back(spec.channelformat(c).c_str());
   }
 
-  // Channel mapping.
-  auto find = [&](const char* name) {
-    const auto it = std::find(h.channel_names.begin(), h.channel_names.end(), name);
-    return it == h.channel_names.end() ? -1 : static_cast<int>(it - h.channel_names.begin());
-  };
-  std::vector<int> colour;
-  for (int c = 0; c < spec.nchannels; ++c) {
-    if (c != spec.alpha_channel && !is_alpha_name(h.channel_names[static_cast<std::size_t>(c)])) {
-      colour.push_back(c);
-    }
-  }
-  const int r = find("R"), g = find("G"), b = find("B");
-  if (r >= 0 && g >= 0 && b >= 0) {
-    s.source_channel = {r, g, b};
-  } else if (find("Y") >= 0 || colour.size() == 1) {
-    const int y = find("Y") >= 0 ? find("Y") : colour.front();
-    s.source_channel = {y, y, y};
-  } else if (colour.size() >= 3) {
-    s.source_channel = {colour[0], colour[1], colour[2]};
-    h.warnings.push_back("no R, G, B channels; using " + h.channel_names[static_cast<std::size_t>(colour[0])] +
-                         ", " + h.channel_names[static_cast<std::size_t>(colour[1])] + ", " +
-                         h.channel_names[static_cast<std::size_t>(colour[2])] + " as R, G, B");
-  } else {
-    throw Error(ErrorKind::invalid_input,
-                path + ": reading header: cannot find colour channels (expected R,G,B, Y or a "
-                       "single channel)");
-  }
+  s.map_channels(spec, layer_is_part ? std::string() : options.layer, part_names);
   for (std::size_t i = 0; i < 3; ++i) {
     if (i) h.channel_mapping += ',';
-    h.channel_mapping += h.channel_names[static_cast<std::size_t>(s.source_channel[i])];
+    h.rgb_sources[i] = h.channel_names[static_cast<std::size_t>(s.source_channel[i])];
+    h.channel_mapping += h.rgb_sources[i];
   }
+  s.first_channel = *std::min_element(s.source_channel.begin(), s.source_channel.end());
+  s.end_channel = *std::max_element(s.source_channel.begin(), s.source_channel.end()) + 1;
 
   if (h.tiled) {
     s.strip_rows = spec.tile_height * std::max(1, 64 / spec.tile_height);
@@ -176,7 +264,7 @@ void ImageReader::read_rgb_rows(int y0, int y1, std::span<float> out) {
   Impl& s = *impl_;
   const ImageHeader& h = s.header;
   const auto width = static_cast<std::size_t>(h.width);
-  const auto nch = static_cast<std::size_t>(h.nchannels);
+  const auto nch = static_cast<std::size_t>(s.end_channel - s.first_channel);
   const auto rows = static_cast<std::size_t>(y1 - y0);
   if (y0 < 0 || y1 > h.height || y0 >= y1 || y0 % s.strip_rows != 0 ||
       out.size() != 3 * width * rows) {
@@ -186,20 +274,20 @@ void ImageReader::read_rgb_rows(int y0, int y1, std::span<float> out) {
   bool ok = false;
   if (h.tiled) {
     ok = s.input->read_tiles(h.subimage, 0, s.origin_x, s.origin_x + h.width, s.origin_y + y0,
-                             s.origin_y + y1, 0, 1, 0, h.nchannels, OIIO::TypeFloat,
-                             s.raw.data());
+                             s.origin_y + y1, 0, 1, s.first_channel, s.end_channel,
+                             OIIO::TypeFloat, s.raw.data());
   } else {
-    ok = s.input->read_scanlines(h.subimage, 0, s.origin_y + y0, s.origin_y + y1, 0, 0,
-                                 h.nchannels, OIIO::TypeFloat, s.raw.data());
+    ok = s.input->read_scanlines(h.subimage, 0, s.origin_y + y0, s.origin_y + y1, 0,
+                                 s.first_channel, s.end_channel, OIIO::TypeFloat, s.raw.data());
   }
   if (!ok) {
     throw Error(ErrorKind::invalid_input,
                 s.path + ": reading rows " + std::to_string(y0) + "-" + std::to_string(y1 - 1) +
                     ": " + oiio_error(s.input.get()) + " (corrupt or truncated file?)");
   }
-  const auto c0 = static_cast<std::size_t>(s.source_channel[0]);
-  const auto c1 = static_cast<std::size_t>(s.source_channel[1]);
-  const auto c2 = static_cast<std::size_t>(s.source_channel[2]);
+  const auto c0 = static_cast<std::size_t>(s.source_channel[0] - s.first_channel);
+  const auto c1 = static_cast<std::size_t>(s.source_channel[1] - s.first_channel);
+  const auto c2 = static_cast<std::size_t>(s.source_channel[2] - s.first_channel);
   for (std::size_t t = 0, n = width * rows; t < n; ++t) {
     const float* px = s.raw.data() + t * nch;
     out[3 * t] = px[c0];

@@ -5,11 +5,16 @@
 // It always reads MIP level 0 of the chosen subimage and the image's data window (not the
 // display window: OpenEXR cube maps have a display window of one face). Channels:
 // R, G, B by name in any stored order (B,G,R files work); one channel (or Y) is
-// replicated to R, G, B; alpha is ignored; otherwise the first three non-alpha channels are
-// used and a warning says so. Pixel values are converted to float by OIIO without any
-// colour conversion (colour management is a separate stage).
+// replicated to R, G, B; alpha is ignored. Multi-layer files: ReadOptions::layer names an
+// EXR part (subimage name) or a channel prefix ("diffuse" for diffuse.R, diffuse.G,
+// diffuse.B); without it a file whose only colour channels are one such layer uses that
+// layer, and one with several is refused with the list. Otherwise the first three
+// non-alpha channels are used and a warning says so. Only the channels used are read.
+// Pixel values are converted to float by OIIO without any colour conversion (colour
+// management is a separate stage).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -20,6 +25,8 @@ namespace shbake::io {
 
 struct ReadOptions {
   int subimage = 0;
+  /// An EXR part name or a channel-name prefix; empty for the plain R, G, B channels.
+  std::string layer;
   /// Refuse images with more pixels than this before allocating anything for them.
   std::int64_t max_pixels = std::int64_t{1} << 28;  // 268 Mpixel, e.g. 16384 x 16384
 };
@@ -33,6 +40,9 @@ struct ImageHeader {
   std::string format_name;                 ///< OIIO's format name, e.g. "openexr", "hdr"
   int subimage = 0;
   int subimage_count = 1;
+  std::string subimage_name;             ///< the part's name, may be empty
+  std::string layer;                     ///< the layer read (part name or prefix), or empty
+  std::vector<std::string> layers;       ///< channel-prefix layers holding R, G, B
   int miplevel_count = 1;
   bool tiled = false;
   int tile_width = 0;
@@ -41,14 +51,16 @@ struct ImageHeader {
   std::string color_space;     ///< OIIO "oiio:ColorSpace" metadata, may be empty
   /// How R, G, B are taken from the file's channels, e.g. "R,G,B" or "Y,Y,Y".
   std::string channel_mapping;
+  std::array<std::string, 3> rgb_sources;  ///< the same, one file channel name per R, G, B
   std::vector<std::string> warnings;
 };
 
 class ImageReader {
  public:
   /// Opens `path` and reads its header. Throws Error(io) if the file is missing or
-  /// unreadable, Error(invalid_input) if it is not an image OIIO can read or the subimage
-  /// does not exist, Error(limit) if it exceeds options.max_pixels.
+  /// unreadable, Error(invalid_input) if it is not an image OIIO can read, the subimage or
+  /// layer does not exist or the layer is ambiguous, Error(limit) if it exceeds
+  /// options.max_pixels.
   ImageReader(const std::string& path, const ReadOptions& options);
   ~ImageReader();
   ImageReader(const ImageReader&) = delete;

@@ -1,0 +1,137 @@
+// SPDX-License-Identifier: MIT
+#include "bake/inspect_map.h"
+
+#include <cmath>
+#include <limits>
+#include <memory>
+
+#include "core/error.h"
+
+namespace shbake::bake {
+namespace {
+
+struct Accumulator {
+  double min = std::numeric_limits<double>::infinity();
+  double max = -std::numeric_limits<double>::infinity();
+  double sum = 0.0;
+};
+
+}  // namespace
+
+MapInfo inspect_map(const MapInput& input) {
+  MapInfo info;
+  info.files = input_files(input);
+  std::vector<std::unique_ptr<io::ImageReader>> readers;
+  for (const std::string& f : info.files) {
+    readers.push_back(std::make_unique<io::ImageReader>(f, input.read));
+    for (const auto& w : readers.back()->header().warnings) info.warnings.push_back(f + ": " + w);
+  }
+  info.header = readers.front()->header();
+  const io::ImageHeader& h = info.header;
+  for (std::size_t k = 1; k < readers.size(); ++k) {
+    const io::ImageHeader& hk = readers[k]->header();
+    if (hk.width != h.width || hk.height != h.height) {
+      throw Error(ErrorKind::invalid_input,
+                  info.files[k] + ": reading header: face is " + std::to_string(hk.width) + "x" +
+                      std::to_string(hk.height) + ", expected " + std::to_string(h.width) +
+                      "x" + std::to_string(h.height) + " like " + info.files.front());
+    }
+  }
+
+  std::unique_ptr<envmap::Layout> layout;
+  try {
+    const LayoutRequest request{input.layout, input.cube_convention, info.files.size() == 6};
+    ChosenLayout chosen = choose_layout(info.files.front(), request, h, info.warnings);
+    info.layout.name = std::string(chosen.layout->name());
+    info.layout.source = chosen.source;
+    info.layout.reason = chosen.reason;
+    info.layout.cube_convention = chosen.cube_convention;
+    layout = std::move(chosen.layout);
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::invalid_input) throw;
+    info.layout.error = e.what();
+  }
+  info.color_space.name = h.color_space.empty() ? "unknown" : h.color_space;
+  info.color_space.source = h.color_space.empty() ? "none" : "oiio:ColorSpace metadata";
+
+  std::array<Accumulator, 3> acc;
+  std::array<double, 3> weighted{0.0, 0.0, 0.0};
+  std::vector<float> rgb;
+  std::vector<Vec3> dirs(static_cast<std::size_t>(h.width));
+  std::vector<double> omega(static_cast<std::size_t>(h.width));
+  int row0 = 0;
+  for (std::size_t k = 0; k < readers.size(); ++k) {
+    io::ImageReader& reader = *readers[k];
+    const auto w = static_cast<std::size_t>(h.width);
+    for (int y0 = 0; y0 < h.height; y0 += reader.strip_rows()) {
+      const int y1 = std::min(h.height, y0 + reader.strip_rows());
+      rgb.resize(3 * w * static_cast<std::size_t>(y1 - y0));
+      reader.read_rgb_rows(y0, y1, rgb);
+      for (int y = y0; y < y1; ++y) {
+        if (layout) layout->row_geometry(row0 + y, dirs, omega);
+        std::array<double, 3> row_sum{0.0, 0.0, 0.0};
+        std::array<double, 3> row_weighted{0.0, 0.0, 0.0};
+        double row_omega = 0.0;
+        const float* px = rgb.data() + static_cast<std::size_t>(y - y0) * w * 3;
+        for (std::size_t x = 0; x < w; ++x) {
+          bool nan = false, inf = false, negative = false;
+          for (std::size_t c = 0; c < 3; ++c) {
+            const double v = px[3 * x + c];
+            io::ChannelStats& s = info.channels[c];
+            if (std::isnan(v)) {
+              ++s.nan;
+              nan = true;
+              continue;
+            }
+            if (std::isinf(v)) {
+              ++s.inf;
+              inf = true;
+              continue;
+            }
+            ++s.finite;
+            if (v < 0.0) {
+              ++s.negative;
+              negative = true;
+            }
+            acc[c].min = std::min(acc[c].min, v);
+            acc[c].max = std::max(acc[c].max, v);
+            row_sum[c] += v;
+          }
+          info.nan_texels += nan ? 1 : 0;
+          info.inf_texels += (inf && !nan) ? 1 : 0;
+          info.negative_texels += negative ? 1 : 0;
+          if (layout && !nan && !inf && omega[x] > 0.0) {
+            for (std::size_t c = 0; c < 3; ++c) row_weighted[c] += omega[x] * px[3 * x + c];
+            row_omega += omega[x];
+            ++info.weighted_texels;
+          }
+        }
+        for (std::size_t c = 0; c < 3; ++c) {
+          acc[c].sum += row_sum[c];
+          weighted[c] += row_weighted[c];
+        }
+        info.solid_angle_sum += row_omega;
+      }
+      info.texels += static_cast<std::int64_t>(w) * (y1 - y0);
+    }
+    row0 += h.height;
+  }
+
+  for (std::size_t c = 0; c < 3; ++c) {
+    io::ChannelStats& s = info.channels[c];
+    s.source = h.rgb_sources[c];
+    if (s.finite > 0) {
+      s.min = acc[c].min;
+      s.max = acc[c].max;
+      s.mean = acc[c].sum / static_cast<double>(s.finite);
+    }
+  }
+  if (layout && info.solid_angle_sum > 0.0) {
+    info.weighted_mean = std::array<double, 3>{weighted[0] / info.solid_angle_sum,
+                                               weighted[1] / info.solid_angle_sum,
+                                               weighted[2] / info.solid_angle_sum};
+  }
+  return info;
+}
+
+}  // namespace shbake::bake

@@ -1,0 +1,234 @@
+// SPDX-License-Identifier: MIT
+#include "bake/layout_choice.h"
+
+#include <array>
+#include <numeric>
+
+#include "core/error.h"
+#include "envmap/latlong.h"
+#include "envmap/probe.h"
+
+namespace shbake::bake {
+namespace {
+
+using envmap::CubeArrangement;
+
+constexpr std::array<LayoutName, 9> kNames{{
+    {"auto", LayoutChoice::automatic},
+    {"latlong", LayoutChoice::latlong},
+    {"cross-h", LayoutChoice::cross_h},
+    {"cross-v", LayoutChoice::cross_v},
+    {"strip-h", LayoutChoice::strip_h},
+    {"strip-v", LayoutChoice::strip_v},
+    {"faces", LayoutChoice::faces},
+    {"angular", LayoutChoice::angular},
+    {"mirrorball", LayoutChoice::mirrorball},
+}};
+
+// The layouts --layout auto may pick from the shape alone, in the order errors list them.
+constexpr std::array<LayoutChoice, 7> kShapeLayouts{
+    LayoutChoice::latlong, LayoutChoice::cross_h, LayoutChoice::cross_v, LayoutChoice::strip_h,
+    LayoutChoice::strip_v, LayoutChoice::angular, LayoutChoice::mirrorball};
+
+constexpr std::string_view kShapeList =
+    "latlong 2:1, cross-h 4:3, cross-v 3:4, strip-h 6:1, strip-v 1:6, angular or "
+    "mirrorball 1:1";
+
+CubeArrangement arrangement(LayoutChoice c) {
+  switch (c) {
+    case LayoutChoice::cross_h: return CubeArrangement::cross_h;
+    case LayoutChoice::cross_v: return CubeArrangement::cross_v;
+    case LayoutChoice::strip_h: return CubeArrangement::strip_h;
+    case LayoutChoice::faces: return CubeArrangement::faces;
+    case LayoutChoice::strip_v:
+    case LayoutChoice::automatic:
+    case LayoutChoice::latlong:
+    case LayoutChoice::angular:
+    case LayoutChoice::mirrorball: break;
+  }
+  return CubeArrangement::strip_v;
+}
+
+// The shape a layout needs, for error messages.
+std::string shape_of(LayoutChoice c) {
+  switch (c) {
+    case LayoutChoice::latlong: return "2:1";
+    case LayoutChoice::cross_h: return "4:3 with square faces (4n x 3n)";
+    case LayoutChoice::cross_v: return "3:4 with square faces (3n x 4n)";
+    case LayoutChoice::strip_h: return "6:1 with square faces (6n x n)";
+    case LayoutChoice::strip_v: return "1:6 with square faces (n x 6n)";
+    case LayoutChoice::faces: return "square face images (n x n)";
+    case LayoutChoice::angular:
+    case LayoutChoice::mirrorball: return "square (n x n)";
+    case LayoutChoice::automatic: break;
+  }
+  return "";
+}
+
+// Whether a w x h image has the shape of layout c (lat-long: exactly 2:1).
+bool fits(LayoutChoice c, int w, int h) {
+  switch (c) {
+    case LayoutChoice::latlong: return w == 2 * h;
+    case LayoutChoice::angular:
+    case LayoutChoice::mirrorball: return w == h;
+    case LayoutChoice::faces: return w == h;
+    case LayoutChoice::automatic: return false;
+    case LayoutChoice::cross_h:
+    case LayoutChoice::cross_v:
+    case LayoutChoice::strip_h:
+    case LayoutChoice::strip_v: break;
+  }
+  return envmap::CubeLayout::face_size_for(arrangement(c), w, h) > 0;
+}
+
+std::string ratio(int w, int h) {
+  const int g = std::gcd(w, h);
+  return std::to_string(w / g) + ":" + std::to_string(h / g);
+}
+
+ChosenLayout make(LayoutChoice c, const LayoutRequest& request, const io::ImageHeader& h) {
+  ChosenLayout out;
+  switch (c) {
+    case LayoutChoice::latlong:
+      out.layout = std::make_unique<envmap::LatLongLayout>(h.width, h.height);
+      break;
+    case LayoutChoice::angular:
+      out.layout = std::make_unique<envmap::ProbeLayout>(envmap::ProbeKind::angular, h.width);
+      break;
+    case LayoutChoice::mirrorball:
+      out.layout = std::make_unique<envmap::ProbeLayout>(envmap::ProbeKind::mirrorball, h.width);
+      break;
+    case LayoutChoice::faces:
+      out.layout = std::make_unique<envmap::CubeLayout>(CubeArrangement::faces, h.width,
+                                                        request.cube_convention);
+      break;
+    case LayoutChoice::automatic:
+      throw Error(ErrorKind::internal, "choose_layout: no layout chosen");
+    case LayoutChoice::cross_h:
+    case LayoutChoice::cross_v:
+    case LayoutChoice::strip_h:
+    case LayoutChoice::strip_v: {
+      const CubeArrangement a = arrangement(c);
+      out.layout = std::make_unique<envmap::CubeLayout>(
+          a, envmap::CubeLayout::face_size_for(a, h.width, h.height), request.cube_convention);
+    }
+  }
+  if (c == LayoutChoice::strip_h || c == LayoutChoice::strip_v || c == LayoutChoice::faces) {
+    out.cube_convention = std::string(envmap::convention_name(request.cube_convention));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::span<const LayoutName> layout_names() noexcept { return kNames; }
+
+std::string_view layout_name(LayoutChoice choice) noexcept {
+  for (const LayoutName& n : kNames) {
+    if (n.choice == choice) return n.name;
+  }
+  return "?";
+}
+
+ChosenLayout choose_layout(const std::string& path, const LayoutRequest& request,
+                           const io::ImageHeader& h, std::vector<std::string>& warnings) {
+  const std::string size = std::to_string(h.width) + "x" + std::to_string(h.height);
+  const std::string stage = path + ": choosing the layout: ";
+  if (request.six_files && request.choice != LayoutChoice::automatic &&
+      request.choice != LayoutChoice::faces) {
+    throw Error(ErrorKind::invalid_argument,
+                stage + "six input files need --layout faces (or auto), not --layout " +
+                    std::string(layout_name(request.choice)));
+  }
+  const LayoutChoice wanted = request.six_files ? LayoutChoice::faces : request.choice;
+
+  std::string attribute;  // the layout the EXR envmap attribute names, if any
+  if (h.texture_format == "LatLong Environment") attribute = "latlong";
+  if (h.texture_format == "CubeFace Environment") attribute = "strip-v";
+  if (attribute.empty() && !h.texture_format.empty() && h.texture_format != "Plain Texture") {
+    warnings.push_back(path + ": textureformat '" + h.texture_format +
+                       "' is not an environment layout; ignored");
+  }
+
+  if (wanted != LayoutChoice::automatic) {
+    if (!fits(wanted, h.width, h.height)) {
+      if (wanted == LayoutChoice::latlong) {
+        warnings.push_back(path + ": lat-long map is " + size +
+                           ", not 2:1; texels are not square in angle");
+      } else {
+        throw Error(ErrorKind::invalid_input,
+                    stage + "a " + size + " image is not a " + std::string(layout_name(wanted)) +
+                        " layout, which needs " + shape_of(wanted));
+      }
+    }
+    if (!request.six_files && !attribute.empty() && attribute != layout_name(wanted)) {
+      warnings.push_back(path + ": the EXR envmap attribute says " + attribute + "; using " +
+                         std::string(layout_name(wanted)) + " as --layout asks");
+    }
+    ChosenLayout out = make(wanted, request, h);
+    out.source = request.six_files && request.choice == LayoutChoice::automatic ? "input files"
+                                                                                 : "flag";
+    out.reason = out.source == "flag" ? "given by --layout" : "six face files";
+    return out;
+  }
+
+  if (!attribute.empty()) {
+    const LayoutChoice c = attribute == "latlong" ? LayoutChoice::latlong : LayoutChoice::strip_v;
+    if (c == LayoutChoice::strip_v && !fits(c, h.width, h.height)) {
+      throw Error(ErrorKind::invalid_input,
+                  stage + "the EXR envmap attribute says cube, but a " + size +
+                      " image is not an OpenEXR cube (" + shape_of(c) + ")");
+    }
+    if (c == LayoutChoice::latlong && !fits(c, h.width, h.height)) {
+      warnings.push_back(path + ": lat-long map is " + size +
+                         ", not 2:1; texels are not square in angle");
+    }
+    ChosenLayout out = make(c, request, h);
+    out.source = "envmap attribute";
+    out.reason = "EXR envmap attribute '" + h.texture_format + "'";
+    return out;
+  }
+
+  std::vector<LayoutChoice> candidates;
+  for (const LayoutChoice c : kShapeLayouts) {
+    if (fits(c, h.width, h.height)) candidates.push_back(c);
+  }
+  if (candidates.size() == 1) {
+    ChosenLayout out = make(candidates.front(), request, h);
+    out.source = "aspect ratio";
+    out.reason = "aspect ratio " + ratio(h.width, h.height);
+    return out;
+  }
+  if (candidates.empty()) {
+    throw Error(ErrorKind::invalid_input,
+                stage + "cannot tell the layout of a " + size + " image: no layout has a " +
+                    ratio(h.width, h.height) + " shape (" + std::string(kShapeList) +
+                    "); give --layout");
+  }
+  std::string list;
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    if (i) list += i + 1 == candidates.size() ? " or " : ", ";
+    list += layout_name(candidates[i]);
+  }
+  throw Error(ErrorKind::invalid_input, stage + "cannot tell the layout of a " + size +
+                                            " image: its shape fits " + list +
+                                            "; give --layout " + list);
+}
+
+std::vector<std::string> expand_face_pattern(const std::string& pattern) {
+  static constexpr std::string_view kToken = "{face}";
+  const auto at = pattern.find(kToken);
+  if (at == std::string::npos) return {};
+  std::vector<std::string> out;
+  for (const char* face : {"px", "nx", "py", "ny", "pz", "nz"}) {
+    std::string p = pattern;
+    for (auto pos = p.find(kToken); pos != std::string::npos; pos = p.find(kToken, pos)) {
+      p.replace(pos, kToken.size(), face);
+      pos += 2;
+    }
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+}  // namespace shbake::bake

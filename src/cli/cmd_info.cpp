@@ -1,0 +1,42 @@
+// SPDX-License-Identifier: MIT
+// shbake info: what an environment map holds and how shbake would read it.
+#include <iostream>
+#include <memory>
+
+#include "bake/inspect_map.h"
+#include "cli/command.h"
+#include "cli/map_options.h"
+#include "io/files.h"
+#include "io/info_report.h"
+
+namespace shbake::cli {
+namespace {
+
+struct InfoArgs {
+  bake::MapInput input;
+  bool json = false;
+  std::string output = "-";
+};
+
+void run_info(const InfoArgs& args, const Diagnostics& diag) {
+  const bake::MapInfo info = bake::inspect_map(args.input);
+  for (const auto& w : info.warnings) diag.warn(w);
+  io::write_file_atomically(args.output, args.json ? io::format_info_json(info)
+                                                   : io::format_info_text(info));
+}
+
+}  // namespace
+
+Command setup_info(CLI::App& parent) {
+  auto args = std::make_shared<InfoArgs>();
+  CLI::App* app = parent.add_subcommand(
+      "info", "Report an environment map's layout, channels, colour space and texel statistics");
+  add_map_input_argument(*app, args->input);
+  app->add_flag("--json", args->json, "Write the report as JSON (formats/info.schema.json)");
+  app->add_option("-o,--output", args->output, "Write the report to FILE instead of stdout")
+      ->default_str("-");
+  add_map_input_options(*app, args->input);
+  return {app, [args](const Diagnostics& diag) { run_info(*args, diag); }};
+}
+
+}  // namespace shbake::cli
