@@ -4,3 +4,9 @@ target_include_directories(bench_project PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(bench_project PRIVATE shbake_core shbake_test_warnings shbake_fp PkgConfig::OIIO)
 target_compile_definitions(bench_project PRIVATE
   SHBAKE_BENCH_HDRI_DIR="${PROJECT_SOURCE_DIR}/../shared/hdri")
+
+add_executable(bench_memory bench_memory.cpp bench_util.cpp)
+target_include_directories(bench_memory PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(bench_memory PRIVATE shbake_core shbake_test_warnings shbake_fp PkgConfig::OIIO)
+target_compile_definitions(bench_memory PRIVATE SHBAKE_BENCH_EXE="$<TARGET_FILE:shbake>")
+add_dependencies(bench_memory shbake)

@@ -25,6 +25,8 @@ add_executable(shbake_tests
   unit/io/image_reader_test.cpp
   cli/docs_test.cpp
   cli/errors_cli_test.cpp
+  cli/info_cli_test.cpp
+  cli/layouts_cli_test.cpp
   cli/project_cli_test.cpp
 )
 target_include_directories(shbake_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")

@@ -56,7 +56,7 @@ MapInfo inspect_map(const MapInput& input) {
 
   std::array<Accumulator, 3> acc;
   std::array<double, 3> weighted{0.0, 0.0, 0.0};
-  std::vector<float> rgb;
+  std::vector<float> rgb, policed;
   std::vector<Vec3> dirs(static_cast<std::size_t>(h.width));
   std::vector<double> omega(static_cast<std::size_t>(h.width));
   int row0 = 0;
@@ -67,12 +67,18 @@ MapInfo inspect_map(const MapInput& input) {
       const int y1 = std::min(h.height, y0 + reader.strip_rows());
       rgb.resize(3 * w * static_cast<std::size_t>(y1 - y0));
       reader.read_rgb_rows(y0, y1, rgb);
+      // Statistics of the values as read; the weighted mean of the values as projected,
+      // after the texel policy (whose own counts are not needed here).
+      policed.assign(rgb.begin(), rgb.end());
+      envmap::TexelReport ignored;
+      envmap::apply_texel_policy(policed, h.width, y0, input.texels, ignored);
       for (int y = y0; y < y1; ++y) {
         if (layout) layout->row_geometry(row0 + y, dirs, omega);
         std::array<double, 3> row_sum{0.0, 0.0, 0.0};
         std::array<double, 3> row_weighted{0.0, 0.0, 0.0};
         double row_omega = 0.0;
         const float* px = rgb.data() + static_cast<std::size_t>(y - y0) * w * 3;
+        const float* pp = policed.data() + static_cast<std::size_t>(y - y0) * w * 3;
         for (std::size_t x = 0; x < w; ++x) {
           bool nan = false, inf = false, negative = false;
           for (std::size_t c = 0; c < 3; ++c) {
@@ -100,8 +106,10 @@ MapInfo inspect_map(const MapInput& input) {
           info.nan_texels += nan ? 1 : 0;
           info.inf_texels += (inf && !nan) ? 1 : 0;
           info.negative_texels += negative ? 1 : 0;
-          if (layout && !nan && !inf && omega[x] > 0.0) {
-            for (std::size_t c = 0; c < 3; ++c) row_weighted[c] += omega[x] * px[3 * x + c];
+          const bool finite = std::isfinite(pp[3 * x]) && std::isfinite(pp[3 * x + 1]) &&
+                              std::isfinite(pp[3 * x + 2]);
+          if (layout && finite && omega[x] > 0.0) {
+            for (std::size_t c = 0; c < 3; ++c) row_weighted[c] += omega[x] * pp[3 * x + c];
             row_omega += omega[x];
             ++info.weighted_texels;
           }

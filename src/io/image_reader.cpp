@@ -198,6 +198,7 @@ ImageReader::ImageReader(const std::string& path, const ReadOptions& options)
   h.subimage_name = part_names[static_cast<std::size_t>(subimage)];
   if (layer_is_part) h.layer = options.layer;
   h.format_name = s.input->format_name();
+  h.compression = std::string(spec.get_string_attribute("compression"));
   h.tiled = spec.tile_width > 0;
   h.tile_width = spec.tile_width;
   h.tile_height = spec.tile_height;

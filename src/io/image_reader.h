@@ -38,6 +38,7 @@ struct ImageHeader {
   std::vector<std::string> channel_names;
   std::vector<std::string> channel_types;  ///< per channel, e.g. "half", "float", "uint8"
   std::string format_name;                 ///< OIIO's format name, e.g. "openexr", "hdr"
+  std::string compression;                 ///< e.g. "zip", "dwab", "rle", may be empty
   int subimage = 0;
   int subimage_count = 1;
   std::string subimage_name;             ///< the part's name, may be empty

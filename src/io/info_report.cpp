@@ -30,6 +30,7 @@ std::string format_info_json(const InfoDocument& info) {
 
   Json image;
   image["format"] = h.format_name;
+  image["compression"] = h.compression;
   image["width"] = h.width;
   image["height"] = h.height;
   image["subimage"] = h.subimage;
@@ -109,8 +110,8 @@ std::string format_info_json(const InfoDocument& info) {
   radiance["solid_angle_sum"] = info.solid_angle_sum;
   radiance["texels"] = info.weighted_texels;
   radiance["definition"] =
-      "sum of L dOmega / sum of dOmega over texels with finite R, G, B, exact texel solid "
-      "angles of the layout";
+      "sum of L dOmega / sum of dOmega over texels with finite R, G, B after the texel "
+      "policy, exact texel solid angles of the layout";
   j["radiance"] = std::move(radiance);
 
   Json tool;
@@ -125,13 +126,14 @@ std::string format_info_text(const InfoDocument& info) {
   std::string out;
   auto line = [&](const std::string& key, const std::string& value) {
     std::string k = key + ":";
-    k.resize(std::max<std::size_t>(k.size(), 13), ' ');
+    k.resize(std::max<std::size_t>(k.size() + 1, 16), ' ');
     out += k + value + "\n";
   };
   for (std::size_t k = 0; k < info.files.size(); ++k) {
     line(info.files.size() == 1 ? "file" : "face " + std::to_string(k), info.files[k]);
   }
   std::string image = h.format_name + ", " + std::to_string(h.width) + "x" + std::to_string(h.height);
+  if (!h.compression.empty()) image += ", " + h.compression;
   image += h.tiled ? ", tiled " + std::to_string(h.tile_width) + "x" + std::to_string(h.tile_height)
                    : ", scanline";
   if (h.miplevel_count > 1) image += ", " + std::to_string(h.miplevel_count) + " MIP levels (reads 0)";

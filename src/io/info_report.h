@@ -53,8 +53,9 @@ struct InfoDocument {
   std::int64_t inf_texels = 0;       ///< texels with an infinity (and no NaN)
   std::int64_t negative_texels = 0;  ///< texels with a negative R, G or B
   std::array<ChannelStats, 3> channels;
-  /// (sum of L dOmega) / (sum of dOmega) over texels with finite R, G, B and dOmega > 0;
-  /// empty when the layout is unknown.
+  /// (sum of L dOmega) / (sum of dOmega) over texels with dOmega > 0 whose R, G, B are
+  /// finite after the texel policy (--nonfinite zero|clamp repair them, error leaves them
+  /// out; --negative clamp applies); empty when the layout is unknown.
   std::optional<std::array<double, 3>> weighted_mean;
   double solid_angle_sum = 0.0;      ///< of those texels, sr
   std::int64_t weighted_texels = 0;  ///< how many there are

@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <sys/stat.h>
@@ -45,6 +47,21 @@ void check_case(const t::TempDir& dir, const BadCase& c) {
   }
 }
 
+// Rewrites an 8x8 ZIP EXR's data and display windows to claim 1e6 x 1e6 pixels, and pads
+// the file so that OpenEXR can read the (now 62500-entry) chunk offset table: a valid
+// header for an image that is not there.
+void claim_huge_exr(const std::string& path) {
+  std::string bytes = t::read_bytes(path);
+  for (const std::string& name : {std::string("dataWindow\0box2i\0", 17), std::string("displayWindow\0box2i\0", 20)}) {
+    const auto at = bytes.find(name);
+    REQUIRE(at != std::string::npos);
+    const std::int32_t box[4] = {0, 0, 999999, 999999};  // little-endian on every target we build
+    std::memcpy(&bytes[at + name.size() + 4], box, sizeof box);
+  }
+  bytes.append(62500 * 8, '\0');
+  t::write_bytes(path, bytes);
+}
+
 }  // namespace
 
 TEST_CASE("project refuses bad input with documented exit codes and no output", "[cli][errors]") {
@@ -61,6 +78,23 @@ TEST_CASE("project refuses bad input with documented exit codes and no output", 
   t::write_image(dir.file("wide.exr"), 96, 32, std::vector<float>(96 * 32 * 3, 1.0f));
   t::write_bytes(dir.file("huge.hdr"), "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 1000000 +X 1000000\n");
   std::filesystem::create_directory(dir.file("folder.exr"));
+  t::write_image(dir.file("one.exr"), 1, 1, {1.0f, 1.0f, 1.0f});
+  t::write_image(dir.file("hugeexr.exr"), 8, 8, std::vector<float>(8 * 8 * 3, 1.0f));
+  claim_huge_exr(dir.file("hugeexr.exr"));
+  t::WriteOptions tiled;
+  tiled.tile = 16;
+  t::write_image(dir.file("tiled.exr"), 64, 32, std::vector<float>(64 * 32 * 3, 1.0f), tiled);
+  const std::string tiled_bytes = t::read_bytes(dir.file("tiled.exr"));
+  t::write_bytes(dir.file("cut-tiled.exr"), tiled_bytes.substr(0, tiled_bytes.size() / 2));
+  for (const char* f : {"px", "nx", "py", "ny", "pz"}) {
+    t::write_image(dir.file(std::string("face_") + f + ".exr"), 8, 8, std::vector<float>(8 * 8 * 3, 1.0f));
+  }
+  t::write_image(dir.file("face_nz.exr"), 8, 4, std::vector<float>(8 * 4 * 3, 1.0f));
+  for (const char* f : {"px", "nx", "py", "ny", "pz", "nz"}) {
+    std::vector<float> v(8 * 8 * 3, 1.0f);
+    if (std::string(f) == "py") v[(2 * 8 + 3) * 3] = std::nanf("");
+    t::write_image(dir.file(std::string("nan_") + f + ".exr"), 8, 8, v);
+  }
 
   const std::vector<BadCase> cases{
       {"missing input", {"project", dir.file("nope.exr"), "-o", "OUT"}, ExitCode::io, "nope.exr: cannot open input"},
@@ -72,6 +106,29 @@ TEST_CASE("project refuses bad input with documented exit codes and no output", 
       {"3:1 image with --layout auto", {"project", dir.file("wide.exr"), "-o", "OUT"}, ExitCode::invalid_input,
        "cannot tell the layout of a 96x32 image"},
       {"absurd header", {"project", dir.file("huge.hdr"), "-o", "OUT"}, ExitCode::limit, "--max-pixels"},
+      {"absurd EXR header", {"project", dir.file("hugeexr.exr"), "-o", "OUT"}, ExitCode::limit,
+       "hugeexr.exr: reading header: 1000000x1000000 is 1000000000000 pixels, more than --max-pixels"},
+      {"absurd header for info", {"info", dir.file("hugeexr.exr"), "-o", "OUT"}, ExitCode::limit, "--max-pixels"},
+      {"1x1 image with --layout auto", {"project", dir.file("one.exr"), "-o", "OUT"}, ExitCode::invalid_input,
+       "one.exr: choosing the layout: cannot tell the layout of a 1x1 image: its shape fits angular or mirrorball"},
+      {"truncated tiled EXR", {"project", dir.file("cut-tiled.exr"), "-o", "OUT"}, ExitCode::invalid_input,
+       "cut-tiled.exr"},
+      {"layout that does not fit", {"project", good, "-o", "OUT", "--layout", "strip-v"}, ExitCode::invalid_input,
+       "a 64x32 image is not a strip-v layout, which needs 1:6 with square faces"},
+      {"unknown layout", {"project", good, "-o", "OUT", "--layout", "sphere"}, ExitCode::usage, "--layout"},
+      {"unknown cube convention", {"project", good, "-o", "OUT", "--cube-convention", "rh"}, ExitCode::usage,
+       "--cube-convention"},
+      {"two inputs", {"project", good, good, "-o", "OUT"}, ExitCode::usage, "six face images"},
+      {"faces without six files", {"project", good, "-o", "OUT", "--layout", "faces"}, ExitCode::usage,
+       "--layout faces needs six face files"},
+      {"six files with another layout", {"project", good, good, good, good, good, good, "-o", "OUT", "--layout", "latlong"},
+       ExitCode::usage, "six input files need --layout faces"},
+      {"faces of different sizes", {"project", dir.file("face_{face}.exr"), "-o", "OUT"}, ExitCode::invalid_input,
+       "face_nz.exr: reading header: face is 8x4, expected 8x8"},
+      {"NaN texel in a face file", {"project", dir.file("nan_{face}.exr"), "-o", "OUT"}, ExitCode::invalid_input,
+       "nan_py.exr: checking texels: 1 NaN and 0 infinite values, the first at pixel (3, 2)"},
+      {"missing layer", {"project", good, "-o", "OUT", "--layer", "diffuse"}, ExitCode::invalid_input,
+       "no layer 'diffuse'"},
       {"lmax negative", {"project", good, "-o", "OUT", "--lmax", "-1"}, ExitCode::usage, "--lmax"},
       {"lmax too large", {"project", good, "-o", "OUT", "--lmax", "5000"}, ExitCode::usage, "--lmax"},
       {"bad axes", {"project", good, "-o", "OUT", "--axes=x,x,z"}, ExitCode::usage, "--axes 'x,x,z'"},

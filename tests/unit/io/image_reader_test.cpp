@@ -2,7 +2,11 @@
 // The strip reader against files the test writes (known values) and the real maps.
 #include <catch2/catch.hpp>
 
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include "core/error.h"
 #include "io/image_reader.h"
@@ -155,4 +159,93 @@ TEST_CASE("reader opens every kind of real map in the shared folder", "[io][read
     CHECK(bad == 0);
     CHECK(peak > 1.0);
   }
+}
+
+namespace {
+
+// A two-part EXR written here: part "beauty" holds `a` in R, G, B, part "diffuse" holds `b`.
+void write_two_parts(const std::string& path, int w, int h, float a, float b) {
+  auto out = OIIO::ImageOutput::create(path);
+  REQUIRE(out);
+  OIIO::ImageSpec specs[2] = {OIIO::ImageSpec(w, h, 3, OIIO::TypeHalf), OIIO::ImageSpec(w, h, 3, OIIO::TypeHalf)};
+  specs[0].attribute("oiio:subimagename", "beauty");
+  specs[1].attribute("oiio:subimagename", "diffuse");
+  REQUIRE(out->open(path, 2, specs));
+  const std::vector<float> pa(static_cast<std::size_t>(w * h * 3), a), pb(static_cast<std::size_t>(w * h * 3), b);
+  REQUIRE(out->write_image(OIIO::TypeFloat, pa.data()));
+  REQUIRE(out->open(path, specs[1], OIIO::ImageOutput::AppendSubimage));
+  REQUIRE(out->write_image(OIIO::TypeFloat, pb.data()));
+  REQUIRE(out->close());
+}
+
+}  // namespace
+
+TEST_CASE("reader selects an EXR part by name with layer", "[io][reader][layer]") {
+  t::TempDir dir;
+  const std::string path = dir.file("parts.exr");
+  write_two_parts(path, 16, 8, 1.0f, 2.0f);
+  for (auto [layer, value, part] : {std::tuple{"beauty", 1.0f, 0}, std::tuple{"diffuse", 2.0f, 1}}) {
+    ReadOptions o;
+    o.layer = layer;
+    ImageReader r(path, o);
+    CHECK(r.header().subimage == part);
+    CHECK(r.header().subimage_count == 2);
+    CHECK(r.header().subimage_name == layer);
+    CHECK(r.header().layer == layer);
+    const std::vector<float> rgb = read_all(r);
+    CHECK(std::all_of(rgb.begin(), rgb.end(), [v = value](float x) { return x == v; }));
+  }
+  ReadOptions missing;
+  missing.layer = "specular";
+  CHECK_THROWS_MATCHES(ImageReader(path, missing), shbake::Error, kind_is(ErrorKind::invalid_input));
+  CHECK_THROWS_WITH(ImageReader(path, missing),
+                    Catch::Contains("no layer 'specular'") && Catch::Contains("parts: beauty, diffuse"));
+  ReadOptions clash;
+  clash.layer = "beauty";
+  clash.subimage = 1;
+  CHECK_THROWS_MATCHES(ImageReader(path, clash), shbake::Error, kind_is(ErrorKind::invalid_argument));
+}
+
+TEST_CASE("reader selects channel-prefix layers and refuses to guess between several",
+          "[io][reader][layer]") {
+  t::TempDir dir;
+  const int w = 12, h = 6;
+  // Channel k of texel p holds k + 1 (exact in half), so each layer is recognisable.
+  const std::vector<std::string> names{"diffuse.R", "diffuse.G", "diffuse.B", "specular.R", "specular.G", "specular.B", "A"};
+  std::vector<float> data(static_cast<std::size_t>(w * h) * names.size());
+  for (std::size_t i = 0; i < data.size(); ++i) data[i] = static_cast<float>(i % names.size() + 1);
+  t::WriteOptions opt;
+  opt.channels = names;
+  opt.half = true;
+  const std::string path = dir.file("layers.exr");
+  t::write_image(path, w, h, data, opt);
+
+  CHECK_THROWS_MATCHES(ImageReader(path, {}), shbake::Error, kind_is(ErrorKind::invalid_input));
+  CHECK_THROWS_WITH(ImageReader(path, {}), Catch::Contains("several layers (diffuse, specular)") &&
+                                               Catch::Contains("--layer"));
+  for (auto [layer, first] : {std::pair{"diffuse", 1.0f}, std::pair{"specular", 4.0f}}) {
+    ReadOptions o;
+    o.layer = layer;
+    ImageReader r(path, o);
+    CHECK(r.header().layer == layer);
+    CHECK(r.header().channel_mapping == std::string(layer) + ".R," + layer + ".G," + layer + ".B");
+    const std::vector<float> rgb = read_all(r);
+    REQUIRE(rgb.size() == static_cast<std::size_t>(w * h * 3));
+    bool ok = true;
+    for (std::size_t p = 0; p < static_cast<std::size_t>(w * h); ++p) {
+      for (std::size_t c = 0; c < 3; ++c) ok &= rgb[3 * p + c] == first + static_cast<float>(c);
+    }
+    CHECK(ok);
+  }
+
+  // A file whose only colour channels are one layer reads it, with a warning.
+  const std::vector<std::string> one{"diffuse.R", "diffuse.G", "diffuse.B"};
+  std::vector<float> d1(static_cast<std::size_t>(w * h) * 3);
+  for (std::size_t i = 0; i < d1.size(); ++i) d1[i] = static_cast<float>(i % 3 + 1);
+  opt.channels = one;
+  t::write_image(dir.file("one.exr"), w, h, d1, opt);
+  ImageReader r(dir.file("one.exr"), {});
+  CHECK(r.header().layer == "diffuse");
+  CHECK(r.header().warnings.size() == 1);
+  CHECK(read_all(r) == d1);
 }
