@@ -1,10 +1,16 @@
 // SPDX-License-Identifier: MIT
 // Peak memory of `shbake project` (and `shbake info`) on huge maps of several layouts: the
 // benchmark writes half-float EXRs under /tmp strip by strip (so it stays small itself),
-// runs the real binary on each and reports its peak RSS (wait4's ru_maxrss), wall time and
+// runs the real binary on each and reports its peak RSS, wall time and
 // the largest coefficient error against the known coefficients of the function the map
 // holds, f = 1 + 0.5 y + 0.25 x z (L00 = 2 sqrt(pi), L1,-1 = 0.5 sqrt(4 pi / 3),
 // L2,1 = 0.5 sqrt(pi / 15), all others 0; the error is quadrature plus half rounding).
+//
+// Peak RSS is the child's VmHWM from /proc/<pid>/status, polled every 2 ms while it runs:
+// the high-water mark of its own address space after exec. (wait4's ru_maxrss would also
+// count the spawning benchmark's own memory, which Linux carries across exec.) About
+// 130 MiB of it is the shared libraries OpenImageIO loads at start-up, as for
+// `shbake --version`.
 //
 // What it shows: peak RSS does not grow with the image's height for any layout, and a
 // 16384 x 8192 lat-long at lmax 2 stays far below the 400 MiB budget.
@@ -22,8 +28,11 @@
 #include <string>
 #include <vector>
 
+#include <chrono>
+#include <fstream>
+#include <thread>
+
 #include <spawn.h>
-#include <sys/resource.h>
 #include <sys/wait.h>
 
 #include "bench_util.h"
@@ -37,8 +46,6 @@
 extern char** environ;
 
 using namespace shbake;
-using bench::fmt;
-using bench::sci;
 
 namespace {
 
@@ -100,6 +107,16 @@ struct Run {
   int status = -1;
 };
 
+// The VmHWM line of /proc/<pid>/status in MiB, or 0 once the process is gone.
+double vm_hwm_mib(pid_t pid) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;  // kB
+  }
+  return 0.0;
+}
+
 Run run(const std::vector<std::string>& args) {
   std::vector<char*> argv;
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
@@ -109,11 +126,15 @@ Run run(const std::vector<std::string>& args) {
   if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) {
     throw std::runtime_error("cannot run " + args[0]);
   }
+  Run r;
   int status = 0;
-  rusage usage{};
-  wait4(pid, &status, 0, &usage);
-  return {bench::now_seconds() - t0, static_cast<double>(usage.ru_maxrss) / 1024.0,
-          WIFEXITED(status) ? WEXITSTATUS(status) : -1};
+  while (waitpid(pid, &status, WNOHANG) == 0) {
+    r.peak_mib = std::max(r.peak_mib, vm_hwm_mib(pid));
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  r.seconds = bench::now_seconds() - t0;
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
 }
 
 }  // namespace
@@ -156,14 +177,14 @@ int main(int argc, char** argv) {
           err = std::max(err, std::fabs(doc.coeffs(i, 0) - truth[static_cast<std::size_t>(i)]));
         }
       }
-      table.add({"f, half EXR", m.layout, fmt(mpixel, 1), "project --lmax 2", std::to_string(threads),
-                 threads == 1 ? fmt(generate_s, 1) : "", fmt(r.seconds, 2), fmt(mpixel / r.seconds, 1),
-                 r.status == 0 ? sci(err) : "exit " + std::to_string(r.status), fmt(r.peak_mib, 0)});
+      table.add({"f, half EXR", m.layout, bench::fmt(mpixel, 1), "project --lmax 2", std::to_string(threads),
+                 threads == 1 ? bench::fmt(generate_s, 1) : "", bench::fmt(r.seconds, 2), bench::fmt(mpixel / r.seconds, 1),
+                 r.status == 0 ? bench::sci(err) : "exit " + std::to_string(r.status), bench::fmt(r.peak_mib, 0)});
     }
     const Run i = run({SHBAKE_BENCH_EXE, "info", path, "--layout", m.layout, "-o", json});
-    table.add({"f, half EXR", m.layout, fmt(mpixel, 1), "info", "1", "", fmt(i.seconds, 2),
-               fmt(mpixel / i.seconds, 1), i.status == 0 ? "" : "exit " + std::to_string(i.status),
-               fmt(i.peak_mib, 0)});
+    table.add({"f, half EXR", m.layout, bench::fmt(mpixel, 1), "info", "1", "", bench::fmt(i.seconds, 2),
+               bench::fmt(mpixel / i.seconds, 1), i.status == 0 ? "" : "exit " + std::to_string(i.status),
+               bench::fmt(i.peak_mib, 0)});
     std::filesystem::remove(json);
     if (!keep) std::filesystem::remove(path);
   }

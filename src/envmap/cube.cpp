@@ -68,6 +68,9 @@ Vec3 face_dir(const FaceFrame& f, double a, double b) noexcept {
 }
 
 double cube_texel_solid_angle(int i, int j, int n) noexcept {
+  // The face's symmetry, applied exactly: every mirror image of a texel gets the same bits.
+  i = std::min(i, n - 1 - i);
+  j = std::min(j, n - 1 - j);
   // Corners in face coordinates from exact integer numerators: one rounding each.
   const double nn = static_cast<double>(n);
   const double a0 = (2.0 * i - nn) / nn, a1 = (2.0 * (i + 1) - nn) / nn;
@@ -166,9 +169,13 @@ void CubeLayout::row_geometry(int y, std::span<Vec3> dirs,
       }
       const double a = (2.0 * i + 1.0 - nn) / nn;
       dirs[x] = face_dir(cell.frame, a, b);
-      solid_angles[x] = first_used < 0
-                            ? cube_texel_solid_angle(i, j, n)
-                            : solid_angles[static_cast<std::size_t>(first_used * n + i)];
+      // Omega(i, j) = Omega(n - 1 - i, j): the right half of the first used cell mirrors its
+      // left half.
+      const int mirror = n - 1 - i;
+      solid_angles[x] =
+          first_used >= 0 ? solid_angles[static_cast<std::size_t>(first_used * n + i)]
+          : mirror < i    ? solid_angles[static_cast<std::size_t>(col * n + mirror)]
+                          : cube_texel_solid_angle(i, j, n);
     }
     if (cell.used && first_used < 0) first_used = col;
   }

@@ -2,6 +2,7 @@
 #include "envmap/probe.h"
 
 #include <algorithm>
+#include <utility>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -118,7 +119,10 @@ double quadrant_piece(ProbeKind kind, double a, double b, double c, double d) no
       if (x > a && x < b) add(std::atan2(y, x));
     }
   }
-  std::sort(cut.begin(), cut.begin() + static_cast<std::ptrdiff_t>(ncut));
+  // Insertion sort of at most 8 values (std::sort here trips GCC 12's -Warray-bounds).
+  for (std::size_t i = 1; i < ncut; ++i) {
+    for (std::size_t j = i; j > 0 && cut[j - 1] > cut[j]; --j) std::swap(cut[j - 1], cut[j]);
+  }
 
   const GaussRule& g = gauss_rule(kPolarOrder);
   double total = 0.0;
@@ -190,6 +194,9 @@ double probe_rect_solid_angle(ProbeKind kind, double u0, double u1, double v0,
 }
 
 double probe_texel_solid_angle(ProbeKind kind, int x, int y, int n) noexcept {
+  // The disk's symmetry, applied exactly: every mirror image of a texel gets the same bits.
+  x = std::min(x, n - 1 - x);
+  y = std::min(y, n - 1 - y);
   // Edges as exact integer numerators over n: u in [U0, U1] / n, v in [V0, V1] / n.
   const std::int64_t nn = n;
   const std::int64_t u0 = 2 * std::int64_t{x} - nn, u1 = u0 + 2;

@@ -163,3 +163,32 @@ TEST_CASE("info's weighted mean on real cube and lat-long maps is L00 / (2 sqrt(
   CHECK(kerner["image"]["channel_mapping"] == "R,G,B");
   CHECK(kerner["image"]["channels"].size() == 4);
 }
+
+TEST_CASE("values beyond the half-float range pass through reading and projection unchanged",
+          "[cli][info]") {
+  // A float EXR with texels at 1e5 (above half's 65504), 1e38 and the largest float: info
+  // reports them exactly, and project's L00 is their weighted sum (the test's own, in long
+  // double) / (2 sqrt(pi)), so nothing on the way clamped or rounded them through half.
+  t::TempDir dir;
+  const int w = 16, h = 8;
+  std::vector<float> img(static_cast<std::size_t>(w * h * 3), 1.0f);
+  const float big[3] = {1e5f, 1e38f, std::numeric_limits<float>::max()};
+  for (int c = 0; c < 3; ++c) img[static_cast<std::size_t>((3 * w + 4) * 3 + c)] = big[c];
+  const std::string path = dir.file("big.exr");
+  t::write_image(path, w, h, img);
+  const json j = info_json({path});
+  for (int c = 0; c < 3; ++c) CHECK(j["statistics"]["channels"][c]["max"].get<double>() == static_cast<double>(big[c]));
+  const t::RunResult p = t::run_shbake({"project", path, "-o", "-", "--lmax", "0", "--nonfinite", "clamp"});
+  REQUIRE(p.exit_code == 0);
+  const json c = json::parse(p.out);
+  const long double pi = 3.141592653589793238462643383279502884L;
+  for (int ch = 0; ch < 3; ++ch) {
+    long double sum = 0;
+    for (int y = 0; y < h; ++y) {
+      const long double band = (2 * pi / w) * (std::cos(pi * y / h) - std::cos(pi * (y + 1) / h));
+      for (int x = 0; x < w; ++x) sum += img[static_cast<std::size_t>((y * w + x) * 3 + ch)] * band;
+    }
+    CHECK(c["coefficients"][0][ch].get<double>() ==
+          Approx(static_cast<double>(sum / (2 * std::sqrt(pi)))).epsilon(1e-13));
+  }
+}
