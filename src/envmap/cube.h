@@ -8,9 +8,9 @@
 // the texel direction is normalize(centre + a right + b down). The frames of both face
 // conventions and of the cross cells are tabulated in formats/conventions.md:
 //  * CubeConvention::openexr is ImfEnvmap's CubeMap (checked against CubeMap::direction and
-//    CubeMap::pixelPosition in tests/unit/envmap/cube_test.cpp). Every face is upright and
-//    unmirrored when seen from the cube's centre with +Y up (the top and bottom faces have
-//    +Z towards the bottom and the top of the image respectively).
+//    CubeMap::pixelPosition in tests/unit/envmap/cube_test.cpp). Every face is unmirrored
+//    when seen from the cube's centre (right x down = centre), and the side faces are
+//    upright with +Y up; +Y has +Z at the top of its image, -Y at the bottom.
 //  * CubeConvention::gl is the face orientation of the OpenGL / Direct3D / Vulkan cube-map
 //    specification (OpenGL 4.6, table 8.19; KTX and DDS files). Those faces are also seen
 //    from the inside, unmirrored, but in a left-handed frame: shbake maps that frame to its

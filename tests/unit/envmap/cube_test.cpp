@@ -235,6 +235,32 @@ TEST_CASE("crosses fold: neighbouring texels across cell edges are neighbours on
   }
 }
 
+TEST_CASE("every face of every cube layout is seen unmirrored from the inside", "[envmap][cube]") {
+  // right x down = centre for a face seen from the cube's centre without a mirror, in every
+  // convention: the property that makes OpenEXR faces, OpenGL faces and crosses the same
+  // photographs of the surroundings. Checked on texel directions (not the tables): the
+  // steps to the right and down neighbours of a face's central texels.
+  const int n = 4;
+  for (auto arrangement : {CubeArrangement::cross_h, CubeArrangement::cross_v, CubeArrangement::strip_h,
+                           CubeArrangement::strip_v}) {
+    for (auto convention : {CubeConvention::openexr, CubeConvention::gl}) {
+      const CubeLayout layout(arrangement, n, convention);
+      std::vector<double> omega;
+      const std::vector<Vec3> d = layout_dirs(layout, &omega);
+      const int w = layout.width();
+      for (int y = 1; y + 1 < layout.height(); y += n) {
+        for (int x = 1; x + 1 < w; x += n) {
+          const auto t = static_cast<std::size_t>(y * w + x);
+          if (omega[t] == 0) continue;
+          const Vec3 right = d[t + 1] - d[t], down = d[t + static_cast<std::size_t>(w)] - d[t];
+          INFO(layout.name() << " " << convention_name(convention) << " texel (" << x << ", " << y << ")");
+          CHECK(shbake::dot(shbake::cross(right, down), d[t]) > 0);
+        }
+      }
+    }
+  }
+}
+
 TEST_CASE("cube texel solid angles sum to 4 pi at every size", "[envmap][cube]") {
   for (int n : {1, 2, 3, 5, 8, 17, 64, 127, 1000}) {
     long double face = 0;
