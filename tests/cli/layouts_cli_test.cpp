@@ -170,7 +170,8 @@ TEST_CASE("Kerner and Stage: OpenEXR's Cube and LatLong files agree within 1% of
           "[cli][layouts][hdri]") {
   // The two files of each scene differ by about 0.5 % in the data itself (resampled by
   // ILM); agreement within 1 % of L00 in every coefficient up to lmax 2 shows that both
-  // layouts put every texel in the same direction with the right weight.
+  // layouts put every texel in the same direction with the right weight. Measured: 0.31 %
+  // (Kerner) and 0.50 % (Stage).
   constexpr double kAgreement = 0.01;
   const auto root = t::hdri_dir();
   if (!root) return;
@@ -268,10 +269,12 @@ TEST_CASE("a real cube rearranged into every cube layout gives the same coeffici
 TEST_CASE("a real lat-long resampled into angular and mirror-ball probes gives its coefficients",
           "[cli][layouts][hdri]") {
   // The test resamples StageEnvLatLong (an indoor stage, peak 4096) into 512x512 probes
-  // with its own mapping (support/layout_dirs.h), averaging 4x4 bilinear samples per texel.
-  // Resampling blurs and moves the bright lights slightly: measured differences are
-  // 0.4 % (angular) and 0.6 % (mirror ball) of L00 up to lmax 2; kResampling allows 2 %.
-  constexpr double kResampling = 0.02;
+  // with its own mapping (support/layout_dirs.h), averaging 2x2 bilinear samples per texel.
+  // Resampling blurs the bright lights slightly: the measured largest differences up to
+  // lmax 2 are 4.4e-4 (angular) and 2.2e-4 (mirror ball) of L00 (1.1e-4 and 5.4e-5 with
+  // 4x4 samples); kResampling allows 2e-3. A wrong axis or handedness moves band-1 and
+  // band-2 coefficients by tens of percent.
+  constexpr double kResampling = 2e-3;
   const auto root = t::hdri_dir();
   if (!root) return;
   const std::string ll_file = (*root / "openexr-images/StageEnvLatLong.exr").string();
@@ -292,7 +295,7 @@ TEST_CASE("a real lat-long resampled into angular and mirror-ball probes gives i
   };
   const json reference = project({ll_file});
   t::TempDir dir;
-  const int n = 512, ss = 4;
+  const int n = 512, ss = 2;
   for (const char* layout : {"angular", "mirrorball"}) {
     std::vector<float> img(static_cast<std::size_t>(n * n * 3), 0.0f);
     for (int y = 0; y < n; ++y) {
