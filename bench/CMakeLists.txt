@@ -11,3 +11,8 @@ target_link_libraries(bench_color PRIVATE shbake_core shbake_test_warnings shbak
 add_executable(bench_rotation bench_rotation.cpp bench_util.cpp)
 target_include_directories(bench_rotation PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(bench_rotation PRIVATE shbake_core shbake_test_warnings shbake_fp)
+add_executable(bench_memory bench_memory.cpp bench_util.cpp)
+target_include_directories(bench_memory PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(bench_memory PRIVATE shbake_core shbake_test_warnings shbake_fp PkgConfig::OIIO)
+target_compile_definitions(bench_memory PRIVATE SHBAKE_BENCH_EXE="$<TARGET_FILE:shbake>")
+add_dependencies(bench_memory shbake)

@@ -15,10 +15,12 @@ add_library(shbake_core STATIC
   sh/rotation.cpp
   sh/rotation_ir.cpp
   sh/rotation_zxzxz.cpp
+  envmap/cube.cpp
   envmap/latlong.cpp
   envmap/latlong_transform.cpp
   envmap/paraboloid.cpp
   envmap/direction_grid.cpp
+  envmap/probe.cpp
   envmap/project.cpp
   envmap/texel_policy.cpp
   io/coeff_json.cpp
@@ -27,6 +29,9 @@ add_library(shbake_core STATIC
   io/json_text.cpp
   io/files.cpp
   io/image_reader.cpp
+  io/info_report.cpp
+  bake/inspect_map.cpp
+  bake/layout_choice.cpp
   bake/project_map.cpp
   bake/rotate_coeffs.cpp
   bake/rotation_table.cpp
@@ -45,6 +50,7 @@ add_executable(shbake
   cli/cmd_project.cpp
   cli/cmd_rotate.cpp
   cli/cmd_rotation_table.cpp
+  cli/cmd_info.cpp
 )
 target_link_libraries(shbake PRIVATE shbake_core shbake_warnings shbake_fp CLI11::CLI11)
 shbake_sanitize(shbake)

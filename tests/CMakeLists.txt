@@ -4,6 +4,7 @@ include(Catch)
 add_executable(shbake_tests
   support/main.cpp
   support/hdri.cpp
+  support/layout_dirs.cpp
   support/maps.cpp
   support/run.cpp
   support/schema.cpp
@@ -20,6 +21,10 @@ add_executable(shbake_tests
   unit/envmap/paraboloid_test.cpp
   unit/envmap/direction_grid_test.cpp
   unit/envmap/project_rotation_test.cpp
+  unit/bake/layout_choice_test.cpp
+  unit/envmap/cube_test.cpp
+  unit/envmap/layout_agreement_test.cpp
+  unit/envmap/probe_test.cpp
   unit/envmap/project_test.cpp
   unit/io/coeff_json_test.cpp
   unit/io/color_test.cpp
@@ -29,6 +34,8 @@ add_executable(shbake_tests
   cli/docs_test.cpp
   cli/errors_cli_test.cpp
   cli/color_cli_test.cpp
+  cli/info_cli_test.cpp
+  cli/layouts_cli_test.cpp
   cli/project_cli_test.cpp
   cli/rotate_cli_test.cpp
   cli/rotation_table_cli_test.cpp

@@ -17,6 +17,10 @@ void Diagnostics::warn(const std::string& message) const {
   if (!quiet) std::cerr << "shbake " << command << ": warning: " << message << '\n';
 }
 
+void Diagnostics::note(const std::string& message) const {
+  if (!quiet) std::cerr << "shbake " << command << ": note: " << message << '\n';
+}
+
 namespace {
 
 int fail(const std::string& command, const std::string& message, ExitCode code) {
@@ -44,6 +48,7 @@ int run(int argc, char** argv) {
   commands.push_back(setup_project(app));
   commands.push_back(setup_rotate(app));
   commands.push_back(setup_rotation_table(app));
+  commands.push_back(setup_info(app));
 
   try {
     app.parse(argc, argv);

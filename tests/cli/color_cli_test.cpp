@@ -118,6 +118,31 @@ TEST_CASE("an 8-bit sRGB PNG is linearised before projection", "[cli][project][c
   CHECK(l00(raw, 0) == Approx(kSqrt4Pi * 200 / 255.0).epsilon(2e-7));
 }
 
+TEST_CASE("info reports the resolved colour space and a working-space mean", "[cli][info][color]") {
+  // The weighted mean is that of the map as project integrates it: L00 / (2 sqrt(pi)).
+  t::TempDir dir;
+  const std::string png = dir.file("srgb.png");
+  write_8bit(png, 16, 8, {200, 100, 30});
+  for (const std::vector<std::string>& extra :
+       std::vector<std::vector<std::string>>{{}, {"--working-colorspace", "ACEScg"}}) {
+    std::vector<std::string> info_args{"info", "--json", png};
+    std::vector<std::string> project_args{"project", png, "-o", "-", "--lmax", "0"};
+    info_args.insert(info_args.end(), extra.begin(), extra.end());
+    project_args.insert(project_args.end(), extra.begin(), extra.end());
+    const t::RunResult r = t::run_shbake(info_args);
+    REQUIRE(r.exit_code == 0);
+    SHBAKE_CHECK_SCHEMA(r.out, "info.schema.json");
+    const Json info = Json::parse(r.out);
+    const Json proj = run_ok(project_args);
+    CHECK(info["color_space"]["name"] == "srgb_texture");
+    CHECK(info["color_space"]["working"] == proj["color_space"]["working"]);
+    CHECK(info["color_space"]["conversion"] == "ocio");
+    for (int c = 0; c < 3; ++c) {
+      CHECK(info["radiance"]["weighted_mean"][c].get<double>() == Approx(l00(proj, c) / kSqrt4Pi).epsilon(1e-12));
+    }
+  }
+}
+
 TEST_CASE("converted maps are byte-identical for any thread count", "[cli][project][color]") {
   // 256 x 128 texels: two conversion parts of 8192 texels in each 64-row strip.
   t::TempDir dir;
