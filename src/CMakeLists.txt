@@ -10,15 +10,22 @@ add_library(shbake_core STATIC
   sh/basis.cpp
   sh/basis_fixed.cpp
   sh/coeffs.cpp
+  sh/evaluate.cpp
+  sh/irradiance.cpp
+  sh/sphere_min.cpp
+  sh/window.cpp
   envmap/latlong.cpp
   envmap/paraboloid.cpp
   envmap/project.cpp
   envmap/texel_policy.cpp
   io/coeff_json.cpp
+  io/irradiance_json.cpp
+  io/records.cpp
   io/json_text.cpp
   io/files.cpp
   io/image_reader.cpp
   bake/project_map.cpp
+  bake/irradiance.cpp
 )
 target_include_directories(shbake_core PUBLIC
   "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/generated")
@@ -32,6 +39,7 @@ add_executable(shbake
   cli/main.cpp
   cli/map_options.cpp
   cli/cmd_project.cpp
+  cli/cmd_irradiance.cpp
 )
 target_link_libraries(shbake PRIVATE shbake_core shbake_warnings shbake_fp CLI11::CLI11)
 shbake_sanitize(shbake)

@@ -7,20 +7,25 @@ add_executable(shbake_tests
   support/maps.cpp
   support/run.cpp
   support/schema.cpp
+  support/sphere.cpp
   support/temp_dir.cpp
   unit/core/axes_test.cpp
   unit/core/parallel_test.cpp
   unit/core/sha256_test.cpp
   unit/sh/basis_test.cpp
+  unit/sh/irradiance_test.cpp
   unit/envmap/latlong_test.cpp
   unit/envmap/paraboloid_test.cpp
   unit/envmap/project_test.cpp
+  unit/bake/irradiance_bruteforce_test.cpp
   unit/io/coeff_json_test.cpp
   unit/io/files_test.cpp
+  unit/io/irradiance_json_test.cpp
   unit/io/image_reader_test.cpp
   cli/docs_test.cpp
   cli/errors_cli_test.cpp
   cli/project_cli_test.cpp
+  cli/irradiance_cli_test.cpp
 )
 target_include_directories(shbake_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(shbake_tests PRIVATE

@@ -8,31 +8,11 @@
 
 #include "core/axes.h"
 #include "core/error.h"
-#include "core/version.h"
 #include "io/json_text.h"
+#include "io/records.h"
 
 namespace shbake::io {
 namespace {
-
-Json convention_block(const std::string& axes) {
-  const Axes a = Axes::parse(axes);
-  Json frame;
-  frame["base"] = "openexr-envmap";
-  frame["base_description"] =
-      "right-handed, +Y up; lat-long image centre = +Z; moving right in a lat-long image "
-      "turns towards -X (OpenEXR ImfEnvmap)";
-  frame["axes"] = a.to_string();
-  frame["handedness"] = a.determinant() > 0 ? "right" : "left";
-  Json c;
-  c["basis"] = "real spherical harmonics";
-  c["normalization"] = "orthonormal";
-  c["condon_shortley_phase"] = false;
-  c["index"] = "l*(l+1)+m";
-  c["polar_axis"] = "+z";
-  c["azimuth"] = "atan2(y, x)";
-  c["frame"] = frame;
-  return c;
-}
 
 [[noreturn]] void bad(const std::string& name, const std::string& what) {
   throw Error(ErrorKind::invalid_input, name + ": reading SH coefficients: " + what);
@@ -63,13 +43,8 @@ std::string format_coeff_json(const CoeffDocument& doc) {
   j["lmax"] = c.lmax();
   j["num_coeffs"] = c.size();
   j["channels"] = doc.channels;
-  Json cs;
-  cs["working"] = doc.color_space.working;
-  cs["input"] = doc.color_space.input;
-  cs["input_source"] = doc.color_space.input_source;
-  cs["conversion"] = doc.color_space.conversion;
-  j["color_space"] = cs;
-  j["convention"] = convention_block(doc.axes);
+  j["color_space"] = color_space_json(doc.color_space);
+  j["convention"] = convention_json(doc.axes);
   j["units"] = doc.kind == "radiance"
                    ? "L_lm = integral over the sphere of L(w) Y_lm(w) dw, L in the input's "
                      "linear radiance units, w in steradians"
@@ -88,35 +63,9 @@ std::string format_coeff_json(const CoeffDocument& doc) {
     coeffs.push_back(std::move(row));
   }
   j["coefficients"] = std::move(coeffs);
-  if (doc.source) {
-    const SourceRecord& s = *doc.source;
-    Json src;
-    src["path"] = portable_path(s.path);
-    src["sha256"] = s.sha256;
-    src["width"] = s.width;
-    src["height"] = s.height;
-    src["subimage"] = s.subimage;
-    src["layout"] = s.layout;
-    src["layout_source"] = s.layout_source;
-    src["channels"] = s.channels;
-    j["source"] = src;
-  }
-  if (doc.projection) {
-    const ProjectionRecord& p = *doc.projection;
-    Json pr;
-    pr["quadrature"] = "texel centres, exact texel solid angles, double accumulation";
-    pr["texels"] = p.texels;
-    pr["solid_angle_sum"] = p.solid_angle_sum;
-    pr["negative_values"] = p.negative_values;
-    pr["negative_policy"] = p.negative_policy;
-    pr["nonfinite_values"] = p.nonfinite_values;
-    pr["nonfinite_policy"] = p.nonfinite_policy;
-    j["projection"] = pr;
-  }
-  Json tool;
-  tool["name"] = kToolName;
-  tool["version"] = kToolVersion;
-  j["tool"] = tool;
+  if (doc.source) j["source"] = source_json(*doc.source);
+  if (doc.projection) j["projection"] = projection_json(*doc.projection);
+  j["tool"] = tool_json();
   return to_json_text(j);
 }
 

@@ -13,6 +13,10 @@ std::string sha256_file(const std::string& path);
 /// Reads a whole file. Throws Error(io) if it cannot be read.
 std::string read_text_file(const std::string& path);
 
+/// True if the first non-whitespace byte of the file is '{' (a JSON object; no image format
+/// starts that way). Throws Error(io) if it cannot be read.
+bool file_looks_like_json(const std::string& path);
+
 /// Writes `bytes` to `path` so that readers only ever see the old file or the complete new
 /// one: the data goes to a uniquely named temporary file in the same folder, is flushed,
 /// and is renamed over `path`. On any failure the temporary file is removed and

@@ -1,0 +1,140 @@
+// SPDX-License-Identifier: MIT
+#include "bake/irradiance.h"
+
+#include <string>
+
+#include "core/constants.h"
+#include "core/error.h"
+#include "io/files.h"
+#include "sh/irradiance.h"
+#include "sh/sphere_min.h"
+
+namespace shbake::bake {
+namespace {
+
+std::vector<double> minima(const sh::ShCoeffs& f, const Exec& exec) {
+  std::vector<double> out;
+  if (f.lmax() > sh::kMaxMinimumLmax) return out;
+  for (const auto& m : sh::sphere_minimum(f, exec)) out.push_back(m.value);
+  return out;
+}
+
+sh::ShCoeffs truncate(const sh::ShCoeffs& c, int lmax) {
+  sh::ShCoeffs out(lmax, c.channels());
+  for (int i = 0; i < out.size(); ++i) {
+    for (int ch = 0; ch < c.channels(); ++ch) out(i, ch) = c(i, ch);
+  }
+  return out;
+}
+
+}  // namespace
+
+void finish_irradiance(const sh::ShCoeffs& radiance, const IrradianceOptions& options,
+                       io::IrradianceDocument& doc) {
+  const int lmax = radiance.lmax();
+  const double scale = options.divide_by_pi ? 1.0 / kPi : 1.0;
+  sh::ShCoeffs e = sh::irradiance_from_radiance(radiance);
+  if (options.divide_by_pi) {
+    for (double& v : e.data()) v *= scale;
+  }
+
+  io::WindowRecord& w = doc.window;
+  const sh::WindowSpec& spec = options.window;
+  w.name = std::string(sh::window_name(spec.kind));
+  w.min_before = minima(e, options.exec);
+  std::vector<double> h;
+  switch (spec.kind) {
+    case sh::WindowKind::none:
+      h = sh::window_weights(spec, lmax);
+      break;
+    case sh::WindowKind::hann:
+    case sh::WindowKind::lanczos:
+    case sh::WindowKind::sinc4:
+      h = sh::window_weights(spec, lmax);
+      w.width = sh::resolved_width(spec, lmax);
+      w.applied = true;
+      break;
+    case sh::WindowKind::gaussian:
+      h = sh::window_weights(spec, lmax);
+      w.strength = sh::resolved_strength(spec, lmax);
+      w.applied = true;
+      break;
+    case sh::WindowKind::nonnegative: {
+      const sh::NonNegativeWindow nn = sh::nonnegative_window(e, options.exec);
+      h = nn.weights;
+      w.family = "sinc4";
+      w.applied = nn.needed;
+      if (nn.needed) w.width = 1.0 / nn.s;
+      break;
+    }
+  }
+  w.weights = h;
+  w.rms_change = sh::window_rms_change(e, h);
+  sh::ShCoeffs windowed_radiance = radiance;
+  sh::scale_bands(windowed_radiance, h);
+  sh::scale_bands(e, h);
+  w.min_after = w.applied ? minima(e, options.exec) : w.min_before;
+
+  doc.kind = options.divide_by_pi ? io::kKindIrradianceOverPi : io::kKindIrradiance;
+  doc.coeffs = e;
+  doc.matrices.clear();
+  if (lmax >= 2) {
+    for (int ch = 0; ch < e.channels(); ++ch) {
+      doc.matrices.push_back(sh::irradiance_matrix(windowed_radiance, ch, scale));
+    }
+  }
+}
+
+IrradianceBake irradiance_from_map(const MapInput& input, const IrradianceOptions& options) {
+  envmap::ProjectOptions project;
+  project.lmax = options.lmax;
+  project.axes = options.axes;
+  project.exec = options.exec;
+  ProjectedMap map = project_map(input, project);
+  IrradianceBake out;
+  out.texels = map.texels;
+  out.warnings = std::move(map.warnings);
+  io::IrradianceDocument& doc = out.document;
+  doc.channels = map.document.channels;
+  doc.axes = map.document.axes;
+  doc.color_space = map.document.color_space;
+  doc.source = map.document.source;
+  doc.projection = map.document.projection;
+  finish_irradiance(map.document.coeffs, options, doc);
+  return out;
+}
+
+IrradianceBake irradiance_from_coeff_file(const std::string& path, const IrradianceOptions& options) {
+  if (!options.axes.is_identity()) {
+    throw Error(ErrorKind::invalid_argument,
+                path + ": --axes applies when projecting a map; a coefficient file keeps the frame "
+                       "it was projected in");
+  }
+  const std::string text = io::read_text_file(path);
+  const io::CoeffDocument radiance = io::parse_coeff_json(text, path);
+  if (radiance.kind != "radiance") {
+    throw Error(ErrorKind::invalid_input, path + ": reading SH coefficients: kind is '" +
+                                              radiance.kind + "', expected radiance");
+  }
+  if (radiance.coeffs.lmax() < options.lmax) {
+    throw Error(ErrorKind::invalid_input,
+                path + ": reading SH coefficients: the file has lmax " +
+                    std::to_string(radiance.coeffs.lmax()) + ", lower than the requested --lmax " +
+                    std::to_string(options.lmax));
+  }
+  IrradianceBake out;
+  io::IrradianceDocument& doc = out.document;
+  doc.channels = radiance.channels;
+  doc.axes = radiance.axes;
+  doc.color_space = radiance.color_space;
+  io::InputRecord in;
+  in.path = path;
+  in.sha256 = io::sha256_file(path);
+  in.format = io::kCoeffFormat;
+  in.kind = radiance.kind;
+  doc.input = in;
+  finish_irradiance(truncate(radiance.coeffs, options.lmax), options, doc);
+  return out;
+}
+
+}  // namespace shbake::bake

@@ -1,0 +1,48 @@
+// SPDX-License-Identifier: MIT
+// From an environment map or a radiance coefficient file to irradiance: E_lm = A_l L_lm
+// (or E_lm / pi), an optional window, the Ramamoorthi-Hanrahan matrices and, for maps,
+// optional extraction of compact bright sources as analytic lights.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bake/project_map.h"
+#include "core/axes.h"
+#include "core/parallel.h"
+#include "io/coeff_json.h"
+#include "io/irradiance_json.h"
+#include "sh/window.h"
+
+namespace shbake::bake {
+
+struct IrradianceOptions {
+  int lmax = 2;
+  Axes axes;                 ///< frame of map inputs (coefficient files keep their own)
+  Exec exec;
+  bool divide_by_pi = false; ///< write E / pi (kind irradiance_over_pi) instead of E
+  sh::WindowSpec window;
+};
+
+struct IrradianceBake {
+  io::IrradianceDocument document;
+  envmap::TexelReport texels;
+  std::vector<std::string> warnings;
+};
+
+/// Projects the map at input.path (bake::project_map) and derives the irradiance.
+IrradianceBake irradiance_from_map(const MapInput& input, const IrradianceOptions& options);
+
+/// Irradiance from the radiance coefficient file at `path` (io::parse_coeff_json). Its
+/// kind must be radiance and its lmax at least options.lmax (higher degrees are dropped).
+/// Throws Error(invalid_input) naming the file otherwise, Error(invalid_argument) when
+/// options ask for what needs a map (--axes).
+IrradianceBake irradiance_from_coeff_file(const std::string& path, const IrradianceOptions& options);
+
+/// The shared last stage: window, irradiance, matrices, window record. `radiance` holds L_lm
+/// of the map (or its residual after sun extraction) at options.lmax.
+void finish_irradiance(const sh::ShCoeffs& radiance, const IrradianceOptions& options,
+                       io::IrradianceDocument& doc);
+
+}  // namespace shbake::bake

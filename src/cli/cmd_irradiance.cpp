@@ -1,0 +1,80 @@
+// SPDX-License-Identifier: MIT
+// shbake irradiance: environment map or radiance coefficient JSON -> irradiance JSON.
+#include <memory>
+
+#include "bake/irradiance.h"
+#include "cli/choice.h"
+#include "cli/command.h"
+#include "cli/map_options.h"
+#include "core/axes.h"
+#include "io/files.h"
+#include "io/irradiance_json.h"
+#include "sh/coeffs.h"
+
+namespace shbake::cli {
+namespace {
+
+struct IrradianceArgs {
+  bake::MapInput input;
+  bake::IrradianceOptions options;
+  std::string axes = "x,y,z";
+  std::string output;
+};
+
+void run_irradiance(const IrradianceArgs& args, const Diagnostics& diag) {
+  bake::IrradianceOptions options = args.options;
+  options.axes = Axes::parse(args.axes);
+  bake::IrradianceBake result = io::file_looks_like_json(args.input.path)
+                                    ? bake::irradiance_from_coeff_file(args.input.path, options)
+                                    : bake::irradiance_from_map(args.input, options);
+  for (const auto& w : result.warnings) diag.warn(w);
+  if (result.texels.negative > 0) {
+    diag.warn(args.input.path + ": " + std::to_string(result.texels.negative) +
+              " negative texel values (policy " +
+              std::string(envmap::policy_name(args.input.texels.negative)) + ")");
+  }
+  io::write_file_atomically(args.output, io::format_irradiance_json(result.document));
+}
+
+}  // namespace
+
+Command setup_irradiance(CLI::App& parent) {
+  auto args = std::make_shared<IrradianceArgs>();
+  CLI::App* app = parent.add_subcommand(
+      "irradiance",
+      "Irradiance SH (E_lm = A_l L_lm), Ramamoorthi-Hanrahan matrices and engine-ready outputs");
+  app->add_option("INPUT", args->input.path,
+                  "Environment map, or a radiance coefficient JSON written by shbake project")
+      ->required();
+  app->add_option("-o,--output", args->output, "Output file, or - for stdout")->required();
+  app->add_option("--lmax", args->options.lmax, "Highest SH degree of the irradiance")
+      ->check(CLI::Range(0, sh::kMaxLmax))
+      ->default_str("2");
+  app->add_option("--axes", args->axes,
+                  "Re-express map directions in another frame: a signed permutation such as "
+                  "-x,-y,z (maps only)")
+      ->default_str("x,y,z");
+  app->add_flag("--divide-by-pi", args->options.divide_by_pi,
+                "Write E/pi (kind irradiance_over_pi: Lambertian radiance for albedo 1)");
+  add_choice(*app, "--window", args->options.window.kind,
+             {{"none", sh::WindowKind::none},
+              {"hann", sh::WindowKind::hann},
+              {"lanczos", sh::WindowKind::lanczos},
+              {"gaussian", sh::WindowKind::gaussian},
+              {"sinc4", sh::WindowKind::sinc4},
+              {"nonnegative", sh::WindowKind::nonnegative}},
+             "Band window; nonnegative searches the smallest sinc4 window with E >= 0");
+  app->add_option("--window-width", args->options.window.width,
+                  "Width w of hann, lanczos and sinc4 (bands l >= w are removed)")
+      ->check(CLI::PositiveNumber)
+      ->default_str("lmax+1");
+  app->add_option("--window-strength", args->options.window.strength,
+                  "Duration t of the gaussian window exp(-t l(l+1))")
+      ->check(CLI::NonNegativeNumber)
+      ->default_str("1/(lmax(lmax+1))");
+  add_map_input_options(*app, args->input);
+  add_exec_options(*app, args->options.exec);
+  return {app, [args](const Diagnostics& diag) { run_irradiance(*args, diag); }};
+}
+
+}  // namespace shbake::cli

@@ -1,0 +1,92 @@
+// SPDX-License-Identifier: MIT
+// The irradiance file (formats/irradiance.schema.json): E_lm = A_l L_lm (or E_lm / pi), the
+// Ramamoorthi-Hanrahan matrices, the window record and any analytic lights, with the same
+// convention, colour-space, source and tool records as the coefficient file.
+//
+// Output is deterministic: keys in a fixed order, numbers printed as the shortest decimal
+// that reads back to the same double, no timestamps and no absolute paths.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/vec3.h"
+#include "io/coeff_json.h"
+#include "sh/coeffs.h"
+#include "sh/irradiance.h"
+
+namespace shbake::io {
+
+inline constexpr const char* kIrradianceFormat = "shbake.irradiance";
+inline constexpr int kIrradianceSchemaVersion = 1;
+
+/// kind "irradiance": E; kind "irradiance_over_pi": E / pi, the radiance a Lambertian
+/// surface of albedo 1 reflects.
+inline constexpr const char* kKindIrradiance = "irradiance";
+inline constexpr const char* kKindIrradianceOverPi = "irradiance_over_pi";
+
+struct WindowRecord {
+  std::string name = "none";      ///< none|hann|lanczos|gaussian|sinc4|nonnegative
+  std::string family;             ///< the family searched by nonnegative ("sinc4")
+  std::optional<double> width;    ///< hann, lanczos, sinc4, nonnegative
+  std::optional<double> strength; ///< gaussian
+  bool applied = false;           ///< false for none, or nonnegative when nothing was needed
+  std::vector<double> weights;    ///< h_l for l = 0 .. lmax
+  std::vector<double> min_before; ///< per channel: minimum over the sphere without window
+  std::vector<double> min_after;  ///< per channel: minimum with the window
+  std::vector<double> rms_change; ///< per channel: RMS over the sphere of the change
+};
+
+struct LightRecord {
+  Vec3 direction;                    ///< flux-weighted centroid, unit, in the output frame
+  double solid_angle = 0;            ///< sr, sum of the removed texels' solid angles
+  double angular_radius = 0;         ///< radians, of the cap with that solid angle
+  std::array<double, 3> radiance{};  ///< mean radiance over the solid angle
+  std::array<double, 3> irradiance{};///< at normal incidence: sum of L (d . direction) dOmega
+  std::int64_t texels = 0;
+  double flux_fraction = 0;          ///< share of the map's luminous flux
+};
+
+struct SunExtractionRecord {
+  double threshold_ratio = 0;
+  double min_flux_fraction = 0;
+  double max_solid_angle_fraction = 0;
+  std::array<double, 3> luminance_weights{};
+  double median_luminance = 0;  ///< solid-angle weighted, from a histogram (1/64 octave bins)
+  double threshold = 0;         ///< luminance above which texels are candidates
+  double total_flux = 0;        ///< sum of luminance x solid angle over the map
+  std::int64_t candidate_texels = 0;
+  std::int64_t components = 0;  ///< connected groups of candidate texels
+};
+
+/// Provenance of a coefficient-file input.
+struct InputRecord {
+  std::string path;  ///< as given if relative, else the file name
+  std::string sha256;
+  std::string format;
+  std::string kind;
+};
+
+struct IrradianceDocument {
+  std::string kind = kKindIrradiance;
+  std::vector<std::string> channels{"R", "G", "B"};
+  sh::ShCoeffs coeffs{0, 3};
+  std::vector<sh::Mat4> matrices;  ///< one per channel when lmax >= 2, else empty
+  std::string axes = "x,y,z";
+  ColorSpaceRecord color_space;
+  std::optional<SourceRecord> source;
+  std::optional<ProjectionRecord> projection;
+  std::optional<InputRecord> input;
+  WindowRecord window;
+  std::optional<SunExtractionRecord> sun_extraction;
+  std::vector<LightRecord> lights;
+};
+
+/// Serialises a document, ending in a newline. Throws Error(internal) on non-finite numbers
+/// or inconsistent sizes.
+std::string format_irradiance_json(const IrradianceDocument& doc);
+
+}  // namespace shbake::io

@@ -1,0 +1,27 @@
+// SPDX-License-Identifier: MIT
+// JSON blocks shared by every file shbake writes (internal to src/io): the convention,
+// colour space, source, projection and tool records, so that all outputs describe these
+// things with the same keys in the same order.
+#pragma once
+
+#include <string>
+
+#include "io/coeff_json.h"
+#include "io/json_text.h"
+
+namespace shbake::io {
+
+/// The `convention` block: basis, phase, index, polar axis and the frame given by `axes`.
+Json convention_json(const std::string& axes);
+Json color_space_json(const ColorSpaceRecord& cs);
+/// The `source` block; absolute paths are reduced to the file name.
+Json source_json(const SourceRecord& s);
+Json projection_json(const ProjectionRecord& p);
+/// {"name": "shbake", "version": ...}
+Json tool_json();
+
+/// The shortest-round-trip JSON number of v; throws Error(internal) naming `what` if v is
+/// not finite (outputs never carry NaN or infinity).
+Json finite_number(double v, const std::string& what);
+
+}  // namespace shbake::io

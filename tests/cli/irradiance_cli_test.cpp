@@ -1,0 +1,106 @@
+// SPDX-License-Identifier: MIT
+// `shbake irradiance` end to end: the real binary on the bundled sample and on coefficient
+// files written by `shbake project`.
+#include <catch2/catch.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+
+#include "cli/exit_codes.h"
+#include "support/maps.h"
+#include "support/run.h"
+#include "support/schema.h"
+#include "support/temp_dir.h"
+
+namespace t = shbake::test;
+using shbake::cli::ExitCode;
+
+namespace {
+
+std::string sample_map() { return t::source_dir() + "/data/sample/studio.exr"; }
+
+nlohmann::json run_json(const std::vector<std::string>& args) {
+  const t::RunResult r = t::run_shbake(args);
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  SHBAKE_CHECK_SCHEMA(r.out, "irradiance.schema.json");
+  return nlohmann::json::parse(r.out);
+}
+
+}  // namespace
+
+TEST_CASE("irradiance writes schema-valid JSON, identical for --threads 1 and 2", "[cli][irradiance]") {
+  t::TempDir dir;
+  const std::string one = dir.file("one.json"), two = dir.file("two.json");
+  for (const auto& [out, threads] : std::vector<std::pair<std::string, std::string>>{{one, "1"}, {two, "2"}}) {
+    const t::RunResult r = t::run_shbake({"irradiance", sample_map(), "-o", out, "--lmax", "4",
+                                          "--threads", threads, "--window", "nonnegative"});
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.out.empty());
+  }
+  const std::string text = t::read_bytes(one);
+  CHECK(text == t::read_bytes(two));
+  SHBAKE_CHECK_SCHEMA(text, "irradiance.schema.json");
+  const auto j = nlohmann::json::parse(text);
+  CHECK(j["kind"] == "irradiance");
+  CHECK(j["coefficients"].size() == 25);
+  CHECK(j["matrices"]["R"].size() == 4);
+  CHECK(j["source"]["layout"] == "latlong");
+  CHECK(dir.entries().size() == 2);
+}
+
+TEST_CASE("irradiance of a coefficient file equals irradiance of the map", "[cli][irradiance]") {
+  // At the same lmax the coefficient file holds the map's radiance coefficients exactly
+  // (shortest round-trip numbers), so both routes give the same bits. A file of lmax 6 was
+  // summed over a different number of lanes (a function of lmax), so its first 9
+  // coefficients differ from the lmax 2 ones by rounding only: 1e-13 of L00.
+  t::TempDir dir;
+  const std::string coeffs2 = dir.file("sky2.sh.json"), coeffs6 = dir.file("sky6.sh.json");
+  REQUIRE(t::run_shbake({"project", sample_map(), "-o", coeffs2, "--lmax", "2"}).exit_code == 0);
+  REQUIRE(t::run_shbake({"project", sample_map(), "-o", coeffs6, "--lmax", "6"}).exit_code == 0);
+  const auto from_map = run_json({"irradiance", sample_map(), "-o", "-", "--divide-by-pi"});
+  const auto from_file = run_json({"irradiance", coeffs2, "-o", "-", "--divide-by-pi"});
+  CHECK(from_file["kind"] == "irradiance_over_pi");
+  CHECK(from_file["coefficients"] == from_map["coefficients"]);
+  CHECK(from_file["matrices"] == from_map["matrices"]);
+  CHECK(from_file["input"]["kind"] == "radiance");
+  CHECK(from_file.find("source") == from_file.end());
+  const auto truncated = run_json({"irradiance", coeffs6, "-o", "-", "--divide-by-pi"});
+  const double scale = from_map["coefficients"][0][0].get<double>();
+  for (std::size_t i = 0; i < 9; ++i) {
+    for (std::size_t c = 0; c < 3; ++c) {
+      CHECK(std::fabs(truncated["coefficients"][i][c].get<double>() - from_map["coefficients"][i][c].get<double>()) <=
+            1e-13 * scale);
+    }
+  }
+  // E / pi: the constant term of a map's irradiance over pi is L00 (A_0 = pi).
+  const auto radiance = nlohmann::json::parse(t::read_bytes(coeffs2));
+  CHECK(from_file["coefficients"][0][0].get<double>() ==
+        Approx(radiance["coefficients"][0][0].get<double>()).epsilon(1e-15));
+}
+
+TEST_CASE("irradiance rejects unusable coefficient files and option mixes", "[cli][irradiance]") {
+  t::TempDir dir;
+  const std::string coeffs = dir.file("sky.sh.json");
+  REQUIRE(t::run_shbake({"project", sample_map(), "-o", coeffs, "--lmax", "1"}).exit_code == 0);
+  const std::string out = dir.file("out.json");
+
+  t::RunResult r = t::run_shbake({"irradiance", coeffs, "-o", out});  // lmax 2 > 1
+  CHECK(r.exit_code == static_cast<int>(ExitCode::invalid_input));
+  CHECK(r.err.find("lmax 1") != std::string::npos);
+
+  r = t::run_shbake({"irradiance", coeffs, "-o", out, "--lmax", "1", "--axes=-x,-y,z"});
+  CHECK(r.exit_code == static_cast<int>(ExitCode::usage));
+
+  const std::string bad = dir.file("bad.json");
+  t::write_bytes(bad, "{\"format\": \"something else\"}");
+  r = t::run_shbake({"irradiance", bad, "-o", out});
+  CHECK(r.exit_code == static_cast<int>(ExitCode::invalid_input));
+  CHECK(r.err.find("bad.json") != std::string::npos);
+
+  r = t::run_shbake({"irradiance", sample_map(), "-o", out, "--window", "triangle"});
+  CHECK(r.exit_code == static_cast<int>(ExitCode::usage));
+  CHECK(dir.entries().size() == 2);  // no output was written
+}
