@@ -21,11 +21,14 @@ add_library(shbake_core STATIC
   io/coeff_json.cpp
   io/irradiance_json.cpp
   io/records.cpp
+  io/target_json.cpp
   io/json_text.cpp
   io/files.cpp
   io/image_reader.cpp
   bake/project_map.cpp
   bake/irradiance.cpp
+  targets/frame.cpp
+  targets/targets.cpp
 )
 target_include_directories(shbake_core PUBLIC
   "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/generated")

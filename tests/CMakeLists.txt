@@ -19,6 +19,7 @@ add_executable(shbake_tests
   unit/envmap/project_test.cpp
   unit/bake/irradiance_bruteforce_test.cpp
   unit/io/coeff_json_test.cpp
+  unit/targets/targets_test.cpp
   unit/io/files_test.cpp
   unit/io/irradiance_json_test.cpp
   unit/io/image_reader_test.cpp

@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: MIT
 #include "bake/irradiance.h"
 
+#include <filesystem>
 #include <string>
 
 #include "core/constants.h"
 #include "core/error.h"
 #include "io/files.h"
+#include "io/target_json.h"
 #include "sh/irradiance.h"
 #include "sh/sphere_min.h"
 
@@ -29,8 +31,8 @@ sh::ShCoeffs truncate(const sh::ShCoeffs& c, int lmax) {
 
 }  // namespace
 
-void finish_irradiance(const sh::ShCoeffs& radiance, const IrradianceOptions& options,
-                       io::IrradianceDocument& doc) {
+sh::ShCoeffs finish_irradiance(const sh::ShCoeffs& radiance, const IrradianceOptions& options,
+                               io::IrradianceDocument& doc) {
   const int lmax = radiance.lmax();
   const double scale = options.divide_by_pi ? 1.0 / kPi : 1.0;
   sh::ShCoeffs e = sh::irradiance_from_radiance(radiance);
@@ -83,6 +85,7 @@ void finish_irradiance(const sh::ShCoeffs& radiance, const IrradianceOptions& op
       doc.matrices.push_back(sh::irradiance_matrix(windowed_radiance, ch, scale));
     }
   }
+  return windowed_radiance;
 }
 
 IrradianceBake irradiance_from_map(const MapInput& input, const IrradianceOptions& options) {
@@ -100,7 +103,7 @@ IrradianceBake irradiance_from_map(const MapInput& input, const IrradianceOption
   doc.color_space = map.document.color_space;
   doc.source = map.document.source;
   doc.projection = map.document.projection;
-  finish_irradiance(map.document.coeffs, options, doc);
+  out.radiance = finish_irradiance(map.document.coeffs, options, doc);
   return out;
 }
 
@@ -133,8 +136,41 @@ IrradianceBake irradiance_from_coeff_file(const std::string& path, const Irradia
   in.format = io::kCoeffFormat;
   in.kind = radiance.kind;
   doc.input = in;
-  finish_irradiance(truncate(radiance.coeffs, options.lmax), options, doc);
+  out.radiance = finish_irradiance(truncate(radiance.coeffs, options.lmax), options, doc);
   return out;
+}
+
+targets::EngineData engine_data(const IrradianceBake& bake, const IrradianceOptions& options,
+                                const TargetRequest& request) {
+  const targets::TargetInfo& info = targets::target_info(request.target);
+  const bool keeps_frame = request.target == targets::Target::native ||
+                           request.target == targets::Target::directx;
+  if (!keeps_frame && !options.axes.is_identity()) {
+    throw Error(ErrorKind::invalid_argument,
+                "--axes and --target " + std::string(info.name) +
+                    " both choose the frame; use --target-axes to change the engine frame");
+  }
+  targets::TargetInput in;
+  in.radiance = bake.radiance;
+  in.axes = bake.document.axes;
+  in.divide_by_pi = options.divide_by_pi;
+  in.lights = bake.document.lights;
+  return targets::convert(request.target, in, request.axes);
+}
+
+std::string output_text(const IrradianceBake& bake, const IrradianceOptions& options,
+                        const TargetRequest& request) {
+  if (request.target == targets::Target::native) {
+    if (request.axes) {
+      throw Error(ErrorKind::invalid_argument,
+                  "--target-axes applies to engine targets; use --axes for the native frame");
+    }
+    return io::format_irradiance_json(bake.document);
+  }
+  std::string name = "environment";
+  if (bake.document.source) name = std::filesystem::path(bake.document.source->path).stem().string();
+  if (bake.document.input) name = std::filesystem::path(bake.document.input->path).stem().string();
+  return io::format_target(engine_data(bake, options, request), bake.document, name);
 }
 
 }  // namespace shbake::bake

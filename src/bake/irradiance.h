@@ -14,6 +14,7 @@
 #include "io/coeff_json.h"
 #include "io/irradiance_json.h"
 #include "sh/window.h"
+#include "targets/targets.h"
 
 namespace shbake::bake {
 
@@ -27,6 +28,8 @@ struct IrradianceOptions {
 
 struct IrradianceBake {
   io::IrradianceDocument document;
+  /// L_lm after the window (and sun removal): what engine targets convert from.
+  sh::ShCoeffs radiance{0, 3};
   envmap::TexelReport texels;
   std::vector<std::string> warnings;
 };
@@ -41,8 +44,23 @@ IrradianceBake irradiance_from_map(const MapInput& input, const IrradianceOption
 IrradianceBake irradiance_from_coeff_file(const std::string& path, const IrradianceOptions& options);
 
 /// The shared last stage: window, irradiance, matrices, window record. `radiance` holds L_lm
-/// of the map (or its residual after sun extraction) at options.lmax.
-void finish_irradiance(const sh::ShCoeffs& radiance, const IrradianceOptions& options,
-                       io::IrradianceDocument& doc);
+/// of the map (or its residual after sun extraction) at options.lmax. Returns the windowed
+/// radiance.
+sh::ShCoeffs finish_irradiance(const sh::ShCoeffs& radiance, const IrradianceOptions& options,
+                               io::IrradianceDocument& doc);
+
+struct TargetRequest {
+  targets::Target target = targets::Target::native;
+  std::optional<Axes> axes;  ///< replaces the target's preset frame (base -> engine)
+};
+
+/// The engine numbers for `request` (targets::convert on the bake's radiance and lights).
+targets::EngineData engine_data(const IrradianceBake& bake, const IrradianceOptions& options,
+                                const TargetRequest& request);
+
+/// The primary output: the irradiance JSON for the native target, else the engine file
+/// (io/target_json.h). Throws Error(invalid_argument) for option mixes the target refuses.
+std::string output_text(const IrradianceBake& bake, const IrradianceOptions& options,
+                        const TargetRequest& request);
 
 }  // namespace shbake::bake

@@ -10,6 +10,7 @@
 #include "io/files.h"
 #include "io/irradiance_json.h"
 #include "sh/coeffs.h"
+#include "targets/targets.h"
 
 namespace shbake::cli {
 namespace {
@@ -19,6 +20,9 @@ struct IrradianceArgs {
   bake::IrradianceOptions options;
   std::string axes = "x,y,z";
   std::string output;
+  targets::Target target = targets::Target::native;
+  std::string target_axes;
+  std::string native_output;
 };
 
 void run_irradiance(const IrradianceArgs& args, const Diagnostics& diag) {
@@ -33,7 +37,14 @@ void run_irradiance(const IrradianceArgs& args, const Diagnostics& diag) {
               " negative texel values (policy " +
               std::string(envmap::policy_name(args.input.texels.negative)) + ")");
   }
-  io::write_file_atomically(args.output, io::format_irradiance_json(result.document));
+  bake::TargetRequest request;
+  request.target = args.target;
+  if (!args.target_axes.empty()) request.axes = Axes::parse(args.target_axes);
+  const std::string primary = bake::output_text(result, options, request);
+  if (!args.native_output.empty()) {
+    io::write_file_atomically(args.native_output, io::format_irradiance_json(result.document));
+  }
+  io::write_file_atomically(args.output, primary);
 }
 
 }  // namespace
@@ -72,6 +83,15 @@ Command setup_irradiance(CLI::App& parent) {
                   "Duration t of the gaussian window exp(-t l(l+1))")
       ->check(CLI::NonNegativeNumber)
       ->default_str("1/(lmax(lmax+1))");
+  std::vector<std::pair<std::string, targets::Target>> target_words;
+  for (const auto& t : targets::all_targets()) target_words.emplace_back(std::string(t.name), t.target);
+  add_choice(*app, "--target", args->target, target_words,
+             "Write the numbers in an engine's convention (frame, sign, pre-scaling, layout)");
+  app->add_option("--target-axes", args->target_axes,
+                  "Replace the target's preset frame: a signed permutation from shbake's frame")
+      ->default_str("preset");
+  app->add_option("--native-output", args->native_output,
+                  "Also write the native irradiance JSON (all records) to this file");
   add_map_input_options(*app, args->input);
   add_exec_options(*app, args->options.exec);
   return {app, [args](const Diagnostics& diag) { run_irradiance(*args, diag); }};

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include "cli/exit_codes.h"
@@ -103,4 +104,49 @@ TEST_CASE("irradiance rejects unusable coefficient files and option mixes", "[cl
   r = t::run_shbake({"irradiance", sample_map(), "-o", out, "--window", "triangle"});
   CHECK(r.exit_code == static_cast<int>(ExitCode::usage));
   CHECK(dir.entries().size() == 2);  // no output was written
+}
+
+TEST_CASE("irradiance --target writes every engine format", "[cli][irradiance][targets]") {
+  t::TempDir dir;
+  for (const char* target : {"three", "unity", "unreal", "godot", "babylon", "gltf", "directx"}) {
+    INFO(target);
+    const std::string native = dir.file(std::string(target) + ".native.json");
+    const t::RunResult r = t::run_shbake({"irradiance", sample_map(), "-o", "-", "--target", target,
+                                          "--native-output", native});
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    SHBAKE_CHECK_SCHEMA(r.out, "irradiance-targets.schema.json");
+    SHBAKE_CHECK_SCHEMA(t::read_bytes(native), "irradiance.schema.json");
+    CHECK(r.out.find("\"target\": \"" + std::string(target) + "\"") != std::string::npos);
+  }
+  const t::RunResult f = t::run_shbake({"irradiance", sample_map(), "-o", "-", "--target", "filament"});
+  REQUIRE(f.exit_code == 0);
+  CHECK(std::count(f.out.begin(), f.out.end(), '\n') == 9);
+  CHECK(f.out.find("); // L00, irradiance, pre-scaled base\n") != std::string::npos);
+  CHECK(f.out.find("); // L22, irradiance, pre-scaled base\n") != std::string::npos);
+  // --target-axes replaces the preset frame and is recorded.
+  const t::RunResult o = t::run_shbake({"irradiance", sample_map(), "-o", "-", "--target", "three",
+                                        "--target-axes=x,y,z"});
+  REQUIRE(o.exit_code == 0);
+  CHECK(nlohmann::json::parse(o.out)["object"]["userData"]["shbake"]["frame"]["axes"] == "x,y,z");
+}
+
+TEST_CASE("irradiance --target refuses option mixes it cannot honour", "[cli][irradiance][targets]") {
+  t::TempDir dir;
+  const std::string out = dir.file("out.json");
+  const std::vector<std::vector<std::string>> cases = {
+      {"--target", "unity", "--axes=x,z,-y"},
+      {"--target", "three", "--divide-by-pi"},
+      {"--target", "filament", "--lmax", "3"},
+      {"--target", "native", "--target-axes=x,y,z"},
+      {"--target", "directx", "--lmax", "6"},
+  };
+  for (const auto& extra : cases) {
+    std::vector<std::string> args = {"irradiance", sample_map(), "-o", out};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const t::RunResult r = t::run_shbake(args);
+    INFO(extra[1] << " " << (extra.size() > 2 ? extra[2] : ""));
+    CHECK(r.exit_code == static_cast<int>(ExitCode::usage));
+  }
+  CHECK(dir.entries().empty());
 }

@@ -1,0 +1,221 @@
+// SPDX-License-Identifier: MIT
+#include "io/target_json.h"
+
+#include <string>
+
+#include "core/error.h"
+#include "io/json_text.h"
+#include "io/records.h"
+
+namespace shbake::io {
+namespace {
+
+Json rgb_rows(const sh::ShCoeffs& c) {
+  Json rows = Json::array();
+  for (int i = 0; i < c.size(); ++i) {
+    Json row = Json::array();
+    for (int ch = 0; ch < c.channels(); ++ch) row.push_back(finite_number(c(i, ch), "coefficient"));
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+Json channel_array(const sh::ShCoeffs& c, int ch) {
+  Json a = Json::array();
+  for (int i = 0; i < c.size(); ++i) a.push_back(finite_number(c(i, ch), "coefficient"));
+  return a;
+}
+
+Json float4x7(const targets::Float4x7& v) {
+  Json rows = Json::array();
+  for (const auto& r : v) {
+    Json row = Json::array();
+    for (double x : r) row.push_back(finite_number(x, "shader constant"));
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+Json light_json(const LightRecord& l) {
+  Json j;
+  j["direction"] = Json::array({finite_number(l.direction.x, "light"), finite_number(l.direction.y, "light"),
+                                finite_number(l.direction.z, "light")});
+  j["solid_angle"] = finite_number(l.solid_angle, "light");
+  j["angular_radius"] = finite_number(l.angular_radius, "light");
+  j["radiance"] = Json::array({finite_number(l.radiance[0], "light"), finite_number(l.radiance[1], "light"),
+                               finite_number(l.radiance[2], "light")});
+  j["irradiance"] = Json::array({finite_number(l.irradiance[0], "light"),
+                                 finite_number(l.irradiance[1], "light"),
+                                 finite_number(l.irradiance[2], "light")});
+  return j;
+}
+
+Json provenance(const targets::EngineData& data, const IrradianceDocument& doc) {
+  const targets::TargetInfo& info = targets::target_info(data.target);
+  Json j;
+  j["format"] = kTargetFormat;
+  j["schema_version"] = kTargetSchemaVersion;
+  j["target"] = std::string(info.name);
+  j["quantity"] = std::string(info.quantity);
+  j["evaluates_to"] = std::string(info.evaluates_to);
+  j["lmax"] = data.coeffs.lmax();
+  Json basis;
+  basis["basis"] = "real spherical harmonics";
+  basis["normalization"] = "orthonormal";
+  basis["condon_shortley_phase"] = info.condon_shortley;
+  basis["index"] = "l*(l+1)+m";
+  j["basis"] = basis;
+  Json frame;
+  frame["from"] = "openexr-envmap";
+  frame["axes"] = data.frame_axes;
+  frame["handedness"] = data.handedness > 0 ? "right" : "left";
+  frame["description"] = std::string(info.frame);
+  j["frame"] = frame;
+  j["color_space"] = color_space_json(doc.color_space);
+  j["window"] = doc.window.name;
+  if (doc.sun_extraction) {
+    Json lights = Json::array();
+    for (const auto& l : data.lights) lights.push_back(light_json(l));
+    j["lights"] = std::move(lights);
+  }
+  if (doc.source) j["source"] = source_json(*doc.source);
+  if (doc.input) {
+    Json in;
+    in["path"] = portable_path(doc.input->path);
+    in["sha256"] = doc.input->sha256;
+    j["input"] = std::move(in);
+  }
+  j["tool"] = tool_json();
+  return j;
+}
+
+std::string format_filament(const targets::EngineData& data) {
+  std::string out;
+  const sh::ShCoeffs& c = data.coeffs;
+  for (int l = 0; l <= c.lmax(); ++l) {
+    for (int m = -l; m <= l; ++m) {
+      const int i = sh::sh_index(l, m);
+      out += "(";
+      for (int ch = 0; ch < 3; ++ch) {
+        if (ch) out += ", ";
+        out += finite_number(c(i, ch), "coefficient").dump();
+      }
+      out += "); // L" + std::to_string(l) + std::to_string(m) + ", irradiance, pre-scaled base\n";
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string format_target(const targets::EngineData& data, const IrradianceDocument& doc,
+                          const std::string& name) {
+  if (data.coeffs.channels() != 3) {
+    throw Error(ErrorKind::internal, "format_target: engine targets hold R, G, B");
+  }
+  const sh::ShCoeffs& c = data.coeffs;
+  Json j;
+  switch (data.target) {
+    case targets::Target::native:
+      throw Error(ErrorKind::internal, "format_target: native is the irradiance file");
+    case targets::Target::filament:
+      return format_filament(data);
+    case targets::Target::three: {
+      Json meta;
+      meta["version"] = 4.6;
+      meta["type"] = "Object";
+      meta["generator"] = "shbake";
+      Json flat = Json::array();
+      for (int i = 0; i < c.size(); ++i) {
+        for (int ch = 0; ch < 3; ++ch) flat.push_back(finite_number(c(i, ch), "coefficient"));
+      }
+      Json obj;
+      obj["type"] = "LightProbe";
+      obj["name"] = name;
+      obj["layers"] = 1;
+      obj["matrix"] = Json::array({1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1});
+      obj["up"] = Json::array({0, 1, 0});
+      obj["color"] = 16777215;
+      obj["intensity"] = 1;
+      obj["sh"] = std::move(flat);
+      Json user;
+      user["shbake"] = provenance(data, doc);
+      obj["userData"] = std::move(user);
+      j["metadata"] = std::move(meta);
+      j["object"] = std::move(obj);
+      break;
+    }
+    case targets::Target::unity: {
+      j["shbake"] = provenance(data, doc);
+      Json sh2;
+      sh2["layout"] = "sh[rgb, coefficient] stored at rgb * 9 + coefficient";
+      Json flat = Json::array();
+      for (int ch = 0; ch < 3; ++ch) {
+        for (int i = 0; i < c.size(); ++i) flat.push_back(finite_number(c(i, ch), "coefficient"));
+      }
+      sh2["coefficients"] = std::move(flat);
+      j["SphericalHarmonicsL2"] = std::move(sh2);
+      const auto k = targets::unity_shader_constants(c);
+      const char* names[7] = {"unity_SHAr", "unity_SHAg", "unity_SHAb", "unity_SHBr",
+                              "unity_SHBg", "unity_SHBb", "unity_SHC"};
+      Json consts;
+      for (std::size_t i = 0; i < 7; ++i) {
+        Json v = Json::array();
+        for (double x : k[i]) v.push_back(finite_number(x, "shader constant"));
+        consts[names[i]] = std::move(v);
+      }
+      j["shader_constants"] = std::move(consts);
+      break;
+    }
+    case targets::Target::unreal: {
+      j["shbake"] = provenance(data, doc);
+      Json v;
+      v["R"] = channel_array(c, 0);
+      v["G"] = channel_array(c, 1);
+      v["B"] = channel_array(c, 2);
+      j["FSHVectorRGB3"] = std::move(v);
+      j["SkyIrradianceEnvironmentMap"] = float4x7(targets::unreal_sky_irradiance_constants(c));
+      break;
+    }
+    case targets::Target::godot: {
+      j["shbake"] = provenance(data, doc);
+      Json colors = Json::array();
+      for (int i = 0; i < c.size(); ++i) {
+        colors.push_back(Json::array({finite_number(c(i, 0), "coefficient"), finite_number(c(i, 1), "coefficient"),
+                                      finite_number(c(i, 2), "coefficient"), 1.0}));
+      }
+      j["sh"] = std::move(colors);
+      break;
+    }
+    case targets::Target::babylon:
+      j["shbake"] = provenance(data, doc);
+      j["sphericalHarmonics"] = rgb_rows(c);
+      break;
+    case targets::Target::gltf: {
+      Json light;
+      light["name"] = name;
+      light["intensity"] = 1.0;
+      light["rotation"] = Json::array({0.0, 0.0, 0.0, 1.0});
+      light["irradianceCoefficients"] = rgb_rows(c);
+      Json extras;
+      extras["shbake"] = provenance(data, doc);
+      light["extras"] = std::move(extras);
+      Json ext;
+      ext["lights"] = Json::array({std::move(light)});
+      j["extensionsUsed"] = Json::array({"EXT_lights_image_based"});
+      j["extensions"]["EXT_lights_image_based"] = std::move(ext);
+      break;
+    }
+    case targets::Target::directx: {
+      j["shbake"] = provenance(data, doc);
+      j["order"] = c.lmax() + 1;
+      j["R"] = channel_array(c, 0);
+      j["G"] = channel_array(c, 1);
+      j["B"] = channel_array(c, 2);
+      break;
+    }
+  }
+  return to_json_text(j);
+}
+
+}  // namespace shbake::io
