@@ -14,10 +14,12 @@ add_executable(shbake_tests
   unit/core/sha256_test.cpp
   unit/sh/basis_test.cpp
   unit/sh/irradiance_test.cpp
+  unit/sh/window_test.cpp
   unit/envmap/latlong_test.cpp
   unit/envmap/paraboloid_test.cpp
   unit/envmap/project_test.cpp
   unit/bake/irradiance_bruteforce_test.cpp
+  unit/bake/window_hdri_test.cpp
   unit/io/coeff_json_test.cpp
   unit/targets/targets_test.cpp
   unit/io/files_test.cpp
