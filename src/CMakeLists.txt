@@ -17,6 +17,7 @@ add_library(shbake_core STATIC
   envmap/latlong.cpp
   envmap/paraboloid.cpp
   envmap/project.cpp
+  envmap/sun.cpp
   envmap/texel_policy.cpp
   io/coeff_json.cpp
   io/irradiance_json.cpp

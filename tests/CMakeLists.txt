@@ -20,6 +20,7 @@ add_executable(shbake_tests
   unit/envmap/project_test.cpp
   unit/bake/irradiance_bruteforce_test.cpp
   unit/bake/window_hdri_test.cpp
+  unit/bake/sun_test.cpp
   unit/io/coeff_json_test.cpp
   unit/targets/targets_test.cpp
   unit/io/files_test.cpp

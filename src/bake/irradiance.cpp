@@ -5,6 +5,9 @@
 #include <string>
 
 #include "core/constants.h"
+#include "sh/basis.h"
+#include <cmath>
+#include <optional>
 #include "core/error.h"
 #include "io/files.h"
 #include "io/target_json.h"
@@ -29,7 +32,74 @@ sh::ShCoeffs truncate(const sh::ShCoeffs& c, int lmax) {
   return out;
 }
 
+void fill_from_map(const ProjectedMap& map, IrradianceBake& out) {
+  out.texels = map.texels;
+  out.warnings = map.warnings;
+  io::IrradianceDocument& doc = out.document;
+  doc.channels = map.document.channels;
+  doc.axes = map.document.axes;
+  doc.color_space = map.document.color_space;
+  doc.source = map.document.source;
+  doc.projection = map.document.projection;
+}
+
 }  // namespace
+
+IrradianceBake irradiance_with_sun(const MapInput& input, const IrradianceOptions& options,
+                                   const envmap::ProjectOptions& project) {
+  const envmap::SunOptions& sun = *options.sun;
+  envmap::LuminanceStats stats(sun.luminance_weights);
+  ProjectedMap map = project_map(input, project, [&](const envmap::Layout& layout, int y0, int rows,
+                                                      std::span<const float> rgb) {
+    stats.add_rows(layout, y0, rows, rgb);
+  });
+  const double median = stats.median();
+  const double threshold = sun.threshold_ratio * median;
+  std::optional<envmap::SunFinder> finder;
+  scan_map(input, [&](const envmap::Layout& layout, int y0, int rows, std::span<const float> rgb) {
+    if (!finder) finder.emplace(layout, sun, threshold, stats.total_flux());
+    finder->add_rows(y0, rows, rgb);
+  });
+  envmap::SunSearch found = finder ? finder->finish() : envmap::SunSearch{};
+
+  // Subtract the sources' texels from the projection exactly as the projector added them.
+  sh::ShCoeffs& radiance = map.document.coeffs;
+  const sh::Basis basis(radiance.lmax());
+  std::vector<double> y(static_cast<std::size_t>(basis.size()));
+  IrradianceBake out;
+  fill_from_map(map, out);
+  for (const envmap::SunLight& light : found.lights) {
+    for (const envmap::SunTexel& t : light.texels) {
+      basis.eval(options.axes.apply(t.dir), y);
+      for (int c = 0; c < 3; ++c) {
+        const double r = t.omega * static_cast<double>(t.rgb[static_cast<std::size_t>(c)]);
+        for (int i = 0; i < radiance.size(); ++i) radiance(i, c) -= r * y[static_cast<std::size_t>(i)];
+      }
+    }
+    io::LightRecord rec;
+    rec.direction = options.axes.apply(light.direction);
+    rec.solid_angle = light.solid_angle;
+    rec.angular_radius = 2.0 * std::asin(std::sqrt(light.solid_angle / kFourPi));
+    rec.radiance = light.radiance;
+    rec.irradiance = light.irradiance;
+    rec.texels = static_cast<std::int64_t>(light.texels.size());
+    rec.flux_fraction = light.flux_fraction;
+    out.document.lights.push_back(rec);
+  }
+  io::SunExtractionRecord record;
+  record.threshold_ratio = sun.threshold_ratio;
+  record.min_flux_fraction = sun.min_flux_fraction;
+  record.max_solid_angle_fraction = sun.max_solid_angle_fraction;
+  record.luminance_weights = sun.luminance_weights;
+  record.median_luminance = median;
+  record.threshold = threshold;
+  record.total_flux = stats.total_flux();
+  record.candidate_texels = found.candidate_texels;
+  record.components = found.components;
+  out.document.sun_extraction = record;
+  out.radiance = finish_irradiance(radiance, options, out.document);
+  return out;
+}
 
 sh::ShCoeffs finish_irradiance(const sh::ShCoeffs& radiance, const IrradianceOptions& options,
                                io::IrradianceDocument& doc) {
@@ -93,21 +163,20 @@ IrradianceBake irradiance_from_map(const MapInput& input, const IrradianceOption
   project.lmax = options.lmax;
   project.axes = options.axes;
   project.exec = options.exec;
+  if (options.sun) return irradiance_with_sun(input, options, project);
   ProjectedMap map = project_map(input, project);
   IrradianceBake out;
-  out.texels = map.texels;
-  out.warnings = std::move(map.warnings);
-  io::IrradianceDocument& doc = out.document;
-  doc.channels = map.document.channels;
-  doc.axes = map.document.axes;
-  doc.color_space = map.document.color_space;
-  doc.source = map.document.source;
-  doc.projection = map.document.projection;
-  out.radiance = finish_irradiance(map.document.coeffs, options, doc);
+  fill_from_map(map, out);
+  out.radiance = finish_irradiance(map.document.coeffs, options, out.document);
   return out;
 }
 
 IrradianceBake irradiance_from_coeff_file(const std::string& path, const IrradianceOptions& options) {
+  if (options.sun) {
+    throw Error(ErrorKind::invalid_argument,
+                path + ": --extract-sun needs the map's texels; give the environment map, not a "
+                       "coefficient file");
+  }
   if (!options.axes.is_identity()) {
     throw Error(ErrorKind::invalid_argument,
                 path + ": --axes applies when projecting a map; a coefficient file keeps the frame "

@@ -11,6 +11,7 @@
 #include "bake/project_map.h"
 #include "core/axes.h"
 #include "core/parallel.h"
+#include "envmap/sun.h"
 #include "io/coeff_json.h"
 #include "io/irradiance_json.h"
 #include "sh/window.h"
@@ -24,6 +25,8 @@ struct IrradianceOptions {
   Exec exec;
   bool divide_by_pi = false; ///< write E / pi (kind irradiance_over_pi) instead of E
   sh::WindowSpec window;
+  /// Extract compact bright sources as analytic lights (maps only; envmap/sun.h).
+  std::optional<envmap::SunOptions> sun;
 };
 
 struct IrradianceBake {
@@ -34,13 +37,21 @@ struct IrradianceBake {
   std::vector<std::string> warnings;
 };
 
-/// Projects the map at input.path (bake::project_map) and derives the irradiance.
+/// Projects the map at input.path (bake::project_map) and derives the irradiance. With
+/// options.sun the map is read a second time (streaming both times): pass 1 projects it and
+/// measures the median luminance and flux, pass 2 finds the sources; their texels are then
+/// subtracted from the projection (the removed texels count as zero radiance) and each
+/// becomes a light of the document.
 IrradianceBake irradiance_from_map(const MapInput& input, const IrradianceOptions& options);
+
+/// irradiance_from_map with options.sun set (exposed for tests).
+IrradianceBake irradiance_with_sun(const MapInput& input, const IrradianceOptions& options,
+                                   const envmap::ProjectOptions& project);
 
 /// Irradiance from the radiance coefficient file at `path` (io::parse_coeff_json). Its
 /// kind must be radiance and its lmax at least options.lmax (higher degrees are dropped).
 /// Throws Error(invalid_input) naming the file otherwise, Error(invalid_argument) when
-/// options ask for what needs a map (--axes).
+/// options ask for what needs a map (sun extraction, --axes).
 IrradianceBake irradiance_from_coeff_file(const std::string& path, const IrradianceOptions& options);
 
 /// The shared last stage: window, irradiance, matrices, window record. `radiance` holds L_lm

@@ -44,9 +44,49 @@ ChosenLayout choose_layout(const MapInput& input, const io::ImageHeader& h,
   throw Error(ErrorKind::internal, "choose_layout: unknown layout choice");
 }
 
+// Reads every strip of `reader`, applies the texel policy and calls on_strip on the clean
+// ones; after the whole image, throws for non-finite texels under NonFinitePolicy::error.
+void stream_strips(const MapInput& input, io::ImageReader& reader, envmap::TexelReport& report,
+                   const std::function<void(int, int, std::span<const float>)>& on_strip) {
+  const io::ImageHeader& h = reader.header();
+  const int strip = reader.strip_rows();
+  std::vector<float> rgb;
+  bool poisoned = false;  // a non-finite value is pending an error: stop passing strips on
+  for (int y0 = 0; y0 < h.height; y0 += strip) {
+    const int y1 = std::min(h.height, y0 + strip);
+    rgb.resize(static_cast<std::size_t>(3) * static_cast<std::size_t>(h.width) *
+               static_cast<std::size_t>(y1 - y0));
+    reader.read_rgb_rows(y0, y1, rgb);
+    envmap::apply_texel_policy(rgb, h.width, y0, input.texels, report);
+    if (input.texels.nonfinite == envmap::NonFinitePolicy::error && report.nonfinite() > 0) {
+      poisoned = true;
+    }
+    if (!poisoned) on_strip(y0, y1 - y0, rgb);
+  }
+  if (poisoned) {
+    throw Error(ErrorKind::invalid_input,
+                input.path + ": checking texels: " + std::to_string(report.nan) + " NaN and " +
+                    std::to_string(report.inf) + " infinite values, the first at pixel (" +
+                    std::to_string(report.first_nonfinite.x) + ", " +
+                    std::to_string(report.first_nonfinite.y) +
+                    "); expected finite radiance (use --nonfinite zero|clamp to repair)");
+  }
+}
+
 }  // namespace
 
-ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& options) {
+void scan_map(const MapInput& input, const StripObserver& observer) {
+  io::ImageReader reader(input.path, input.read);
+  std::vector<std::string> warnings;
+  ChosenLayout chosen = choose_layout(input, reader.header(), warnings);
+  envmap::TexelReport report;
+  stream_strips(input, reader, report, [&](int y0, int rows, std::span<const float> rgb) {
+    observer(*chosen.layout, y0, rows, rgb);
+  });
+}
+
+ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& options,
+                         const StripObserver& observer) {
   ProjectedMap out;
   io::ImageReader reader(input.path, input.read);
   const io::ImageHeader& h = reader.header();
@@ -54,29 +94,10 @@ ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& op
   ChosenLayout chosen = choose_layout(input, h, out.warnings);
 
   envmap::Projector projector(*chosen.layout, options);
-  const int strip = reader.strip_rows();
-  std::vector<float> rgb;
-  bool poisoned = false;  // a non-finite value is pending an error: stop projecting
-  for (int y0 = 0; y0 < h.height; y0 += strip) {
-    const int y1 = std::min(h.height, y0 + strip);
-    rgb.resize(static_cast<std::size_t>(3) * static_cast<std::size_t>(h.width) *
-               static_cast<std::size_t>(y1 - y0));
-    reader.read_rgb_rows(y0, y1, rgb);
-    envmap::apply_texel_policy(rgb, h.width, y0, input.texels, out.texels);
-    if (input.texels.nonfinite == envmap::NonFinitePolicy::error && out.texels.nonfinite() > 0) {
-      poisoned = true;
-    }
-    if (!poisoned) projector.add_rows(y0, y1 - y0, rgb);
-  }
-  if (poisoned) {
-    const auto& t = out.texels;
-    throw Error(ErrorKind::invalid_input,
-                input.path + ": checking texels: " + std::to_string(t.nan) + " NaN and " +
-                    std::to_string(t.inf) + " infinite values, the first at pixel (" +
-                    std::to_string(t.first_nonfinite.x) + ", " +
-                    std::to_string(t.first_nonfinite.y) +
-                    "); expected finite radiance (use --nonfinite zero|clamp to repair)");
-  }
+  stream_strips(input, reader, out.texels, [&](int y0, int rows, std::span<const float> rgb) {
+    if (observer) observer(*chosen.layout, y0, rows, rgb);
+    projector.add_rows(y0, rows, rgb);
+  });
 
   io::CoeffDocument& doc = out.document;
   doc.kind = "radiance";

@@ -23,11 +23,14 @@ struct IrradianceArgs {
   targets::Target target = targets::Target::native;
   std::string target_axes;
   std::string native_output;
+  bool extract_sun = false;
+  envmap::SunOptions sun;
 };
 
 void run_irradiance(const IrradianceArgs& args, const Diagnostics& diag) {
   bake::IrradianceOptions options = args.options;
   options.axes = Axes::parse(args.axes);
+  if (args.extract_sun) options.sun = args.sun;
   bake::IrradianceBake result = io::file_looks_like_json(args.input.path)
                                     ? bake::irradiance_from_coeff_file(args.input.path, options)
                                     : bake::irradiance_from_map(args.input, options);
@@ -83,6 +86,20 @@ Command setup_irradiance(CLI::App& parent) {
                   "Duration t of the gaussian window exp(-t l(l+1))")
       ->check(CLI::NonNegativeNumber)
       ->default_str("1/(lmax(lmax+1))");
+  app->add_flag("--extract-sun", args->extract_sun,
+                "Remove compact bright sources from the map and output them as analytic lights");
+  app->add_option("--sun-threshold", args->sun.threshold_ratio,
+                  "Candidate texels have luminance >= this times the median")
+      ->check(CLI::PositiveNumber)
+      ->default_str("1000");
+  app->add_option("--sun-min-flux", args->sun.min_flux_fraction,
+                  "A light carries at least this fraction of the map's luminous flux")
+      ->check(CLI::Range(0.0, 1.0))
+      ->default_str("0.05");
+  app->add_option("--sun-max-solid-angle", args->sun.max_solid_angle_fraction,
+                  "A light covers at most this fraction of the sphere")
+      ->check(CLI::Range(1e-12, 1.0))
+      ->default_str("0.001");
   std::vector<std::pair<std::string, targets::Target>> target_words;
   for (const auto& t : targets::all_targets()) target_words.emplace_back(std::string(t.name), t.target);
   add_choice(*app, "--target", args->target, target_words,

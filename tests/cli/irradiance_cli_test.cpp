@@ -150,3 +150,39 @@ TEST_CASE("irradiance --target refuses option mixes it cannot honour", "[cli][ir
   }
   CHECK(dir.entries().empty());
 }
+
+TEST_CASE("irradiance --extract-sun is schema-valid and identical for --threads 1 and 2",
+          "[cli][irradiance][sun]") {
+  t::TempDir dir;
+  // A synthetic sky with a 1e5 sun (2 texels of 4.8e-5 sr at this size).
+  const std::string map = dir.file("sun.exr");
+  t::write_image(map, 512, 256, t::render_latlong(512, 256, [](shbake::Vec3 d) {
+    const double v = d.z > 0.9999 ? 1e5 : (d.y > 0 ? 1.0 : 0.2);
+    return t::Rgb{v, v * 0.9, v * 0.8};
+  }));
+  std::string text[2];
+  for (int k = 0; k < 2; ++k) {
+    const t::RunResult r = t::run_shbake({"irradiance", map, "-o", "-", "--extract-sun", "--threads",
+                                          k == 0 ? "1" : "2", "--sun-threshold", "500"});
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    text[k] = r.out;
+  }
+  CHECK(text[0] == text[1]);
+  SHBAKE_CHECK_SCHEMA(text[0], "irradiance.schema.json");
+  const auto j = nlohmann::json::parse(text[0]);
+  REQUIRE(j["lights"].size() == 1);
+  CHECK(j["lights"][0]["direction"][2].get<double>() > 0.9999);
+  CHECK(j["sun_extraction"]["threshold_ratio"] == 500.0);
+  // Engine targets carry the light, in the engine frame (three: base +Z is engine +X).
+  const t::RunResult three = t::run_shbake({"irradiance", map, "-o", "-", "--extract-sun", "--target", "three"});
+  REQUIRE(three.exit_code == 0);
+  const auto tj = nlohmann::json::parse(three.out);
+  CHECK(tj["object"]["userData"]["shbake"]["lights"][0]["direction"][0].get<double>() > 0.9999);
+
+  // A coefficient file has no texels to extract from.
+  const std::string coeffs = dir.file("sun.sh.json");
+  REQUIRE(t::run_shbake({"project", map, "-o", coeffs}).exit_code == 0);
+  const t::RunResult r = t::run_shbake({"irradiance", coeffs, "-o", dir.file("x.json"), "--extract-sun"});
+  CHECK(r.exit_code == static_cast<int>(ExitCode::usage));
+}
