@@ -23,6 +23,7 @@ add_library(shbake_core STATIC
   io/irradiance_json.cpp
   io/records.cpp
   io/target_json.cpp
+  io/shader_text.cpp
   io/json_text.cpp
   io/files.cpp
   io/image_reader.cpp

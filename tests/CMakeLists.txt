@@ -30,12 +30,19 @@ add_executable(shbake_tests
   cli/errors_cli_test.cpp
   cli/project_cli_test.cpp
   cli/irradiance_cli_test.cpp
+  cli/shader_cli_test.cpp
 )
 target_include_directories(shbake_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(shbake_tests PRIVATE
   shbake_core shbake_test_warnings shbake_fp Catch2::Catch2
   PkgConfig::OIIO PkgConfig::OPENEXR nlohmann_json::nlohmann_json)
+# glslangValidator (Debian package glslang-tools) compiles the GLSL/HLSL snippets in tests.
+find_program(SHBAKE_GLSLANG_VALIDATOR glslangValidator)
+if(NOT SHBAKE_GLSLANG_VALIDATOR)
+  set(SHBAKE_GLSLANG_VALIDATOR "")
+endif()
 target_compile_definitions(shbake_tests PRIVATE
+  SHBAKE_TEST_GLSLANG="${SHBAKE_GLSLANG_VALIDATOR}"
   SHBAKE_TEST_EXE="$<TARGET_FILE:shbake>"
   SHBAKE_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SHBAKE_TEST_HDRI_DIR="${PROJECT_SOURCE_DIR}/../shared/hdri")

@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "io/files.h"
 #include "io/target_json.h"
+#include "core/version.h"
 #include "sh/irradiance.h"
 #include "sh/sphere_min.h"
 
@@ -240,6 +241,22 @@ std::string output_text(const IrradianceBake& bake, const IrradianceOptions& opt
   if (bake.document.source) name = std::filesystem::path(bake.document.source->path).stem().string();
   if (bake.document.input) name = std::filesystem::path(bake.document.input->path).stem().string();
   return io::format_target(engine_data(bake, options, request), bake.document, name);
+}
+
+std::string shader_text(const IrradianceBake& bake, const IrradianceOptions& options,
+                        const TargetRequest& request, io::ShaderLanguage language) {
+  const targets::EngineData data = engine_data(bake, options, request);
+  const targets::TargetInfo& info = targets::target_info(request.target);
+  std::string source = "a coefficient file";
+  if (bake.document.source) source = io::portable_path(bake.document.source->path);
+  if (bake.document.input) source = io::portable_path(bake.document.input->path);
+  std::string description = "shbake " + std::string(kToolVersion) + " irradiance of " + source + "\n";
+  description += "target " + std::string(info.name) + ": evaluates " +
+                 (data.scale == 1.0 ? std::string("E(n), irradiance") : std::string("E(n)/pi, Lambertian radiance for albedo 1")) + "\n";
+  description += "frame: " + std::string(info.frame) + "; from shbake's frame by --axes " + data.frame_axes + "\n";
+  description += "window " + bake.document.window.name + ", " + std::to_string(bake.document.lights.size()) +
+                 " analytic light(s)";
+  return io::format_shader(targets::shader_data(data), language, description);
 }
 
 }  // namespace shbake::bake

@@ -14,6 +14,7 @@
 #include "envmap/sun.h"
 #include "io/coeff_json.h"
 #include "io/irradiance_json.h"
+#include "io/shader_text.h"
 #include "sh/window.h"
 #include "targets/targets.h"
 
@@ -73,5 +74,10 @@ targets::EngineData engine_data(const IrradianceBake& bake, const IrradianceOpti
 /// (io/target_json.h). Throws Error(invalid_argument) for option mixes the target refuses.
 std::string output_text(const IrradianceBake& bake, const IrradianceOptions& options,
                         const TargetRequest& request);
+
+/// A GLSL or HLSL snippet evaluating what `request`'s target evaluates (io/shader_text.h).
+/// Throws Error(invalid_argument) above lmax 2.
+std::string shader_text(const IrradianceBake& bake, const IrradianceOptions& options,
+                        const TargetRequest& request, io::ShaderLanguage language);
 
 }  // namespace shbake::bake

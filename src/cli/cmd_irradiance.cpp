@@ -1,12 +1,15 @@
 // SPDX-License-Identifier: MIT
 // shbake irradiance: environment map or radiance coefficient JSON -> irradiance JSON.
+#include <filesystem>
 #include <memory>
+#include <optional>
 
 #include "bake/irradiance.h"
 #include "cli/choice.h"
 #include "cli/command.h"
 #include "cli/map_options.h"
 #include "core/axes.h"
+#include "core/error.h"
 #include "io/files.h"
 #include "io/irradiance_json.h"
 #include "sh/coeffs.h"
@@ -23,9 +26,20 @@ struct IrradianceArgs {
   targets::Target target = targets::Target::native;
   std::string target_axes;
   std::string native_output;
+  std::optional<io::ShaderLanguage> shader;
+  std::string shader_output;
   bool extract_sun = false;
   envmap::SunOptions sun;
 };
+
+std::string default_shader_path(const std::string& output, io::ShaderLanguage language) {
+  if (output == "-") {
+    throw Error(ErrorKind::invalid_argument, "--shader with -o -: give --shader-output FILE");
+  }
+  std::filesystem::path p(output);
+  p.replace_extension(language == io::ShaderLanguage::glsl ? ".glsl" : ".hlsl");
+  return p.string();
+}
 
 void run_irradiance(const IrradianceArgs& args, const Diagnostics& diag) {
   bake::IrradianceOptions options = args.options;
@@ -44,10 +58,17 @@ void run_irradiance(const IrradianceArgs& args, const Diagnostics& diag) {
   request.target = args.target;
   if (!args.target_axes.empty()) request.axes = Axes::parse(args.target_axes);
   const std::string primary = bake::output_text(result, options, request);
+  std::string shader_path = args.shader_output;
+  std::string shader;
+  if (args.shader) {
+    if (shader_path.empty()) shader_path = default_shader_path(args.output, *args.shader);
+    shader = bake::shader_text(result, options, request, *args.shader);
+  }
   if (!args.native_output.empty()) {
     io::write_file_atomically(args.native_output, io::format_irradiance_json(result.document));
   }
   io::write_file_atomically(args.output, primary);
+  if (args.shader) io::write_file_atomically(shader_path, shader);
 }
 
 }  // namespace
@@ -86,6 +107,16 @@ Command setup_irradiance(CLI::App& parent) {
                   "Duration t of the gaussian window exp(-t l(l+1))")
       ->check(CLI::NonNegativeNumber)
       ->default_str("1/(lmax(lmax+1))");
+  app->add_option_function<std::string>(
+         "--shader",
+         [args](const std::string& lang) {
+           args->shader = lang == "hlsl" ? io::ShaderLanguage::hlsl : io::ShaderLanguage::glsl;
+         },
+         "Also write a GLSL or HLSL snippet evaluating the output (matrix and coefficient forms)")
+      ->check(CLI::IsMember({"glsl", "hlsl"}))
+      ->type_name("glsl|hlsl");
+  app->add_option("--shader-output", args->shader_output,
+                  "Where the snippet goes (default: the output's name with .glsl or .hlsl)");
   app->add_flag("--extract-sun", args->extract_sun,
                 "Remove compact bright sources from the map and output them as analytic lights");
   app->add_option("--sun-threshold", args->sun.threshold_ratio,

@@ -24,38 +24,38 @@ const std::vector<TargetInfo>& table() {
   static const std::vector<TargetInfo> t = {
       {Target::native, "native", "x,y,z", "shbake's frame (OpenEXR envmap, or --axes)",
        "E_lm = A_l L_lm (or E_lm / pi), real SH without Condon-Shortley phase",
-       "E(n) (or E(n) / pi)", false, sh::kMaxLmax, true, false},
+       "E(n) (or E(n) / pi)", false, sh::kMaxLmax, true, false, false},
       {Target::three, "three", "z,y,-x",
        "three.js world: right-handed, +Y up; equirectUv u = atan(z, x)/(2 pi) + 1/2",
        "radiance L_lm (SphericalHarmonics3, no Condon-Shortley phase), flat [i][rgb]",
-       "E(n) by shGetIrradianceAt", false, 2, false, false},
+       "E(n) by shGetIrradianceAt", false, 2, false, false, false},
       {Target::unity, "unity", "z,y,x",
        "Unity world: left-handed, +Y up; Skybox/Panoramic u = 1/2 - atan2(z, x)/(2 pi)",
        "pre-scaled E/pi: p_i L_lm (SphericalHarmonicsL2, channel-major sh[rgb, i])",
-       "E(n)/pi by ShadeSH9 on the unity_SH* constants", false, 2, false, false},
+       "E(n)/pi by ShadeSH9 on the unity_SH* constants", false, 2, false, false, true},
       {Target::unreal, "unreal", "-x,-z,y",
        "Unreal world: left-handed, +Z up; long-lat import u = (1 + atan2(x, -y)/pi)/2",
        "radiance L_lm with the Condon-Shortley phase (FSHVectorRGB3)",
-       "E(n)/pi by GetSkySHDiffuse on SkyIrradianceEnvironmentMap", true, 2, false, false},
+       "E(n)/pi by GetSkySHDiffuse on SkyIrradianceEnvironmentMap", true, 2, false, false, true},
       {Target::godot, "godot", "x,y,z",
        "Godot world: right-handed, +Y up; sky panorama u = atan(x, -z)/(2 pi)",
        "L_lm / pi (LightmapGI probe sh, no Condon-Shortley phase)",
-       "E(n)/pi by the lightmap-capture shader", false, 2, false, false},
+       "E(n)/pi by the lightmap-capture shader", false, 2, false, false, true},
       {Target::babylon, "babylon", "z,y,-x",
        "glTF frame as imported by Babylon.js: right-handed, +Y up, u = atan(z, x)/(2 pi) + 1/2",
        "A_l L_lm / pi with the Condon-Shortley phase (SphericalHarmonics.FromArray order)",
-       "E(n)/pi by preScaleForRendering and the PBR harmonics shader", true, 2, false, false},
+       "E(n)/pi by preScaleForRendering and the PBR harmonics shader", true, 2, false, false, true},
       {Target::gltf, "gltf", "z,y,-x",
        "glTF: right-handed, +Y up; glTF-IBL-Sampler panorama u = atan(z, x)/(2 pi) + 1/2",
        "irradiance A_l L_lm with the Condon-Shortley phase (EXT_lights_image_based)",
-       "E(n)/pi after Babylon's loader divides by pi", true, 2, false, false},
+       "E(n)/pi after Babylon's loader divides by pi", true, 2, false, false, true},
       {Target::filament, "filament", "x,y,z",
        "Filament world after cmgen's default mirror: right-handed, +Y up",
        "pre-scaled E/pi: p_i L_lm (IndirectLight::irradiance, cmgen sh.txt)",
-       "E(n)/pi by Irradiance_SphericalHarmonics", false, 2, false, true},
+       "E(n)/pi by Irradiance_SphericalHarmonics", false, 2, false, true, true},
       {Target::directx, "directx", "x,y,z", "the caller's frame (shbake's frame, or --axes)",
        "E_lm (or E_lm / pi) with the Condon-Shortley phase, separate R, G, B arrays",
-       "E(n) (or E(n)/pi) as XMSHDot(XMSHEvalDirection(n), E)", true, 5, true, false},
+       "E(n) (or E(n)/pi) as XMSHDot(XMSHEvalDirection(n), E)", true, 5, true, false, false},
   };
   return t;
 }
@@ -143,6 +143,33 @@ EngineData convert(Target t, const TargetInput& in, const std::optional<Axes>& o
     for (int ch = 0; ch < l.channels(); ++ch) c(i, ch) = factor * l(i, ch);
   }
   out.coeffs = c;
+  out.radiance = l;
+  out.scale = (info.evaluates_over_pi || (info.honours_divide_by_pi && in.divide_by_pi)) ? over_pi : 1.0;
+  return out;
+}
+
+ShaderData shader_data(const EngineData& data) {
+  const sh::ShCoeffs& l = data.radiance;
+  if (l.lmax() > 2) {
+    throw Error(ErrorKind::invalid_argument,
+                "--shader: snippets hold the l <= 2 irradiance (9 coefficients); use --lmax 2 or less");
+  }
+  if (l.channels() != 3) throw Error(ErrorKind::internal, "shader_data: three channels expected");
+  ShaderData out;
+  const std::vector<double> a = sh::lambert_coefficients(2);
+  const auto k = polynomial_constants();
+  for (int c = 0; c < 3; ++c) {
+    out.matrices[static_cast<std::size_t>(c)] = sh::irradiance_matrix(l, c, data.scale);
+    for (int i = 0; i < l.size(); ++i) {
+      out.polynomial[static_cast<std::size_t>(i)][static_cast<std::size_t>(c)] =
+          data.scale * a[static_cast<std::size_t>(band_of(i))] * k[static_cast<std::size_t>(i)] * l(i, c);
+    }
+  }
+  for (const auto& light : data.lights) {
+    std::array<double, 3> e{};
+    for (std::size_t c = 0; c < 3; ++c) e[c] = data.scale * light.irradiance[c];
+    out.lights.emplace_back(light.direction, e);
+  }
   return out;
 }
 

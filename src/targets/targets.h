@@ -49,6 +49,7 @@ struct TargetInfo {
   int max_lmax = 2;               ///< highest degree the engine format holds
   bool honours_divide_by_pi = false;
   bool text_output = false;       ///< filament writes cmgen's sh.txt, the rest JSON
+  bool evaluates_over_pi = false; ///< the engine's result is E/pi (native/directx: the option)
 };
 
 const TargetInfo& target_info(Target t) noexcept;
@@ -76,7 +77,22 @@ struct EngineData {
   int handedness = 1;            ///< +1 right, -1 left (relative to the right-handed base)
   sh::ShCoeffs coeffs{0, 3};     ///< the numbers the engine stores, index-major
   std::vector<io::LightRecord> lights;  ///< directions in the engine frame
+  sh::ShCoeffs radiance{0, 3};   ///< L_U in the engine frame (shbake's basis)
+  double scale = 1.0;            ///< 1 if the engine's result is E, 1/pi if E/pi
 };
+
+/// The function the engine evaluates, for shader snippets: E_2 (times `scale`) as the
+/// matrices of sh/irradiance.h and as q_i of the nine monomials
+/// (1, y, z, x, xy, yz, 3z^2 - 1, xz, x^2 - y^2) per channel, plus the lights (direction and
+/// scaled irradiance at normal incidence), all in the engine frame.
+struct ShaderData {
+  std::array<sh::Mat4, 3> matrices{};
+  std::array<std::array<double, 3>, 9> polynomial{};
+  std::vector<std::pair<Vec3, std::array<double, 3>>> lights;
+};
+
+/// Throws Error(invalid_argument) if data.radiance.lmax() > 2 (snippets hold l <= 2).
+ShaderData shader_data(const EngineData& data);
 
 /// Converts `in` for target t. `override_axes` replaces the preset frame (base -> engine).
 /// Throws Error(invalid_argument) when in.radiance.lmax() exceeds the target's max_lmax or
