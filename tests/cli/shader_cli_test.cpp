@@ -91,7 +91,7 @@ std::string sun_map(const t::TempDir& dir) {
 
 }  // namespace
 
-TEST_CASE("--shader snippets compile and reproduce the exported irradiance", "[cli][shader]") {
+TEST_CASE("shader snippets (--shader) compile and reproduce the exported irradiance", "[cli][shader]") {
   t::TempDir dir;
   const std::string map = sun_map(dir);
   const std::string validator = glslang();
@@ -198,7 +198,7 @@ TEST_CASE("--shader snippets compile and reproduce the exported irradiance", "[c
   }
 }
 
-TEST_CASE("--shader refuses what a snippet cannot hold", "[cli][shader]") {
+TEST_CASE("shader snippets (--shader) refuse what a snippet cannot hold", "[cli][shader]") {
   t::TempDir dir;
   const std::string sample = t::source_dir() + "/data/sample/studio.exr";
   CHECK(t::run_shbake({"irradiance", sample, "-o", dir.file("a.json"), "--lmax", "4", "--shader", "glsl"}).exit_code ==
