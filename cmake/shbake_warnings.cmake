@@ -24,4 +24,9 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   if(SHBAKE_WARNINGS_AS_ERRORS)
     target_compile_options(shbake_test_warnings INTERFACE -Werror)
   endif()
+  # GCC 12 with -O2 and sanitizers reports a false -Wmaybe-uninitialized inside libstdc++'s
+  # <regex> (reached through valijson and the tests' own regexes).
+  if(SHBAKE_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(shbake_test_warnings INTERFACE -Wno-maybe-uninitialized)
+  endif()
 endif()

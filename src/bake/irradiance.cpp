@@ -1,17 +1,17 @@
 // SPDX-License-Identifier: MIT
 #include "bake/irradiance.h"
 
+#include <cmath>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "core/constants.h"
-#include "sh/basis.h"
-#include <cmath>
-#include <optional>
 #include "core/error.h"
+#include "core/version.h"
 #include "io/files.h"
 #include "io/target_json.h"
-#include "core/version.h"
+#include "sh/basis.h"
 #include "sh/irradiance.h"
 #include "sh/sphere_min.h"
 
@@ -210,8 +210,7 @@ IrradianceBake irradiance_from_coeff_file(const std::string& path, const Irradia
   return out;
 }
 
-targets::EngineData engine_data(const IrradianceBake& bake, const IrradianceOptions& options,
-                                const TargetRequest& request) {
+void check_request(const IrradianceOptions& options, const TargetRequest& request, bool shader) {
   const targets::TargetInfo& info = targets::target_info(request.target);
   const bool keeps_frame = request.target == targets::Target::native ||
                            request.target == targets::Target::directx;
@@ -219,6 +218,40 @@ targets::EngineData engine_data(const IrradianceBake& bake, const IrradianceOpti
     throw Error(ErrorKind::invalid_argument,
                 "--axes and --target " + std::string(info.name) +
                     " both choose the frame; use --target-axes to change the engine frame");
+  }
+  if (request.target == targets::Target::native && request.axes) {
+    throw Error(ErrorKind::invalid_argument,
+                "--target-axes applies to engine targets; use --axes for the native frame");
+  }
+  if (request.target != targets::Target::native) {
+    if (options.lmax > info.max_lmax) {
+      throw Error(ErrorKind::invalid_argument, "--target " + std::string(info.name) + " holds lmax <= " +
+                                                   std::to_string(info.max_lmax) + ", not " +
+                                                   std::to_string(options.lmax));
+    }
+    if (request.target == targets::Target::directx && options.lmax < 1) {
+      throw Error(ErrorKind::invalid_argument,
+                  "--target directx: DirectXMath SH orders are 2..6 bands, i.e. lmax 1..5");
+    }
+    if (options.divide_by_pi && !info.honours_divide_by_pi) {
+      throw Error(ErrorKind::invalid_argument, "--divide-by-pi: the " + std::string(info.name) +
+                                                   " target's quantity is fixed (" + std::string(info.quantity) + ")");
+    }
+  }
+  if (shader && options.lmax > 2) {
+    throw Error(ErrorKind::invalid_argument,
+                "--shader: snippets hold the l <= 2 irradiance (9 coefficients); use --lmax 2 or less");
+  }
+}
+
+targets::EngineData engine_data(const IrradianceBake& bake, const IrradianceOptions& options,
+                                const TargetRequest& request) {
+  const targets::TargetInfo& info = targets::target_info(request.target);
+  check_request(options, request, false);
+  if (bake.radiance.channels() != 3) {
+    throw Error(ErrorKind::invalid_input,
+                "--target " + std::string(info.name) + ": engine formats and shader snippets hold R, G, B; the input has " +
+                    std::to_string(bake.radiance.channels()) + " channel(s)");
   }
   targets::TargetInput in;
   in.radiance = bake.radiance;
@@ -231,10 +264,7 @@ targets::EngineData engine_data(const IrradianceBake& bake, const IrradianceOpti
 std::string output_text(const IrradianceBake& bake, const IrradianceOptions& options,
                         const TargetRequest& request) {
   if (request.target == targets::Target::native) {
-    if (request.axes) {
-      throw Error(ErrorKind::invalid_argument,
-                  "--target-axes applies to engine targets; use --axes for the native frame");
-    }
+    check_request(options, request, false);
     return io::format_irradiance_json(bake.document);
   }
   std::string name = "environment";

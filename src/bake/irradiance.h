@@ -66,6 +66,12 @@ struct TargetRequest {
   std::optional<Axes> axes;  ///< replaces the target's preset frame (base -> engine)
 };
 
+/// Checks option mixes before any work is done, with the errors output_text and shader_text
+/// would give (Error(invalid_argument)): --axes with an engine target, --target-axes with
+/// native, an lmax the target cannot hold, --divide-by-pi for a fixed quantity, a shader
+/// above lmax 2.
+void check_request(const IrradianceOptions& options, const TargetRequest& request, bool shader);
+
 /// The engine numbers for `request` (targets::convert on the bake's radiance and lights).
 targets::EngineData engine_data(const IrradianceBake& bake, const IrradianceOptions& options,
                                 const TargetRequest& request);

@@ -45,6 +45,13 @@ void run_irradiance(const IrradianceArgs& args, const Diagnostics& diag) {
   bake::IrradianceOptions options = args.options;
   options.axes = Axes::parse(args.axes);
   if (args.extract_sun) options.sun = args.sun;
+  bake::TargetRequest request;
+  request.target = args.target;
+  if (!args.target_axes.empty()) request.axes = Axes::parse(args.target_axes);
+  bake::check_request(options, request, args.shader.has_value());
+  std::string shader_path = args.shader_output;
+  if (args.shader && shader_path.empty()) shader_path = default_shader_path(args.output, *args.shader);
+
   bake::IrradianceBake result = io::file_looks_like_json(args.input.path)
                                     ? bake::irradiance_from_coeff_file(args.input.path, options)
                                     : bake::irradiance_from_map(args.input, options);
@@ -54,16 +61,9 @@ void run_irradiance(const IrradianceArgs& args, const Diagnostics& diag) {
               " negative texel values (policy " +
               std::string(envmap::policy_name(args.input.texels.negative)) + ")");
   }
-  bake::TargetRequest request;
-  request.target = args.target;
-  if (!args.target_axes.empty()) request.axes = Axes::parse(args.target_axes);
   const std::string primary = bake::output_text(result, options, request);
-  std::string shader_path = args.shader_output;
   std::string shader;
-  if (args.shader) {
-    if (shader_path.empty()) shader_path = default_shader_path(args.output, *args.shader);
-    shader = bake::shader_text(result, options, request, *args.shader);
-  }
+  if (args.shader) shader = bake::shader_text(result, options, request, *args.shader);
   if (!args.native_output.empty()) {
     io::write_file_atomically(args.native_output, io::format_irradiance_json(result.document));
   }

@@ -28,8 +28,8 @@ Json window_json(const WindowRecord& w) {
   if (w.strength) j["strength"] = finite_number(*w.strength, "window strength");
   j["applied"] = w.applied;
   j["weights"] = number_array(w.weights, "window weight");
-  j["min_before"] = number_array(w.min_before, "minimum before the window");
-  j["min_after"] = number_array(w.min_after, "minimum after the window");
+  if (!w.min_before.empty()) j["min_before"] = number_array(w.min_before, "minimum before the window");
+  if (!w.min_after.empty()) j["min_after"] = number_array(w.min_after, "minimum after the window");
   j["rms_change"] = number_array(w.rms_change, "RMS change of the window");
   return j;
 }

@@ -186,3 +186,33 @@ TEST_CASE("irradiance --extract-sun is schema-valid and identical for --threads 
   const t::RunResult r = t::run_shbake({"irradiance", coeffs, "-o", dir.file("x.json"), "--extract-sun"});
   CHECK(r.exit_code == static_cast<int>(ExitCode::usage));
 }
+
+TEST_CASE("irradiance above the searchable lmax and of one-channel files", "[cli][irradiance]") {
+  t::TempDir dir;
+  // A tiny map keeps the degree-130 projection cheap.
+  const std::string map = dir.file("tiny.exr");
+  t::write_image(map, 16, 8, t::render_latlong(16, 8, [](shbake::Vec3 d) { return t::Rgb{1 + d.y, 1, 1}; }));
+  const std::string coeffs = dir.file("tiny.sh.json");
+  REQUIRE(t::run_shbake({"project", map, "-o", coeffs, "--lmax", "130"}).exit_code == 0);
+  const auto j = run_json({"irradiance", coeffs, "-o", "-", "--lmax", "130"});
+  CHECK(j["window"].find("min_before") == j["window"].end());  // not searched above lmax 128
+  CHECK(j["coefficients"].size() == 131u * 131u);
+  const t::RunResult r = t::run_shbake({"irradiance", coeffs, "-o", dir.file("x.json"), "--lmax", "130",
+                                        "--window", "nonnegative"});
+  CHECK(r.exit_code == static_cast<int>(ExitCode::unsupported));
+
+  // One channel: fine natively, refused by engine formats (they hold R, G, B).
+  auto c = nlohmann::json::parse(t::read_bytes(coeffs));
+  nlohmann::json single = c;
+  single["channels"] = {"Y"};
+  single["coefficients"] = nlohmann::json::array();
+  for (std::size_t i = 0; i < 9; ++i) single["coefficients"].push_back({c["coefficients"][i][0]});
+  single["lmax"] = 2;
+  single["num_coeffs"] = 9;
+  const std::string mono = dir.file("mono.sh.json");
+  t::write_bytes(mono, single.dump());
+  const auto m = run_json({"irradiance", mono, "-o", "-"});
+  CHECK(m["matrices"].contains("Y"));
+  CHECK(t::run_shbake({"irradiance", mono, "-o", dir.file("y.json"), "--target", "unity"}).exit_code ==
+        static_cast<int>(ExitCode::invalid_input));
+}
