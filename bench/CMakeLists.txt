@@ -16,3 +16,9 @@ target_include_directories(bench_memory PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(bench_memory PRIVATE shbake_core shbake_test_warnings shbake_fp PkgConfig::OIIO)
 target_compile_definitions(bench_memory PRIVATE SHBAKE_BENCH_EXE="$<TARGET_FILE:shbake>")
 add_dependencies(bench_memory shbake)
+add_executable(bench_irradiance bench_irradiance.cpp bench_util.cpp)
+target_include_directories(bench_irradiance PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(bench_irradiance PRIVATE shbake_core shbake_test_warnings shbake_fp)
+target_compile_definitions(bench_irradiance PRIVATE
+  SHBAKE_BENCH_HDRI_DIR="${PROJECT_SOURCE_DIR}/../shared/hdri"
+  SHBAKE_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -16,16 +16,25 @@ add_library(shbake_core STATIC
   sh/rotation_ir.cpp
   sh/rotation_zxzxz.cpp
   envmap/cube.cpp
+  sh/evaluate.cpp
+  sh/irradiance.cpp
+  sh/sphere_min.cpp
+  sh/window.cpp
   envmap/latlong.cpp
   envmap/latlong_transform.cpp
   envmap/paraboloid.cpp
   envmap/direction_grid.cpp
   envmap/probe.cpp
   envmap/project.cpp
+  envmap/sun.cpp
   envmap/texel_policy.cpp
   io/coeff_json.cpp
   io/color.cpp
   io/rotation_table_io.cpp
+  io/irradiance_json.cpp
+  io/records.cpp
+  io/target_json.cpp
+  io/shader_text.cpp
   io/json_text.cpp
   io/files.cpp
   io/image_reader.cpp
@@ -35,6 +44,9 @@ add_library(shbake_core STATIC
   bake/project_map.cpp
   bake/rotate_coeffs.cpp
   bake/rotation_table.cpp
+  bake/irradiance.cpp
+  targets/frame.cpp
+  targets/targets.cpp
 )
 target_include_directories(shbake_core PUBLIC
   "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/generated")
@@ -51,6 +63,7 @@ add_executable(shbake
   cli/cmd_rotate.cpp
   cli/cmd_rotation_table.cpp
   cli/cmd_info.cpp
+  cli/cmd_irradiance.cpp
 )
 target_link_libraries(shbake PRIVATE shbake_core shbake_warnings shbake_fp CLI11::CLI11)
 shbake_sanitize(shbake)

@@ -8,6 +8,7 @@ add_executable(shbake_tests
   support/maps.cpp
   support/run.cpp
   support/schema.cpp
+  support/sphere.cpp
   support/temp_dir.cpp
   unit/core/axes_test.cpp
   unit/core/colorimetry_test.cpp
@@ -16,6 +17,8 @@ add_executable(shbake_tests
   unit/core/sha256_test.cpp
   unit/sh/basis_test.cpp
   unit/sh/rotation_test.cpp
+  unit/sh/irradiance_test.cpp
+  unit/sh/window_test.cpp
   unit/envmap/latlong_test.cpp
   unit/envmap/latlong_transform_test.cpp
   unit/envmap/paraboloid_test.cpp
@@ -26,10 +29,15 @@ add_executable(shbake_tests
   unit/envmap/layout_agreement_test.cpp
   unit/envmap/probe_test.cpp
   unit/envmap/project_test.cpp
+  unit/bake/irradiance_bruteforce_test.cpp
+  unit/bake/window_hdri_test.cpp
+  unit/bake/sun_test.cpp
   unit/io/coeff_json_test.cpp
   unit/io/color_test.cpp
   unit/io/rotation_io_test.cpp
+  unit/targets/targets_test.cpp
   unit/io/files_test.cpp
+  unit/io/irradiance_json_test.cpp
   unit/io/image_reader_test.cpp
   cli/docs_test.cpp
   cli/errors_cli_test.cpp
@@ -39,12 +47,20 @@ add_executable(shbake_tests
   cli/project_cli_test.cpp
   cli/rotate_cli_test.cpp
   cli/rotation_table_cli_test.cpp
+  cli/irradiance_cli_test.cpp
+  cli/shader_cli_test.cpp
 )
 target_include_directories(shbake_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(shbake_tests PRIVATE
   shbake_core shbake_test_warnings shbake_fp Catch2::Catch2
   PkgConfig::OIIO PkgConfig::OPENEXR PkgConfig::OCIO nlohmann_json::nlohmann_json)
+# glslangValidator (Debian package glslang-tools) compiles the GLSL/HLSL snippets in tests.
+find_program(SHBAKE_GLSLANG_VALIDATOR glslangValidator)
+if(NOT SHBAKE_GLSLANG_VALIDATOR)
+  set(SHBAKE_GLSLANG_VALIDATOR "")
+endif()
 target_compile_definitions(shbake_tests PRIVATE
+  SHBAKE_TEST_GLSLANG="${SHBAKE_GLSLANG_VALIDATOR}"
   SHBAKE_TEST_EXE="$<TARGET_FILE:shbake>"
   SHBAKE_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SHBAKE_TEST_HDRI_DIR="${PROJECT_SOURCE_DIR}/../shared/hdri")

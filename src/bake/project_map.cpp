@@ -2,6 +2,7 @@
 #include "bake/project_map.h"
 
 #include <cstdio>
+#include <functional>
 #include <memory>
 
 #include "bake/rotate_coeffs.h"
@@ -58,47 +59,62 @@ std::vector<std::string> input_files(const MapInput& input) {
   return {input.path};
 }
 
-ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& base_options,
-                         std::span<const RotationSpec> rotations) {
-  envmap::ProjectOptions options = base_options;
-  for (const RotationSpec& r : rotations) options.rotation = r.matrix * options.rotation;
-  ProjectedMap out;
-  const io::ColorContext colour_context(input.color);
-  const std::vector<std::string> files = input_files(input);
-  // Every header is read and checked before any pixel.
+namespace {
+
+// The files of a map with their readers, the chosen layout and each file's colour
+// conversion: everything decided before the first pixel is read.
+struct OpenedMap {
+  std::vector<std::string> files;
   std::vector<std::unique_ptr<io::ImageReader>> readers;
-  for (const std::string& f : files) {
-    readers.push_back(std::make_unique<io::ImageReader>(f, input.read));
-    for (const auto& w : readers.back()->header().warnings) out.warnings.push_back(f + ": " + w);
+  ChosenLayout chosen;
+  std::vector<io::ColorConversion> colours;
+};
+
+OpenedMap open_map(const MapInput& input, std::vector<std::string>& warnings,
+                   std::vector<std::string>& notes) {
+  const io::ColorContext colour_context(input.color);
+  OpenedMap m;
+  m.files = input_files(input);
+  // Every header is read and checked before any pixel.
+  for (const std::string& f : m.files) {
+    m.readers.push_back(std::make_unique<io::ImageReader>(f, input.read));
+    for (const auto& w : m.readers.back()->header().warnings) warnings.push_back(f + ": " + w);
   }
-  const io::ImageHeader& h = readers.front()->header();
-  const LayoutRequest request{input.layout, input.cube_convention, files.size() == 6};
-  const ChosenLayout chosen = choose_layout(files.front(), request, h, out.warnings);
-  for (std::size_t k = 1; k < readers.size(); ++k) {
-    const io::ImageHeader& hk = readers[k]->header();
+  const io::ImageHeader& h = m.readers.front()->header();
+  const LayoutRequest request{input.layout, input.cube_convention, m.files.size() == 6};
+  m.chosen = choose_layout(m.files.front(), request, h, warnings);
+  for (std::size_t k = 1; k < m.readers.size(); ++k) {
+    const io::ImageHeader& hk = m.readers[k]->header();
     if (hk.width != h.width || hk.height != h.height) {
       throw Error(ErrorKind::invalid_input,
-                  files[k] + ": reading header: face is " + std::to_string(hk.width) + "x" +
+                  m.files[k] + ": reading header: face is " + std::to_string(hk.width) + "x" +
                       std::to_string(hk.height) + ", expected " + std::to_string(h.width) +
-                      "x" + std::to_string(h.height) + " like " + files.front());
+                      "x" + std::to_string(h.height) + " like " + m.files.front());
     }
   }
-  out.notes.push_back((files.size() == 6 ? input.path : files.front()) + ": layout " +
-                      std::string(chosen.layout->name()) + " (" + chosen.reason + ")");
+  notes.push_back((m.files.size() == 6 ? input.path : m.files.front()) + ": layout " +
+                  std::string(m.chosen.layout->name()) + " (" + m.chosen.reason + ")");
   // Each file's own metadata decides its input colour space (face files may differ).
-  std::vector<io::ColorConversion> colours;
-  for (std::size_t k = 0; k < readers.size(); ++k) {
-    colours.push_back(colour_context.conversion(io::file_color(readers[k]->header()), files[k]));
+  for (std::size_t k = 0; k < m.readers.size(); ++k) {
+    m.colours.push_back(
+        colour_context.conversion(io::file_color(m.readers[k]->header()), m.files[k]));
   }
+  return m;
+}
 
-  envmap::Projector projector(*chosen.layout, options);
+// Reads every strip of every file, conditions it and hands the clean ones to visit(layout
+// row, rows, rgb); six face files are the rows of one virtual strip. After the last strip,
+// throws for non-finite texels under NonFinitePolicy::error. Returns the number of values
+// the colour conversion saturated.
+std::int64_t stream_map(OpenedMap& m, const MapInput& input, const Exec& exec, ProjectedMap& out,
+                        const std::function<void(int, int, std::span<const float>)>& visit) {
   std::vector<float> rgb;
-  bool poisoned = false;  // a non-finite value is pending an error: stop projecting
+  bool poisoned = false;  // a non-finite value is pending an error: stop passing strips on
   std::int64_t saturated = 0;  // values the colour conversion took beyond the float range
   std::size_t bad_file = 0;
   int row0 = 0;  // first layout row of the current file
-  for (std::size_t k = 0; k < readers.size(); ++k) {
-    io::ImageReader& reader = *readers[k];
+  for (std::size_t k = 0; k < m.readers.size(); ++k) {
+    io::ImageReader& reader = *m.readers[k];
     const int width = reader.header().width, height = reader.header().height;
     const int strip = reader.strip_rows();
     for (int y0 = 0; y0 < height; y0 += strip) {
@@ -108,24 +124,52 @@ ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& ba
       reader.read_rgb_rows(y0, y1, rgb);
       const std::int64_t negative_before = out.texels.negative;
       if (!poisoned &&
-          !condition_strip(rgb, width, y0, input, colours[k], options.exec, out, saturated)) {
+          !condition_strip(rgb, width, y0, input, m.colours[k], exec, out, saturated)) {
         poisoned = true;
         bad_file = k;
       }
-      if (negative_before == 0 && out.texels.negative > 0) out.negative_file = files[k];
-      if (!poisoned) projector.add_rows(row0 + y0, y1 - y0, rgb);
+      if (negative_before == 0 && out.texels.negative > 0) out.negative_file = m.files[k];
+      if (!poisoned) visit(row0 + y0, y1 - y0, rgb);
     }
     row0 += height;
   }
   if (poisoned) {
     const auto& t = out.texels;
     throw Error(ErrorKind::invalid_input,
-                files[bad_file] + ": checking texels: " + std::to_string(t.nan) + " NaN and " +
+                m.files[bad_file] + ": checking texels: " + std::to_string(t.nan) + " NaN and " +
                     std::to_string(t.inf) + " infinite values, the first at pixel (" +
                     std::to_string(t.first_nonfinite.x) + ", " +
                     std::to_string(t.first_nonfinite.y) +
                     "); expected finite radiance (use --nonfinite zero|clamp to repair)");
   }
+  return saturated;
+}
+
+}  // namespace
+
+void scan_map(const MapInput& input, const StripObserver& observer, const Exec& exec) {
+  ProjectedMap scratch;
+  OpenedMap m = open_map(input, scratch.warnings, scratch.notes);
+  stream_map(m, input, exec, scratch, [&](int y0, int rows, std::span<const float> rgb) {
+    observer(*m.chosen.layout, y0, rows, rgb);
+  });
+}
+
+ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& base_options,
+                         std::span<const RotationSpec> rotations, const StripObserver& observer) {
+  envmap::ProjectOptions options = base_options;
+  for (const RotationSpec& r : rotations) options.rotation = r.matrix * options.rotation;
+  ProjectedMap out;
+  OpenedMap m = open_map(input, out.warnings, out.notes);
+  const std::vector<std::string>& files = m.files;
+  const io::ImageHeader& h = m.readers.front()->header();
+  const ChosenLayout& chosen = m.chosen;
+  envmap::Projector projector(*chosen.layout, options);
+  const std::int64_t saturated =
+      stream_map(m, input, options.exec, out, [&](int y0, int rows, std::span<const float> rgb) {
+        if (observer) observer(*chosen.layout, y0, rows, rgb);
+        projector.add_rows(y0, rows, rgb);
+      });
 
   io::CoeffDocument& doc = out.document;
   doc.kind = "radiance";
@@ -139,7 +183,7 @@ ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& ba
   for (const RotationSpec& r : rotations) {
     record_frame_rotation(doc, {r.text, r.matrix, "project", "texel directions"});
   }
-  doc.color_space = colours.front().record();
+  doc.color_space = m.colours.front().record();
   if (saturated > 0) {
     out.warnings.push_back(input.path + ": the colour conversion " + doc.color_space.input +
                            " -> " + doc.color_space.working + " took " +

@@ -10,11 +10,13 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "bake/layout_choice.h"
+#include "core/parallel.h"
 #include "core/rotation.h"
 #include "envmap/project.h"
 #include "envmap/texel_policy.h"
@@ -49,6 +51,12 @@ struct ProjectedMap {
   std::vector<std::string> notes;     ///< e.g. which layout was chosen and why
 };
 
+/// Sees every strip of float RGB rows [y0, y0 + rows) of the layout (for six face files,
+/// rows of the virtual 1x6 strip) after the texel policy and colour conversion, in
+/// ascending order on the calling thread, with the layout chosen for the map.
+using StripObserver =
+    std::function<void(const envmap::Layout& layout, int y0, int rows, std::span<const float> rgb)>;
+
 /// Projects the map at `input.path`. Throws shbake::Error for every failure, with a message
 /// naming the file and the stage (see io::ImageReader for the I/O cases); non-finite
 /// texels under NonFinitePolicy::error give Error(invalid_input) with their count and the
@@ -58,8 +66,16 @@ struct ProjectedMap {
 ///
 /// `rotations` are applied to the texel directions after options.axes and
 /// options.rotation, in order, and recorded in the document's frame and `rotations`
-/// (as is a non-identity options.rotation, as a matrix: step).
+/// (as is a non-identity options.rotation, as a matrix: step). `observer`, if set, sees
+/// each strip (in working-space values, after the texel policy) before it is projected.
 ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& options,
-                         std::span<const RotationSpec> rotations = {});
+                         std::span<const RotationSpec> rotations = {},
+                         const StripObserver& observer = {});
+
+/// Reads the map strip by strip exactly as project_map does (same files, layout choice,
+/// texel policy, colour conversion and errors) and shows every strip to `observer`,
+/// without projecting: the second streaming pass of stages that need the texels
+/// themselves. `exec` spreads the colour conversion (per texel: results do not depend on it).
+void scan_map(const MapInput& input, const StripObserver& observer, const Exec& exec = {});
 
 }  // namespace shbake::bake

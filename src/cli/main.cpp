@@ -49,6 +49,7 @@ int run(int argc, char** argv) {
   commands.push_back(setup_rotate(app));
   commands.push_back(setup_rotation_table(app));
   commands.push_back(setup_info(app));
+  commands.push_back(setup_irradiance(app));
 
   try {
     app.parse(argc, argv);

@@ -9,75 +9,11 @@
 #include "core/axes.h"
 #include "core/mat3.h"
 #include "core/error.h"
-#include "core/version.h"
 #include "io/json_text.h"
+#include "io/records.h"
 
 namespace shbake::io {
 namespace {
-
-Json matrix_json(const Mat3& m) {
-  Json a = Json::array();
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) a.push_back(m(i, j) + 0.0);  // no negative zeros
-  }
-  return a;
-}
-
-Json convention_block(const CoeffDocument& doc) {
-  const Axes a = Axes::parse(doc.axes);
-  Json frame;
-  frame["base"] = "openexr-envmap";
-  frame["base_description"] =
-      "right-handed, +Y up; lat-long image centre = +Z; moving right in a lat-long image "
-      "turns towards -X (OpenEXR ImfEnvmap)";
-  frame["axes"] = a.to_string();
-  double det = a.determinant();
-  if (doc.frame_rotation) {
-    frame["rotation"] = matrix_json(*doc.frame_rotation);
-    det *= determinant(*doc.frame_rotation) > 0 ? 1.0 : -1.0;
-  }
-  frame["handedness"] = det > 0 ? "right" : "left";
-  Json c;
-  c["basis"] = "real spherical harmonics";
-  c["normalization"] = "orthonormal";
-  c["condon_shortley_phase"] = false;
-  c["index"] = "l*(l+1)+m";
-  c["polar_axis"] = "+z";
-  c["azimuth"] = "atan2(y, x)";
-  c["frame"] = frame;
-  return c;
-}
-
-Json xy(Chromaticity c) { return Json::array({c.x, c.y}); }
-
-Json color_space_block(const ColorSpaceRecord& r) {
-  Json cs;
-  cs["working"] = r.working;
-  cs["input"] = r.input;
-  cs["input_source"] = r.input_source;
-  cs["conversion"] = r.conversion;
-  cs["config"] = portable_path(r.config);
-  cs["config_source"] = r.config_source;
-  if (!r.file_color_space.empty()) cs["file_color_space"] = r.file_color_space;
-  if (r.chromaticities) {
-    const Primaries& p = *r.chromaticities;
-    Json c;
-    c["red"] = xy(p.red);
-    c["green"] = xy(p.green);
-    c["blue"] = xy(p.blue);
-    c["white"] = xy(p.white);
-    cs["chromaticities"] = c;
-  }
-  if (r.matrix) {
-    Json m = Json::array();
-    for (int i = 0; i < 3; ++i) {
-      m.push_back(Json::array({(*r.matrix)(i, 0), (*r.matrix)(i, 1), (*r.matrix)(i, 2)}));
-    }
-    cs["matrix"] = m;
-  }
-  if (!r.ocio_ops.empty()) cs["ocio_ops"] = r.ocio_ops;
-  return cs;
-}
 
 [[noreturn]] void bad(const std::string& name, const std::string& what) {
   throw Error(ErrorKind::invalid_input, name + ": reading SH coefficients: " + what);
@@ -108,8 +44,8 @@ std::string format_coeff_json(const CoeffDocument& doc) {
   j["lmax"] = c.lmax();
   j["num_coeffs"] = c.size();
   j["channels"] = doc.channels;
-  j["color_space"] = color_space_block(doc.color_space);
-  j["convention"] = convention_block(doc);
+  j["color_space"] = color_space_json(doc.color_space);
+  j["convention"] = convention_json(doc.axes, doc.frame_rotation);
   j["units"] = doc.kind == "radiance"
                    ? "L_lm = integral over the sphere of L(w) Y_lm(w) dw, L in the input's "
                      "linear radiance units, w in steradians"
@@ -128,58 +64,10 @@ std::string format_coeff_json(const CoeffDocument& doc) {
     coeffs.push_back(std::move(row));
   }
   j["coefficients"] = std::move(coeffs);
-  if (doc.source) {
-    const SourceRecord& s = *doc.source;
-    Json src;
-    src["path"] = portable_path(s.path);
-    src["sha256"] = s.sha256;
-    src["width"] = s.width;
-    src["height"] = s.height;
-    src["subimage"] = s.subimage;
-    src["layout"] = s.layout;
-    src["layout_source"] = s.layout_source;
-    if (!s.cube_convention.empty()) src["cube_convention"] = s.cube_convention;
-    src["channels"] = s.channels;
-    if (!s.faces.empty()) {
-      Json faces = Json::array();
-      for (const FaceFileRecord& f : s.faces) {
-        Json face;
-        face["path"] = portable_path(f.path);
-        face["sha256"] = f.sha256;
-        faces.push_back(std::move(face));
-      }
-      src["faces"] = std::move(faces);
-    }
-    j["source"] = src;
-  }
-  if (doc.projection) {
-    const ProjectionRecord& p = *doc.projection;
-    Json pr;
-    pr["quadrature"] = "texel centres, exact texel solid angles, double accumulation";
-    pr["texels"] = p.texels;
-    pr["solid_angle_sum"] = p.solid_angle_sum;
-    pr["negative_values"] = p.negative_values;
-    pr["negative_policy"] = p.negative_policy;
-    pr["nonfinite_values"] = p.nonfinite_values;
-    pr["nonfinite_policy"] = p.nonfinite_policy;
-    j["projection"] = pr;
-  }
-  if (!doc.rotations.empty()) {
-    Json steps = Json::array();
-    for (const RotationStep& r : doc.rotations) {
-      Json step;
-      step["rotation"] = r.spec;
-      step["matrix"] = matrix_json(r.matrix);
-      step["applied_by"] = r.applied_by;
-      step["method"] = r.method;
-      steps.push_back(std::move(step));
-    }
-    j["rotations"] = std::move(steps);
-  }
-  Json tool;
-  tool["name"] = kToolName;
-  tool["version"] = kToolVersion;
-  j["tool"] = tool;
+  if (doc.source) j["source"] = source_json(*doc.source);
+  if (doc.projection) j["projection"] = projection_json(*doc.projection);
+  if (!doc.rotations.empty()) j["rotations"] = rotations_json(doc.rotations);
+  j["tool"] = tool_json();
   return to_json_text(j);
 }
 

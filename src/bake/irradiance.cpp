@@ -1,0 +1,296 @@
+// SPDX-License-Identifier: MIT
+#include "bake/irradiance.h"
+
+#include <cmath>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "core/constants.h"
+#include "core/error.h"
+#include "core/version.h"
+#include "io/files.h"
+#include "io/target_json.h"
+#include "sh/basis.h"
+#include "sh/irradiance.h"
+#include "sh/sphere_min.h"
+
+namespace shbake::bake {
+namespace {
+
+std::vector<double> minima(const sh::ShCoeffs& f, const Exec& exec) {
+  std::vector<double> out;
+  if (f.lmax() > sh::kMaxMinimumLmax) return out;
+  for (const auto& m : sh::sphere_minimum(f, exec)) out.push_back(m.value);
+  return out;
+}
+
+sh::ShCoeffs truncate(const sh::ShCoeffs& c, int lmax) {
+  sh::ShCoeffs out(lmax, c.channels());
+  for (int i = 0; i < out.size(); ++i) {
+    for (int ch = 0; ch < c.channels(); ++ch) out(i, ch) = c(i, ch);
+  }
+  return out;
+}
+
+void fill_from_map(const ProjectedMap& map, IrradianceBake& out) {
+  out.texels = map.texels;
+  out.warnings = map.warnings;
+  io::IrradianceDocument& doc = out.document;
+  doc.channels = map.document.channels;
+  doc.axes = map.document.axes;
+  doc.frame_rotation = map.document.frame_rotation;
+  doc.rotations = map.document.rotations;
+  doc.color_space = map.document.color_space;
+  doc.source = map.document.source;
+  doc.projection = map.document.projection;
+}
+
+}  // namespace
+
+IrradianceBake irradiance_with_sun(const MapInput& input, const IrradianceOptions& options,
+                                   const envmap::ProjectOptions& project) {
+  const envmap::SunOptions& sun = *options.sun;
+  envmap::LuminanceStats stats(sun.luminance_weights);
+  ProjectedMap map = project_map(input, project, {}, [&](const envmap::Layout& layout, int y0, int rows,
+                                                      std::span<const float> rgb) {
+    stats.add_rows(layout, y0, rows, rgb);
+  });
+  const double median = stats.median();
+  const double threshold = sun.threshold_ratio * median;
+  std::optional<envmap::SunFinder> finder;
+  scan_map(input, [&](const envmap::Layout& layout, int y0, int rows, std::span<const float> rgb) {
+    if (!finder) finder.emplace(layout, sun, threshold, stats.total_flux());
+    finder->add_rows(y0, rows, rgb);
+  }, project.exec);
+  envmap::SunSearch found = finder ? finder->finish() : envmap::SunSearch{};
+
+  // Subtract the sources' texels from the projection exactly as the projector added them.
+  sh::ShCoeffs& radiance = map.document.coeffs;
+  const sh::Basis basis(radiance.lmax());
+  std::vector<double> y(static_cast<std::size_t>(basis.size()));
+  IrradianceBake out;
+  fill_from_map(map, out);
+  for (const envmap::SunLight& light : found.lights) {
+    for (const envmap::SunTexel& t : light.texels) {
+      basis.eval(options.axes.apply(t.dir), y);
+      for (int c = 0; c < 3; ++c) {
+        const double r = t.omega * static_cast<double>(t.rgb[static_cast<std::size_t>(c)]);
+        for (int i = 0; i < radiance.size(); ++i) radiance(i, c) -= r * y[static_cast<std::size_t>(i)];
+      }
+    }
+    io::LightRecord rec;
+    rec.direction = options.axes.apply(light.direction);
+    rec.solid_angle = light.solid_angle;
+    rec.angular_radius = 2.0 * std::asin(std::sqrt(light.solid_angle / kFourPi));
+    rec.radiance = light.radiance;
+    rec.irradiance = light.irradiance;
+    rec.texels = static_cast<std::int64_t>(light.texels.size());
+    rec.flux_fraction = light.flux_fraction;
+    out.document.lights.push_back(rec);
+  }
+  io::SunExtractionRecord record;
+  record.threshold_ratio = sun.threshold_ratio;
+  record.min_flux_fraction = sun.min_flux_fraction;
+  record.max_solid_angle_fraction = sun.max_solid_angle_fraction;
+  record.luminance_weights = sun.luminance_weights;
+  record.median_luminance = median;
+  record.threshold = threshold;
+  record.total_flux = stats.total_flux();
+  record.candidate_texels = found.candidate_texels;
+  record.components = found.components;
+  out.document.sun_extraction = record;
+  out.radiance = finish_irradiance(radiance, options, out.document);
+  return out;
+}
+
+sh::ShCoeffs finish_irradiance(const sh::ShCoeffs& radiance, const IrradianceOptions& options,
+                               io::IrradianceDocument& doc) {
+  const int lmax = radiance.lmax();
+  const double scale = options.divide_by_pi ? 1.0 / kPi : 1.0;
+  sh::ShCoeffs e = sh::irradiance_from_radiance(radiance);
+  if (options.divide_by_pi) {
+    for (double& v : e.data()) v *= scale;
+  }
+
+  io::WindowRecord& w = doc.window;
+  const sh::WindowSpec& spec = options.window;
+  w.name = std::string(sh::window_name(spec.kind));
+  w.min_before = minima(e, options.exec);
+  std::vector<double> h;
+  switch (spec.kind) {
+    case sh::WindowKind::none:
+      h = sh::window_weights(spec, lmax);
+      break;
+    case sh::WindowKind::hann:
+    case sh::WindowKind::lanczos:
+    case sh::WindowKind::sinc4:
+      h = sh::window_weights(spec, lmax);
+      w.width = sh::resolved_width(spec, lmax);
+      w.applied = true;
+      break;
+    case sh::WindowKind::gaussian:
+      h = sh::window_weights(spec, lmax);
+      w.strength = sh::resolved_strength(spec, lmax);
+      w.applied = true;
+      break;
+    case sh::WindowKind::nonnegative: {
+      const sh::NonNegativeWindow nn = sh::nonnegative_window(e, options.exec);
+      h = nn.weights;
+      w.family = "sinc4";
+      w.applied = nn.needed;
+      if (nn.needed) w.width = 1.0 / nn.s;
+      break;
+    }
+  }
+  w.weights = h;
+  w.rms_change = sh::window_rms_change(e, h);
+  sh::ShCoeffs windowed_radiance = radiance;
+  sh::scale_bands(windowed_radiance, h);
+  sh::scale_bands(e, h);
+  w.min_after = w.applied ? minima(e, options.exec) : w.min_before;
+
+  doc.kind = options.divide_by_pi ? io::kKindIrradianceOverPi : io::kKindIrradiance;
+  doc.coeffs = e;
+  doc.matrices.clear();
+  if (lmax >= 2) {
+    for (int ch = 0; ch < e.channels(); ++ch) {
+      doc.matrices.push_back(sh::irradiance_matrix(windowed_radiance, ch, scale));
+    }
+  }
+  return windowed_radiance;
+}
+
+IrradianceBake irradiance_from_map(const MapInput& input, const IrradianceOptions& options) {
+  envmap::ProjectOptions project;
+  project.lmax = options.lmax;
+  project.axes = options.axes;
+  project.exec = options.exec;
+  if (options.sun) return irradiance_with_sun(input, options, project);
+  ProjectedMap map = project_map(input, project);
+  IrradianceBake out;
+  fill_from_map(map, out);
+  out.radiance = finish_irradiance(map.document.coeffs, options, out.document);
+  return out;
+}
+
+IrradianceBake irradiance_from_coeff_file(const std::string& path, const IrradianceOptions& options) {
+  if (options.sun) {
+    throw Error(ErrorKind::invalid_argument,
+                path + ": --extract-sun needs the map's texels; give the environment map, not a "
+                       "coefficient file");
+  }
+  if (!options.axes.is_identity()) {
+    throw Error(ErrorKind::invalid_argument,
+                path + ": --axes applies when projecting a map; a coefficient file keeps the frame "
+                       "it was projected in");
+  }
+  const std::string text = io::read_text_file(path);
+  const io::CoeffDocument radiance = io::parse_coeff_json(text, path);
+  if (radiance.kind != "radiance") {
+    throw Error(ErrorKind::invalid_input, path + ": reading SH coefficients: kind is '" +
+                                              radiance.kind + "', expected radiance");
+  }
+  if (radiance.coeffs.lmax() < options.lmax) {
+    throw Error(ErrorKind::invalid_input,
+                path + ": reading SH coefficients: the file has lmax " +
+                    std::to_string(radiance.coeffs.lmax()) + ", lower than the requested --lmax " +
+                    std::to_string(options.lmax));
+  }
+  IrradianceBake out;
+  io::IrradianceDocument& doc = out.document;
+  doc.channels = radiance.channels;
+  doc.axes = radiance.axes;
+  doc.frame_rotation = radiance.frame_rotation;
+  doc.rotations = radiance.rotations;
+  doc.color_space = radiance.color_space;
+  io::InputRecord in;
+  in.path = path;
+  in.sha256 = io::sha256_file(path);
+  in.format = io::kCoeffFormat;
+  in.kind = radiance.kind;
+  doc.input = in;
+  out.radiance = finish_irradiance(truncate(radiance.coeffs, options.lmax), options, doc);
+  return out;
+}
+
+void check_request(const IrradianceOptions& options, const TargetRequest& request, bool shader) {
+  const targets::TargetInfo& info = targets::target_info(request.target);
+  const bool keeps_frame = request.target == targets::Target::native ||
+                           request.target == targets::Target::directx;
+  if (!keeps_frame && !options.axes.is_identity()) {
+    throw Error(ErrorKind::invalid_argument,
+                "--axes and --target " + std::string(info.name) +
+                    " both choose the frame; use --target-axes to change the engine frame");
+  }
+  if (request.target == targets::Target::native && request.axes) {
+    throw Error(ErrorKind::invalid_argument,
+                "--target-axes applies to engine targets; use --axes for the native frame");
+  }
+  if (request.target != targets::Target::native) {
+    if (options.lmax > info.max_lmax) {
+      throw Error(ErrorKind::invalid_argument, "--target " + std::string(info.name) + " holds lmax <= " +
+                                                   std::to_string(info.max_lmax) + ", not " +
+                                                   std::to_string(options.lmax));
+    }
+    if (request.target == targets::Target::directx && options.lmax < 1) {
+      throw Error(ErrorKind::invalid_argument,
+                  "--target directx: DirectXMath SH orders are 2..6 bands, i.e. lmax 1..5");
+    }
+    if (options.divide_by_pi && !info.honours_divide_by_pi) {
+      throw Error(ErrorKind::invalid_argument, "--divide-by-pi: the " + std::string(info.name) +
+                                                   " target's quantity is fixed (" + std::string(info.quantity) + ")");
+    }
+  }
+  if (shader && options.lmax > 2) {
+    throw Error(ErrorKind::invalid_argument,
+                "--shader: snippets hold the l <= 2 irradiance (9 coefficients); use --lmax 2 or less");
+  }
+}
+
+targets::EngineData engine_data(const IrradianceBake& bake, const IrradianceOptions& options,
+                                const TargetRequest& request) {
+  const targets::TargetInfo& info = targets::target_info(request.target);
+  check_request(options, request, false);
+  if (bake.radiance.channels() != 3) {
+    throw Error(ErrorKind::invalid_input,
+                "--target " + std::string(info.name) + ": engine formats and shader snippets hold R, G, B; the input has " +
+                    std::to_string(bake.radiance.channels()) + " channel(s)");
+  }
+  targets::TargetInput in;
+  in.radiance = bake.radiance;
+  in.axes = bake.document.axes;
+  in.divide_by_pi = options.divide_by_pi;
+  in.lights = bake.document.lights;
+  return targets::convert(request.target, in, request.axes);
+}
+
+std::string output_text(const IrradianceBake& bake, const IrradianceOptions& options,
+                        const TargetRequest& request) {
+  if (request.target == targets::Target::native) {
+    check_request(options, request, false);
+    return io::format_irradiance_json(bake.document);
+  }
+  std::string name = "environment";
+  if (bake.document.source) name = std::filesystem::path(bake.document.source->path).stem().string();
+  if (bake.document.input) name = std::filesystem::path(bake.document.input->path).stem().string();
+  return io::format_target(engine_data(bake, options, request), bake.document, name);
+}
+
+std::string shader_text(const IrradianceBake& bake, const IrradianceOptions& options,
+                        const TargetRequest& request, io::ShaderLanguage language) {
+  const targets::EngineData data = engine_data(bake, options, request);
+  const targets::TargetInfo& info = targets::target_info(request.target);
+  std::string source = "a coefficient file";
+  if (bake.document.source) source = io::portable_path(bake.document.source->path);
+  if (bake.document.input) source = io::portable_path(bake.document.input->path);
+  std::string description = "shbake " + std::string(kToolVersion) + " irradiance of " + source + "\n";
+  description += "target " + std::string(info.name) + ": evaluates " +
+                 (data.scale == 1.0 ? std::string("E(n), irradiance") : std::string("E(n)/pi, Lambertian radiance for albedo 1")) + "\n";
+  description += "frame: " + std::string(info.frame) + "; from shbake's frame by --axes " + data.frame_axes + "\n";
+  description += "window " + bake.document.window.name + ", " + std::to_string(bake.document.lights.size()) +
+                 " analytic light(s)";
+  return io::format_shader(targets::shader_data(data), language, description);
+}
+
+}  // namespace shbake::bake

@@ -1,0 +1,89 @@
+// SPDX-License-Identifier: MIT
+// From an environment map or a radiance coefficient file to irradiance: E_lm = A_l L_lm
+// (or E_lm / pi), an optional window, the Ramamoorthi-Hanrahan matrices and, for maps,
+// optional extraction of compact bright sources as analytic lights.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bake/project_map.h"
+#include "core/axes.h"
+#include "core/parallel.h"
+#include "envmap/sun.h"
+#include "io/coeff_json.h"
+#include "io/irradiance_json.h"
+#include "io/shader_text.h"
+#include "sh/window.h"
+#include "targets/targets.h"
+
+namespace shbake::bake {
+
+struct IrradianceOptions {
+  int lmax = 2;
+  Axes axes;                 ///< frame of map inputs (coefficient files keep their own)
+  Exec exec;
+  bool divide_by_pi = false; ///< write E / pi (kind irradiance_over_pi) instead of E
+  sh::WindowSpec window;
+  /// Extract compact bright sources as analytic lights (maps only; envmap/sun.h).
+  std::optional<envmap::SunOptions> sun;
+};
+
+struct IrradianceBake {
+  io::IrradianceDocument document;
+  /// L_lm after the window (and sun removal): what engine targets convert from.
+  sh::ShCoeffs radiance{0, 3};
+  envmap::TexelReport texels;
+  std::vector<std::string> warnings;
+};
+
+/// Projects the map at input.path (bake::project_map) and derives the irradiance. With
+/// options.sun the map is read a second time (streaming both times): pass 1 projects it and
+/// measures the median luminance and flux, pass 2 finds the sources; their texels are then
+/// subtracted from the projection (the removed texels count as zero radiance) and each
+/// becomes a light of the document.
+IrradianceBake irradiance_from_map(const MapInput& input, const IrradianceOptions& options);
+
+/// irradiance_from_map with options.sun set (exposed for tests).
+IrradianceBake irradiance_with_sun(const MapInput& input, const IrradianceOptions& options,
+                                   const envmap::ProjectOptions& project);
+
+/// Irradiance from the radiance coefficient file at `path` (io::parse_coeff_json). Its
+/// kind must be radiance and its lmax at least options.lmax (higher degrees are dropped).
+/// Throws Error(invalid_input) naming the file otherwise, Error(invalid_argument) when
+/// options ask for what needs a map (sun extraction, --axes).
+IrradianceBake irradiance_from_coeff_file(const std::string& path, const IrradianceOptions& options);
+
+/// The shared last stage: window, irradiance, matrices, window record. `radiance` holds L_lm
+/// of the map (or its residual after sun extraction) at options.lmax. Returns the windowed
+/// radiance.
+sh::ShCoeffs finish_irradiance(const sh::ShCoeffs& radiance, const IrradianceOptions& options,
+                               io::IrradianceDocument& doc);
+
+struct TargetRequest {
+  targets::Target target = targets::Target::native;
+  std::optional<Axes> axes;  ///< replaces the target's preset frame (base -> engine)
+};
+
+/// Checks option mixes before any work is done, with the errors output_text and shader_text
+/// would give (Error(invalid_argument)): --axes with an engine target, --target-axes with
+/// native, an lmax the target cannot hold, --divide-by-pi for a fixed quantity, a shader
+/// above lmax 2.
+void check_request(const IrradianceOptions& options, const TargetRequest& request, bool shader);
+
+/// The engine numbers for `request` (targets::convert on the bake's radiance and lights).
+targets::EngineData engine_data(const IrradianceBake& bake, const IrradianceOptions& options,
+                                const TargetRequest& request);
+
+/// The primary output: the irradiance JSON for the native target, else the engine file
+/// (io/target_json.h). Throws Error(invalid_argument) for option mixes the target refuses.
+std::string output_text(const IrradianceBake& bake, const IrradianceOptions& options,
+                        const TargetRequest& request);
+
+/// A GLSL or HLSL snippet evaluating what `request`'s target evaluates (io/shader_text.h).
+/// Throws Error(invalid_argument) above lmax 2.
+std::string shader_text(const IrradianceBake& bake, const IrradianceOptions& options,
+                        const TargetRequest& request, io::ShaderLanguage language);
+
+}  // namespace shbake::bake

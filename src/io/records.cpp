@@ -1,0 +1,141 @@
+// SPDX-License-Identifier: MIT
+#include "io/records.h"
+
+#include <cmath>
+
+#include "core/axes.h"
+#include "core/colorimetry.h"
+#include "core/mat3.h"
+#include "core/error.h"
+#include "core/version.h"
+
+namespace shbake::io {
+
+Json matrix_json(const Mat3& m) {
+  Json a = Json::array();
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) a.push_back(m(i, j) + 0.0);  // no negative zeros
+  }
+  return a;
+}
+
+Json convention_json(const std::string& axes, const std::optional<Mat3>& frame_rotation) {
+  const Axes a = Axes::parse(axes);
+  Json frame;
+  frame["base"] = "openexr-envmap";
+  frame["base_description"] =
+      "right-handed, +Y up; lat-long image centre = +Z; moving right in a lat-long image "
+      "turns towards -X (OpenEXR ImfEnvmap)";
+  frame["axes"] = a.to_string();
+  double det = a.determinant();
+  if (frame_rotation) {
+    frame["rotation"] = matrix_json(*frame_rotation);
+    det *= determinant(*frame_rotation) > 0 ? 1.0 : -1.0;
+  }
+  frame["handedness"] = det > 0 ? "right" : "left";
+  Json c;
+  c["basis"] = "real spherical harmonics";
+  c["normalization"] = "orthonormal";
+  c["condon_shortley_phase"] = false;
+  c["index"] = "l*(l+1)+m";
+  c["polar_axis"] = "+z";
+  c["azimuth"] = "atan2(y, x)";
+  c["frame"] = frame;
+  return c;
+}
+
+namespace {
+Json xy(Chromaticity c) { return Json::array({c.x, c.y}); }
+}  // namespace
+
+Json color_space_json(const ColorSpaceRecord& r) {
+  Json cs;
+  cs["working"] = r.working;
+  cs["input"] = r.input;
+  cs["input_source"] = r.input_source;
+  cs["conversion"] = r.conversion;
+  cs["config"] = portable_path(r.config);
+  cs["config_source"] = r.config_source;
+  if (!r.file_color_space.empty()) cs["file_color_space"] = r.file_color_space;
+  if (r.chromaticities) {
+    const Primaries& p = *r.chromaticities;
+    Json c;
+    c["red"] = xy(p.red);
+    c["green"] = xy(p.green);
+    c["blue"] = xy(p.blue);
+    c["white"] = xy(p.white);
+    cs["chromaticities"] = c;
+  }
+  if (r.matrix) {
+    Json m = Json::array();
+    for (int i = 0; i < 3; ++i) {
+      m.push_back(Json::array({(*r.matrix)(i, 0), (*r.matrix)(i, 1), (*r.matrix)(i, 2)}));
+    }
+    cs["matrix"] = m;
+  }
+  if (!r.ocio_ops.empty()) cs["ocio_ops"] = r.ocio_ops;
+  return cs;
+}
+
+Json source_json(const SourceRecord& s) {
+  Json src;
+  src["path"] = portable_path(s.path);
+  src["sha256"] = s.sha256;
+  src["width"] = s.width;
+  src["height"] = s.height;
+  src["subimage"] = s.subimage;
+  src["layout"] = s.layout;
+  src["layout_source"] = s.layout_source;
+  if (!s.cube_convention.empty()) src["cube_convention"] = s.cube_convention;
+  src["channels"] = s.channels;
+  if (!s.faces.empty()) {
+    Json faces = Json::array();
+    for (const FaceFileRecord& f : s.faces) {
+      Json face;
+      face["path"] = portable_path(f.path);
+      face["sha256"] = f.sha256;
+      faces.push_back(std::move(face));
+    }
+    src["faces"] = std::move(faces);
+  }
+  return src;
+}
+
+Json projection_json(const ProjectionRecord& p) {
+  Json pr;
+  pr["quadrature"] = "texel centres, exact texel solid angles, double accumulation";
+  pr["texels"] = p.texels;
+  pr["solid_angle_sum"] = p.solid_angle_sum;
+  pr["negative_values"] = p.negative_values;
+  pr["negative_policy"] = p.negative_policy;
+  pr["nonfinite_values"] = p.nonfinite_values;
+  pr["nonfinite_policy"] = p.nonfinite_policy;
+  return pr;
+}
+
+Json rotations_json(const std::vector<RotationStep>& rotations) {
+  Json steps = Json::array();
+  for (const RotationStep& r : rotations) {
+    Json step;
+    step["rotation"] = r.spec;
+    step["matrix"] = matrix_json(r.matrix);
+    step["applied_by"] = r.applied_by;
+    step["method"] = r.method;
+    steps.push_back(std::move(step));
+  }
+  return steps;
+}
+
+Json tool_json() {
+  Json tool;
+  tool["name"] = kToolName;
+  tool["version"] = kToolVersion;
+  return tool;
+}
+
+Json finite_number(double v, const std::string& what) {
+  if (!std::isfinite(v)) throw Error(ErrorKind::internal, "JSON output: " + what + " is not finite");
+  return Json(v);
+}
+
+}  // namespace shbake::io

@@ -1,0 +1,247 @@
+// SPDX-License-Identifier: MIT
+// `shbake irradiance` end to end: the real binary on the bundled sample and on coefficient
+// files written by `shbake project`.
+#include <catch2/catch.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+#include "cli/exit_codes.h"
+#include "support/maps.h"
+#include "support/run.h"
+#include "support/schema.h"
+#include "support/temp_dir.h"
+
+namespace t = shbake::test;
+using shbake::cli::ExitCode;
+
+namespace {
+
+std::string sample_map() { return t::source_dir() + "/data/sample/studio.exr"; }
+
+nlohmann::json run_json(const std::vector<std::string>& args) {
+  const t::RunResult r = t::run_shbake(args);
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  SHBAKE_CHECK_SCHEMA(r.out, "irradiance.schema.json");
+  return nlohmann::json::parse(r.out);
+}
+
+}  // namespace
+
+TEST_CASE("irradiance writes schema-valid JSON, identical for --threads 1 and 2", "[cli][irradiance]") {
+  t::TempDir dir;
+  const std::string one = dir.file("one.json"), two = dir.file("two.json");
+  for (const auto& [out, threads] : std::vector<std::pair<std::string, std::string>>{{one, "1"}, {two, "2"}}) {
+    const t::RunResult r = t::run_shbake({"irradiance", sample_map(), "-o", out, "--lmax", "4",
+                                          "--threads", threads, "--window", "nonnegative"});
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.out.empty());
+  }
+  const std::string text = t::read_bytes(one);
+  CHECK(text == t::read_bytes(two));
+  SHBAKE_CHECK_SCHEMA(text, "irradiance.schema.json");
+  const auto j = nlohmann::json::parse(text);
+  CHECK(j["kind"] == "irradiance");
+  CHECK(j["coefficients"].size() == 25);
+  CHECK(j["matrices"]["R"].size() == 4);
+  CHECK(j["source"]["layout"] == "latlong");
+  CHECK(dir.entries().size() == 2);
+}
+
+TEST_CASE("irradiance of a coefficient file equals irradiance of the map", "[cli][irradiance]") {
+  // At the same lmax the coefficient file holds the map's radiance coefficients exactly
+  // (shortest round-trip numbers), so both routes give the same bits. A file of lmax 6 was
+  // summed over a different number of lanes (a function of lmax), so its first 9
+  // coefficients differ from the lmax 2 ones by rounding only: 1e-13 of L00.
+  t::TempDir dir;
+  const std::string coeffs2 = dir.file("sky2.sh.json"), coeffs6 = dir.file("sky6.sh.json");
+  REQUIRE(t::run_shbake({"project", sample_map(), "-o", coeffs2, "--lmax", "2"}).exit_code == 0);
+  REQUIRE(t::run_shbake({"project", sample_map(), "-o", coeffs6, "--lmax", "6"}).exit_code == 0);
+  const auto from_map = run_json({"irradiance", sample_map(), "-o", "-", "--divide-by-pi"});
+  const auto from_file = run_json({"irradiance", coeffs2, "-o", "-", "--divide-by-pi"});
+  CHECK(from_file["kind"] == "irradiance_over_pi");
+  CHECK(from_file["coefficients"] == from_map["coefficients"]);
+  CHECK(from_file["matrices"] == from_map["matrices"]);
+  CHECK(from_file["input"]["kind"] == "radiance");
+  CHECK(from_file.find("source") == from_file.end());
+  const auto truncated = run_json({"irradiance", coeffs6, "-o", "-", "--divide-by-pi"});
+  const double scale = from_map["coefficients"][0][0].get<double>();
+  for (std::size_t i = 0; i < 9; ++i) {
+    for (std::size_t c = 0; c < 3; ++c) {
+      CHECK(std::fabs(truncated["coefficients"][i][c].get<double>() - from_map["coefficients"][i][c].get<double>()) <=
+            1e-13 * scale);
+    }
+  }
+  // E / pi: the constant term of a map's irradiance over pi is L00 (A_0 = pi).
+  const auto radiance = nlohmann::json::parse(t::read_bytes(coeffs2));
+  CHECK(from_file["coefficients"][0][0].get<double>() ==
+        Approx(radiance["coefficients"][0][0].get<double>()).epsilon(1e-15));
+}
+
+TEST_CASE("irradiance of a rotated coefficient file keeps the rotation record", "[cli][irradiance][rotation]") {
+  // A_l scales whole bands, so it commutes with rotation: the irradiance of rotated
+  // radiance is A_l times the rotated radiance (A_0 = pi, A_1 = 2 pi / 3, A_2 = pi / 4,
+  // closed forms). Both sides are one multiplication of the same doubles: 4 ulp.
+  constexpr double kProductTolerance = 1e-15;
+  t::TempDir dir;
+  const std::string coeffs = dir.file("sky.sh.json"), turned = dir.file("turned.sh.json");
+  REQUIRE(t::run_shbake({"project", sample_map(), "-o", coeffs, "--lmax", "2"}).exit_code == 0);
+  const t::RunResult r =
+      t::run_shbake({"rotate", coeffs, "-o", turned, "--rotation", "axis-angle-deg:0,1,0,30"});
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const auto irr = run_json({"irradiance", turned, "-o", "-"});
+  const auto rad = nlohmann::json::parse(t::read_bytes(turned));
+  CHECK(irr["convention"]["frame"] == rad["convention"]["frame"]);
+  REQUIRE(irr["rotations"].size() == 1);
+  CHECK(irr["rotations"] == rad["rotations"]);
+  const double a[3] = {M_PI, 2 * M_PI / 3, M_PI / 4};
+  for (int l = 0; l <= 2; ++l) {
+    for (int i = l * l; i < (l + 1) * (l + 1); ++i) {
+      for (std::size_t c = 0; c < 3; ++c) {
+        const double expected = a[l] * rad["coefficients"][static_cast<std::size_t>(i)][c].get<double>();
+        CHECK(irr["coefficients"][static_cast<std::size_t>(i)][c].get<double>() ==
+              Approx(expected).epsilon(kProductTolerance).margin(1e-300));
+      }
+    }
+  }
+}
+
+TEST_CASE("irradiance rejects unusable coefficient files and option mixes", "[cli][irradiance]") {
+  t::TempDir dir;
+  const std::string coeffs = dir.file("sky.sh.json");
+  REQUIRE(t::run_shbake({"project", sample_map(), "-o", coeffs, "--lmax", "1"}).exit_code == 0);
+  const std::string out = dir.file("out.json");
+
+  t::RunResult r = t::run_shbake({"irradiance", coeffs, "-o", out});  // lmax 2 > 1
+  CHECK(r.exit_code == static_cast<int>(ExitCode::invalid_input));
+  CHECK(r.err.find("lmax 1") != std::string::npos);
+
+  r = t::run_shbake({"irradiance", coeffs, "-o", out, "--lmax", "1", "--axes=-x,-y,z"});
+  CHECK(r.exit_code == static_cast<int>(ExitCode::usage));
+
+  const std::string bad = dir.file("bad.json");
+  t::write_bytes(bad, "{\"format\": \"something else\"}");
+  r = t::run_shbake({"irradiance", bad, "-o", out});
+  CHECK(r.exit_code == static_cast<int>(ExitCode::invalid_input));
+  CHECK(r.err.find("bad.json") != std::string::npos);
+
+  r = t::run_shbake({"irradiance", sample_map(), "-o", out, "--window", "triangle"});
+  CHECK(r.exit_code == static_cast<int>(ExitCode::usage));
+  CHECK(dir.entries().size() == 2);  // no output was written
+}
+
+TEST_CASE("irradiance --target writes every engine format", "[cli][irradiance][targets]") {
+  t::TempDir dir;
+  for (const char* target : {"three", "unity", "unreal", "godot", "babylon", "gltf", "directx"}) {
+    INFO(target);
+    const std::string native = dir.file(std::string(target) + ".native.json");
+    const t::RunResult r = t::run_shbake({"irradiance", sample_map(), "-o", "-", "--target", target,
+                                          "--native-output", native});
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    SHBAKE_CHECK_SCHEMA(r.out, "irradiance-targets.schema.json");
+    SHBAKE_CHECK_SCHEMA(t::read_bytes(native), "irradiance.schema.json");
+    CHECK(r.out.find("\"target\": \"" + std::string(target) + "\"") != std::string::npos);
+  }
+  const t::RunResult f = t::run_shbake({"irradiance", sample_map(), "-o", "-", "--target", "filament"});
+  REQUIRE(f.exit_code == 0);
+  CHECK(std::count(f.out.begin(), f.out.end(), '\n') == 9);
+  CHECK(f.out.find("); // L00, irradiance, pre-scaled base\n") != std::string::npos);
+  CHECK(f.out.find("); // L22, irradiance, pre-scaled base\n") != std::string::npos);
+  // --target-axes replaces the preset frame and is recorded.
+  const t::RunResult o = t::run_shbake({"irradiance", sample_map(), "-o", "-", "--target", "three",
+                                        "--target-axes=x,y,z"});
+  REQUIRE(o.exit_code == 0);
+  CHECK(nlohmann::json::parse(o.out)["object"]["userData"]["shbake"]["frame"]["axes"] == "x,y,z");
+}
+
+TEST_CASE("irradiance --target refuses option mixes it cannot honour", "[cli][irradiance][targets]") {
+  t::TempDir dir;
+  const std::string out = dir.file("out.json");
+  const std::vector<std::vector<std::string>> cases = {
+      {"--target", "unity", "--axes=x,z,-y"},
+      {"--target", "three", "--divide-by-pi"},
+      {"--target", "filament", "--lmax", "3"},
+      {"--target", "native", "--target-axes=x,y,z"},
+      {"--target", "directx", "--lmax", "6"},
+  };
+  for (const auto& extra : cases) {
+    std::vector<std::string> args = {"irradiance", sample_map(), "-o", out};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const t::RunResult r = t::run_shbake(args);
+    INFO(extra[1] << " " << (extra.size() > 2 ? extra[2] : ""));
+    CHECK(r.exit_code == static_cast<int>(ExitCode::usage));
+  }
+  CHECK(dir.entries().empty());
+}
+
+TEST_CASE("irradiance --extract-sun is schema-valid and identical for --threads 1 and 2",
+          "[cli][irradiance][sun]") {
+  t::TempDir dir;
+  // A synthetic sky with a 1e5 sun (2 texels of 4.8e-5 sr at this size).
+  const std::string map = dir.file("sun.exr");
+  t::write_image(map, 512, 256, t::render_latlong(512, 256, [](shbake::Vec3 d) {
+    const double v = d.z > 0.9999 ? 1e5 : (d.y > 0 ? 1.0 : 0.2);
+    return t::Rgb{v, v * 0.9, v * 0.8};
+  }));
+  std::string text[2];
+  for (int k = 0; k < 2; ++k) {
+    const t::RunResult r = t::run_shbake({"irradiance", map, "-o", "-", "--extract-sun", "--threads",
+                                          k == 0 ? "1" : "2", "--sun-threshold", "500"});
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    text[k] = r.out;
+  }
+  CHECK(text[0] == text[1]);
+  SHBAKE_CHECK_SCHEMA(text[0], "irradiance.schema.json");
+  const auto j = nlohmann::json::parse(text[0]);
+  REQUIRE(j["lights"].size() == 1);
+  CHECK(j["lights"][0]["direction"][2].get<double>() > 0.9999);
+  CHECK(j["sun_extraction"]["threshold_ratio"] == 500.0);
+  // Engine targets carry the light, in the engine frame (three: base +Z is engine +X).
+  const t::RunResult three = t::run_shbake({"irradiance", map, "-o", "-", "--extract-sun", "--target", "three"});
+  REQUIRE(three.exit_code == 0);
+  const auto tj = nlohmann::json::parse(three.out);
+  CHECK(tj["object"]["userData"]["shbake"]["lights"][0]["direction"][0].get<double>() > 0.9999);
+
+  // A coefficient file has no texels to extract from.
+  const std::string coeffs = dir.file("sun.sh.json");
+  REQUIRE(t::run_shbake({"project", map, "-o", coeffs}).exit_code == 0);
+  const t::RunResult r = t::run_shbake({"irradiance", coeffs, "-o", dir.file("x.json"), "--extract-sun"});
+  CHECK(r.exit_code == static_cast<int>(ExitCode::usage));
+}
+
+TEST_CASE("irradiance above the searchable lmax and of one-channel files", "[cli][irradiance]") {
+  t::TempDir dir;
+  // A tiny map keeps the degree-130 projection cheap.
+  const std::string map = dir.file("tiny.exr");
+  t::write_image(map, 16, 8, t::render_latlong(16, 8, [](shbake::Vec3 d) { return t::Rgb{1 + d.y, 1, 1}; }));
+  const std::string coeffs = dir.file("tiny.sh.json");
+  REQUIRE(t::run_shbake({"project", map, "-o", coeffs, "--lmax", "130"}).exit_code == 0);
+  const auto j = run_json({"irradiance", coeffs, "-o", "-", "--lmax", "130"});
+  CHECK(j["window"].find("min_before") == j["window"].end());  // not searched above lmax 128
+  CHECK(j["coefficients"].size() == 131u * 131u);
+  const t::RunResult r = t::run_shbake({"irradiance", coeffs, "-o", dir.file("x.json"), "--lmax", "130",
+                                        "--window", "nonnegative"});
+  CHECK(r.exit_code == static_cast<int>(ExitCode::unsupported));
+
+  // One channel: fine natively, refused by engine formats (they hold R, G, B).
+  auto c = nlohmann::json::parse(t::read_bytes(coeffs));
+  nlohmann::json single = c;
+  single["channels"] = {"Y"};
+  single["coefficients"] = nlohmann::json::array();
+  for (std::size_t i = 0; i < 9; ++i) single["coefficients"].push_back({c["coefficients"][i][0]});
+  single["lmax"] = 2;
+  single["num_coeffs"] = 9;
+  const std::string mono = dir.file("mono.sh.json");
+  t::write_bytes(mono, single.dump());
+  const auto m = run_json({"irradiance", mono, "-o", "-"});
+  CHECK(m["matrices"].contains("Y"));
+  CHECK(t::run_shbake({"irradiance", mono, "-o", dir.file("y.json"), "--target", "unity"}).exit_code ==
+        static_cast<int>(ExitCode::invalid_input));
+}
