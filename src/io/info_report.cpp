@@ -4,9 +4,9 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "core/version.h"
 #include "io/coeff_json.h"
 #include "io/json_text.h"
+#include "io/records.h"
 
 namespace shbake::io {
 namespace {
@@ -116,10 +116,7 @@ std::string format_info_json(const InfoDocument& info) {
       "policy, exact texel solid angles of the layout";
   j["radiance"] = std::move(radiance);
 
-  Json tool;
-  tool["name"] = kToolName;
-  tool["version"] = kToolVersion;
-  j["tool"] = tool;
+  j["tool"] = tool_json();
   return to_json_text(j);
 }
 

@@ -19,6 +19,17 @@ Json matrix_json(const Mat3& m) {
   return a;
 }
 
+Json basis_json() {
+  Json c;
+  c["basis"] = "real spherical harmonics";
+  c["normalization"] = "orthonormal";
+  c["condon_shortley_phase"] = false;
+  c["index"] = "l*(l+1)+m";
+  c["polar_axis"] = "+z";
+  c["azimuth"] = "atan2(y, x)";
+  return c;
+}
+
 Json convention_json(const std::string& axes, const std::optional<Mat3>& frame_rotation) {
   const Axes a = Axes::parse(axes);
   Json frame;
@@ -33,13 +44,7 @@ Json convention_json(const std::string& axes, const std::optional<Mat3>& frame_r
     det *= determinant(*frame_rotation) > 0 ? 1.0 : -1.0;
   }
   frame["handedness"] = det > 0 ? "right" : "left";
-  Json c;
-  c["basis"] = "real spherical harmonics";
-  c["normalization"] = "orthonormal";
-  c["condon_shortley_phase"] = false;
-  c["index"] = "l*(l+1)+m";
-  c["polar_axis"] = "+z";
-  c["azimuth"] = "atan2(y, x)";
+  Json c = basis_json();
   c["frame"] = frame;
   return c;
 }

@@ -16,6 +16,9 @@ namespace shbake::io {
 
 /// Row-major 3x3 as 9 numbers, without negative zeros.
 Json matrix_json(const Mat3& m);
+/// Basis, normalisation, phase, index, polar axis and azimuth: the start of every
+/// `convention` block.
+Json basis_json();
 /// The `convention` block: basis, phase, index, polar axis and the frame given by `axes`
 /// followed by `frame_rotation` (recorded, and counted in the handedness).
 Json convention_json(const std::string& axes, const std::optional<Mat3>& frame_rotation = {});

@@ -7,8 +7,8 @@
 
 #include "core/error.h"
 #include "core/sha256.h"
-#include "core/version.h"
 #include "io/json_text.h"
+#include "io/records.h"
 
 namespace shbake::io {
 namespace {
@@ -38,22 +38,8 @@ std::size_t align(std::size_t n) {
   return (n + kSidecarAlignment - 1) / kSidecarAlignment * kSidecarAlignment;
 }
 
-Json matrix_json(const Mat3& m) {
-  Json a = Json::array();
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) a.push_back(m(i, j) + 0.0);
-  }
-  return a;
-}
-
 Json convention() {
-  Json c;
-  c["basis"] = "real spherical harmonics";
-  c["normalization"] = "orthonormal";
-  c["condon_shortley_phase"] = false;
-  c["index"] = "l*(l+1)+m";
-  c["polar_axis"] = "+z";
-  c["azimuth"] = "atan2(y, x)";
+  Json c = basis_json();
   c["rotation"] =
       "g = D(M) f with g(w) = f(M^T w): the coefficients of the same environment in "
       "coordinates w' = M w; D is block diagonal, D^l_mn maps input coefficient (l, n) to "
@@ -177,10 +163,7 @@ EncodedTable encode_rotation_table(const RotationTableDocument& doc, TablePrecis
     e["storage"] = g.storage;
     j["grid"] = std::move(e);
   }
-  Json tool;
-  tool["name"] = kToolName;
-  tool["version"] = kToolVersion;
-  j["tool"] = tool;
+  j["tool"] = tool_json();
   out.json = to_json_text(j);
   return out;
 }
