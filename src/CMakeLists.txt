@@ -5,19 +5,30 @@ configure_file(core/version.h.in "${CMAKE_CURRENT_BINARY_DIR}/generated/core/ver
 add_library(shbake_core STATIC
   core/axes.cpp
   core/error.cpp
+  core/gauss_legendre.cpp
   core/parallel.cpp
   core/sha256.cpp
   sh/basis.cpp
   sh/basis_fixed.cpp
   sh/coeffs.cpp
+  sh/z_rotation.cpp
   envmap/latlong.cpp
   envmap/paraboloid.cpp
   envmap/project.cpp
   envmap/texel_policy.cpp
+  brdf/degree.cpp
+  brdf/lobe_quadrature.cpp
+  brdf/material.cpp
+  brdf/merl.cpp
+  brdf/models.cpp
+  brdf/sh_texture.cpp
+  io/brdf_texture.cpp
   io/coeff_json.cpp
   io/json_text.cpp
   io/files.cpp
   io/image_reader.cpp
+  io/merl_file.cpp
+  bake/brdf_texture.cpp
   bake/project_map.cpp
 )
 target_include_directories(shbake_core PUBLIC
@@ -31,6 +42,7 @@ shbake_sanitize(shbake_core)
 add_executable(shbake
   cli/main.cpp
   cli/map_options.cpp
+  cli/cmd_brdf.cpp
   cli/cmd_project.cpp
 )
 target_link_libraries(shbake PRIVATE shbake_core shbake_warnings shbake_fp CLI11::CLI11)

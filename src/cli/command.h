@@ -24,5 +24,6 @@ struct Command {
 };
 
 Command setup_project(CLI::App& parent);
+Command setup_brdf(CLI::App& parent);
 
 }  // namespace shbake::cli

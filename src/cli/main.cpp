@@ -42,6 +42,7 @@ int run(int argc, char** argv) {
 
   std::vector<Command> commands;
   commands.push_back(setup_project(app));
+  commands.push_back(setup_brdf(app));
 
   try {
     app.parse(argc, argv);

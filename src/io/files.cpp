@@ -125,4 +125,40 @@ void write_file_atomically(const std::string& path, std::string_view bytes) {
   temp.release();
 }
 
+PendingFile::PendingFile(std::string path) : path_(std::move(path)) {
+  const fs::path target(path_);
+  std::error_code ec;
+  if (fs::is_directory(target, ec)) {
+    throw Error(ErrorKind::io, path_ + ": cannot write output: is a directory");
+  }
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::string pattern = (dir / ("." + target.filename().string() + ".tmp-XXXXXX")).string();
+  std::vector<char> name(pattern.begin(), pattern.end());
+  name.push_back('\0');
+  const int fd = ::mkstemp(name.data());
+  if (fd < 0) throw_errno(path_, "creating a temporary file in " + dir.string(), errno);
+  ::close(fd);
+  temp_ = name.data();
+}
+
+PendingFile::~PendingFile() {
+  if (!temp_.empty()) ::unlink(temp_.c_str());
+}
+
+void PendingFile::commit() {
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  if (::chmod(temp_.c_str(), 0666 & ~mask) != 0) throw_errno(path_, "setting permissions", errno);
+  const int fd = ::open(temp_.c_str(), O_RDONLY);
+  if (fd < 0) throw_errno(path_, "reopening the temporary file", errno);
+  const int synced = ::fsync(fd);
+  const int err = errno;
+  ::close(fd);
+  if (synced != 0) throw_errno(path_, "flushing", err);
+  if (std::rename(temp_.c_str(), path_.c_str()) != 0) {
+    throw_errno(path_, "renaming the temporary file into place", errno);
+  }
+  temp_.clear();
+}
+
 }  // namespace shbake::io

@@ -19,4 +19,25 @@ std::string read_text_file(const std::string& path);
 /// Error(io) names the path and the step that failed. path "-" writes to stdout.
 void write_file_atomically(const std::string& path, std::string_view bytes);
 
+/// A uniquely named, initially empty temporary file in the folder of `path`, for writers
+/// that need a file name (e.g. an image library): write to temp_path(), then commit() renames
+/// it over `path`. Destroying an uncommitted PendingFile removes the temporary file.
+/// The constructor throws Error(io) if the folder is not writable (or `path` is a folder).
+class PendingFile {
+ public:
+  explicit PendingFile(std::string path);
+  ~PendingFile();
+  PendingFile(const PendingFile&) = delete;
+  PendingFile& operator=(const PendingFile&) = delete;
+
+  const std::string& temp_path() const noexcept { return temp_; }
+  /// Sets the usual file mode (0666 less the umask), flushes and renames into place.
+  /// Throws Error(io) naming `path` and the failed step.
+  void commit();
+
+ private:
+  std::string path_;
+  std::string temp_;
+};
+
 }  // namespace shbake::io

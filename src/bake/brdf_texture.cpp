@@ -1,0 +1,112 @@
+// SPDX-License-Identifier: MIT
+#include "bake/brdf_texture.h"
+
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include "core/error.h"
+#include "io/coeff_json.h"
+#include "io/files.h"
+#include "io/merl_file.h"
+
+namespace shbake::bake {
+namespace {
+
+constexpr int kMaxTextureLmax = 64;
+
+void require(bool ok, const std::string& message) {
+  if (!ok) throw Error(ErrorKind::invalid_argument, message);
+}
+
+}  // namespace
+
+brdf::Material make_material(const MaterialSpec& s) {
+  switch (s.model) {
+    case brdf::ModelKind::lambert: return brdf::Material(brdf::LambertParams{s.albedo});
+    case brdf::ModelKind::phong: return brdf::Material(brdf::PhongParams{s.exponent, s.albedo});
+    case brdf::ModelKind::blinn_phong:
+      return brdf::Material(brdf::BlinnPhongParams{s.exponent, s.albedo});
+    case brdf::ModelKind::ggx: {
+      const double alpha = s.roughness ? brdf::ggx_alpha_from_roughness(*s.roughness) : s.alpha;
+      if (s.roughness) {
+        require(*s.roughness > 0.0 && *s.roughness <= 1.0,
+                "ggx: roughness " + std::to_string(*s.roughness) +
+                    " is out of range (expected (0, 1])");
+      }
+      return brdf::Material(brdf::GgxParams{alpha, s.f0});
+    }
+    case brdf::ModelKind::oren_nayar:
+      return brdf::Material(brdf::OrenNayarParams{s.sigma, s.albedo});
+    case brdf::ModelKind::measured: {
+      brdf::MeasuredParams p;
+      p.table = std::make_shared<const brdf::MerlTable>(io::read_merl(s.merl_path));
+      p.lookup = s.merl_lookup;
+      p.source = io::portable_path(s.merl_path);
+      p.sha256 = io::sha256_file(s.merl_path);
+      return brdf::Material(std::move(p));
+    }
+  }
+  throw Error(ErrorKind::internal, "make_material: unknown model");
+}
+
+BrdfTextureResult bake_brdf_texture(const brdf::Material& material, const BrdfTextureJob& job) {
+  const bool iso = job.form == io::TextureForm::isotropic;
+  if (iso) {
+    require(job.resolution >= 2 && job.resolution <= 65536,
+            "isotropic table size " + std::to_string(job.resolution) +
+                " is out of range (expected 2..65536)");
+  } else {
+    require(job.resolution >= 1 && job.resolution <= 4096,
+            "paraboloid resolution " + std::to_string(job.resolution) +
+                " is out of range (expected 1..4096)");
+  }
+  require(job.max_lmax >= 0 && job.max_lmax <= kMaxTextureLmax,
+          "max lmax " + std::to_string(job.max_lmax) + " is out of range (expected 0..64)");
+  if (job.lmax) {
+    require(*job.lmax >= 0 && *job.lmax <= kMaxTextureLmax,
+            "lmax " + std::to_string(*job.lmax) + " is out of range (expected 0..64)");
+  }
+
+  BrdfTextureResult result;
+  io::DegreeRecord degree;
+  degree.max_lmax = job.max_lmax;
+  if (job.lmax) {
+    result.lmax = *job.lmax;
+    degree.source = "lmax";
+  } else {
+    const std::vector<Vec3> samples = iso ? brdf::isotropic_directions(job.resolution)
+                                          : brdf::paraboloid_radial_directions(job.resolution);
+    brdf::DegreeOptions d{job.max_error, job.max_lmax, job.quadrature, job.exec};
+    result.choice = brdf::choose_lmax(material, samples, d);
+    result.lmax = result.choice->lmax;
+    degree.source = "max-error";
+    degree.max_error = job.max_error;
+    degree.worst_by_lmax = result.choice->worst_by_lmax;
+  }
+
+  const brdf::BakeOptions bake{result.lmax, job.quadrature, job.exec};
+  const brdf::LobeTable table = iso ? brdf::bake_isotropic(material, job.resolution, bake)
+                                    : brdf::bake_paraboloid(material, job.resolution, bake);
+  for (int k = 0; k < table.count; ++k) {
+    result.worst_out_of_band = std::fmax(result.worst_out_of_band, table.out_of_band(k, table.lmax));
+    result.max_error_estimate =
+        std::fmax(result.max_error_estimate, table.error_estimate[static_cast<std::size_t>(k)]);
+    result.unconverged += table.converged[static_cast<std::size_t>(k)] ? 0 : 1;
+  }
+
+  io::BrdfTextureDocument doc;
+  doc.form = job.form;
+  doc.width = job.resolution;
+  doc.height = iso ? 1 : job.resolution;
+  doc.pixel_type = job.pixel_type;
+  doc.texture_file = io::path_relative_to(job.output, job.sidecar);
+  doc.material = &material;
+  doc.table = &table;
+  doc.degree = degree;
+  doc.quadrature = job.quadrature;
+  io::write_brdf_texture(job.output, job.sidecar, doc);
+  return result;
+}
+
+}  // namespace shbake::bake

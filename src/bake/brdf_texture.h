@@ -1,0 +1,60 @@
+// SPDX-License-Identifier: MIT
+// From a material description to a BRDF coefficient texture on disk: build the material
+// (reading a MERL file if asked), choose lmax from the material unless given, bake the
+// paraboloid or isotropic table, write the EXR and its sidecar. The one place that strings
+// these stages together (used by `shbake brdf`; scene manifests can call it too).
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "brdf/degree.h"
+#include "brdf/material.h"
+#include "io/brdf_texture.h"
+
+namespace shbake::bake {
+
+/// A material as the user describes it. Parameters that do not apply to `model` are ignored
+/// (the CLI refuses them); ranges are checked by brdf::Material.
+struct MaterialSpec {
+  brdf::ModelKind model = brdf::ModelKind::lambert;
+  double albedo = 1.0;     ///< lambert, phong, blinn-phong, oren-nayar
+  double exponent = 1.0;   ///< phong, blinn-phong
+  double alpha = 0.25;     ///< ggx (used unless roughness is set)
+  std::optional<double> roughness;  ///< ggx perceptual roughness: alpha = roughness^2
+  double f0 = 0.04;        ///< ggx
+  double sigma = 0.3;      ///< oren-nayar, radians
+  std::string merl_path;   ///< measured
+  brdf::MerlLookup merl_lookup = brdf::MerlLookup::linear;
+};
+
+/// Throws as brdf::Material, and as io::read_merl for measured materials.
+brdf::Material make_material(const MaterialSpec& spec);
+
+struct BrdfTextureJob {
+  io::TextureForm form = io::TextureForm::paraboloid;
+  int resolution = 64;         ///< R (paraboloid) or N (isotropic)
+  std::optional<int> lmax;     ///< overrides the choice from max_error
+  double max_error = 0.01;     ///< bound on the out-of-band energy fraction (brdf/degree.h)
+  int max_lmax = 32;
+  brdf::QuadratureOptions quadrature;
+  io::PixelType pixel_type = io::PixelType::float32;
+  std::string output;          ///< the .exr
+  std::string sidecar;         ///< the .json
+  Exec exec;
+};
+
+struct BrdfTextureResult {
+  int lmax = 0;
+  std::optional<brdf::DegreeChoice> choice;  ///< when lmax was chosen from max_error
+  double worst_out_of_band = 0.0;            ///< at lmax, over the texels
+  int unconverged = 0;                       ///< texels whose quadrature did not converge
+  double max_error_estimate = 0.0;
+};
+
+/// Throws Error(invalid_argument) for a resolution or lmax out of range (lmax 0..64,
+/// max_lmax 0..64), Error(limit) if no lmax <= max_lmax meets max_error, and whatever
+/// io::write_brdf_texture throws.
+BrdfTextureResult bake_brdf_texture(const brdf::Material& material, const BrdfTextureJob& job);
+
+}  // namespace shbake::bake

@@ -1,0 +1,92 @@
+// SPDX-License-Identifier: MIT
+#include "brdf/merl.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/constants.h"
+
+namespace shbake::brdf {
+namespace {
+
+double clamp_unit(double v) noexcept { return std::clamp(v, -1.0, 1.0); }
+
+int clamp_index(double u, int n) noexcept {
+  if (!(u > 0.0)) return 0;
+  if (u >= n - 1) return n - 1;
+  return static_cast<int>(u);
+}
+
+struct Coords {
+  double h, d, p;  // continuous sample coordinates
+};
+
+Coords coords(const MerlTable& t, Vec3 wi, Vec3 wo) noexcept {
+  const HalfDiff a = half_diff_angles(wi, wo);
+  double phi_d = a.phi_d;
+  if (phi_d < 0.0) phi_d += kPi;
+  const double h = a.theta_h > 0.0 ? t.n_h * std::sqrt(a.theta_h / (0.5 * kPi)) : 0.0;
+  return {h, a.theta_d / (0.5 * kPi) * t.n_d, phi_d / kPi * t.n_p};
+}
+
+double sample(const MerlTable& t, int c, int ih, int id, int ip) noexcept {
+  const std::size_t at = static_cast<std::size_t>(c) * t.channel_size() +
+                         static_cast<std::size_t>(ip + t.n_p * (id + t.n_d * ih));
+  return std::fmax(0.0, t.values[at]);
+}
+
+}  // namespace
+
+HalfDiff half_diff_angles(Vec3 wi, Vec3 wo) noexcept {
+  const Vec3 h = normalize(wi + wo);
+  HalfDiff a;
+  a.theta_h = std::acos(clamp_unit(h.z));
+  a.phi_h = std::atan2(h.y, h.x);
+  // w_i turned by -phi_h about z, then by -theta_h about y.
+  const double cp = std::cos(a.phi_h), sp = std::sin(a.phi_h);
+  const Vec3 t{wi.x * cp + wi.y * sp, -wi.x * sp + wi.y * cp, wi.z};
+  const double ct = std::cos(a.theta_h), st = std::sin(a.theta_h);
+  const Vec3 d{t.x * ct - t.z * st, t.y, t.x * st + t.z * ct};
+  a.theta_d = std::acos(clamp_unit(d.z));
+  a.phi_d = std::atan2(d.y, d.x);
+  return a;
+}
+
+std::size_t MerlTable::channel_size() const noexcept {
+  return static_cast<std::size_t>(n_h) * static_cast<std::size_t>(n_d) *
+         static_cast<std::size_t>(n_p);
+}
+
+std::array<double, 3> merl_eval(const MerlTable& t, Vec3 wi, Vec3 wo,
+                                MerlLookup lookup) noexcept {
+  std::array<double, 3> rgb{0.0, 0.0, 0.0};
+  if (!(wi.z > 0.0) || wo.z < 0.0) return rgb;
+  const Coords u = coords(t, wi, wo);
+  if (lookup == MerlLookup::reference) {
+    const int ih = clamp_index(u.h, t.n_h), id = clamp_index(u.d, t.n_d),
+              ip = clamp_index(u.p, t.n_p);
+    for (int c = 0; c < 3; ++c) rgb[static_cast<std::size_t>(c)] = sample(t, c, ih, id, ip) * kMerlScale[static_cast<std::size_t>(c)];
+    return rgb;
+  }
+  // Multilinear: clamped in h and d, periodic in p (sample n_p is sample 0).
+  const double h = std::clamp(u.h, 0.0, static_cast<double>(t.n_h - 1));
+  const double d = std::clamp(u.d, 0.0, static_cast<double>(t.n_d - 1));
+  const int h0 = std::min(static_cast<int>(h), std::max(t.n_h - 2, 0));
+  const int d0 = std::min(static_cast<int>(d), std::max(t.n_d - 2, 0));
+  const int h1 = std::min(h0 + 1, t.n_h - 1), d1 = std::min(d0 + 1, t.n_d - 1);
+  const double p = std::clamp(u.p, 0.0, static_cast<double>(t.n_p));
+  const int p0 = std::min(static_cast<int>(p), t.n_p - 1);
+  const int p1 = (p0 + 1) % t.n_p;
+  const double fh = h - h0, fd = d - d0, fp = p - p0;
+  for (int c = 0; c < 3; ++c) {
+    auto lerp_p = [&](int ih, int id) {
+      return (1.0 - fp) * sample(t, c, ih, id, p0) + fp * sample(t, c, ih, id, p1);
+    };
+    const double v0 = (1.0 - fd) * lerp_p(h0, d0) + fd * lerp_p(h0, d1);
+    const double v1 = (1.0 - fd) * lerp_p(h1, d0) + fd * lerp_p(h1, d1);
+    rgb[static_cast<std::size_t>(c)] = ((1.0 - fh) * v0 + fh * v1) * kMerlScale[static_cast<std::size_t>(c)];
+  }
+  return rgb;
+}
+
+}  // namespace shbake::brdf

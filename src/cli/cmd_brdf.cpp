@@ -1,0 +1,191 @@
+// SPDX-License-Identifier: MIT
+// shbake brdf: material -> paraboloid (or isotropic) SH coefficient texture + JSON sidecar.
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "bake/brdf_texture.h"
+#include "cli/choice.h"
+#include "cli/command.h"
+#include "cli/map_options.h"
+#include "core/constants.h"
+#include "core/error.h"
+
+namespace shbake::cli {
+namespace {
+
+struct BrdfArgs {
+  bake::MaterialSpec material;
+  bake::BrdfTextureJob job;
+  int lmax = -1;  // -1: choose from --max-error
+};
+
+// Which model each material option belongs to; others are refused.
+struct ModelOption {
+  const char* name;
+  std::vector<brdf::ModelKind> models;
+};
+
+std::string model_list(const std::vector<brdf::ModelKind>& models) {
+  std::string s;
+  for (const auto m : models) s += (s.empty() ? "" : ", ") + std::string(brdf::model_name(m));
+  return s;
+}
+
+void check_material_options(const CLI::App& app, const BrdfArgs& args) {
+  using brdf::ModelKind;
+  const ModelKind m = args.material.model;
+  const std::vector<ModelOption> options{
+      {"--albedo", {ModelKind::lambert, ModelKind::phong, ModelKind::blinn_phong, ModelKind::oren_nayar}},
+      {"--exponent", {ModelKind::phong, ModelKind::blinn_phong}},
+      {"--alpha", {ModelKind::ggx}},
+      {"--roughness", {ModelKind::ggx}},
+      {"--f0", {ModelKind::ggx}},
+      {"--sigma", {ModelKind::oren_nayar}},
+      {"--merl", {ModelKind::measured}},
+      {"--merl-lookup", {ModelKind::measured}},
+  };
+  for (const auto& o : options) {
+    if (app.count(o.name) == 0) continue;
+    if (std::find(o.models.begin(), o.models.end(), m) == o.models.end()) {
+      throw Error(ErrorKind::invalid_argument, std::string(o.name) + " does not apply to --model " +
+                                                   std::string(brdf::model_name(m)) +
+                                                   " (it is for " + model_list(o.models) + ")");
+    }
+  }
+  auto need = [&](const char* opt) {
+    if (app.count(opt) == 0) {
+      throw Error(ErrorKind::invalid_argument, "--model " + std::string(brdf::model_name(m)) +
+                                                   " needs " + opt);
+    }
+  };
+  switch (m) {
+    case ModelKind::phong:
+    case ModelKind::blinn_phong: need("--exponent"); break;
+    case ModelKind::ggx:
+      if (app.count("--alpha") + app.count("--roughness") != 1) {
+        throw Error(ErrorKind::invalid_argument,
+                    "--model ggx needs exactly one of --alpha (GGX alpha) and --roughness "
+                    "(perceptual roughness, alpha = roughness^2)");
+      }
+      break;
+    case ModelKind::oren_nayar: need("--sigma"); break;
+    case ModelKind::measured: need("--merl"); break;
+    case ModelKind::lambert: break;
+  }
+  if (app.count("--lmax") > 0 && (app.count("--max-error") > 0 || app.count("--max-lmax") > 0)) {
+    throw Error(ErrorKind::invalid_argument,
+                "--lmax fixes the degree; it cannot be combined with --max-error or --max-lmax");
+  }
+}
+
+std::string default_sidecar(const std::string& output) {
+  std::filesystem::path p(output);
+  p.replace_extension(".json");
+  return p.string();
+}
+
+void run_brdf(const CLI::App& app, BrdfArgs args, const Diagnostics& diag) {
+  check_material_options(app, args);
+  std::string ext = std::filesystem::path(args.job.output).extension().string();
+  for (auto& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  if (ext != ".exr") {
+    throw Error(ErrorKind::invalid_argument,
+                args.job.output + ": the output must be an OpenEXR file (.exr)");
+  }
+  if (args.job.sidecar.empty()) args.job.sidecar = default_sidecar(args.job.output);
+  if (args.lmax >= 0) args.job.lmax = args.lmax;
+  const brdf::Material material = bake::make_material(args.material);
+  const bake::BrdfTextureResult r = bake::bake_brdf_texture(material, args.job);
+  if (r.unconverged > 0) {
+    diag.warn(std::to_string(r.unconverged) + " texels did not reach the quadrature tolerance " +
+              std::to_string(args.job.quadrature.tolerance) + " (largest estimate " +
+              std::to_string(r.max_error_estimate) + "); raise --max-refinement or --tolerance");
+  }
+  if (!diag.quiet) {
+    std::ostringstream msg;
+    msg << "shbake brdf: lmax " << r.lmax;
+    if (r.choice) {
+      const double theta = std::acos(std::fmin(1.0, r.choice->worst_wo.z)) * 180.0 / kPi;
+      msg << " chosen: out-of-band energy " << r.choice->out_of_band << " <= "
+          << args.job.max_error << " at the worst texel (theta_o " << theta << " deg)";
+    } else {
+      msg << " given: out-of-band energy " << r.worst_out_of_band << " at the worst texel";
+    }
+    msg << "; wrote " << args.job.output << " and " << args.job.sidecar << '\n';
+    std::cerr << msg.str();
+  }
+}
+
+}  // namespace
+
+Command setup_brdf(CLI::App& parent) {
+  auto args = std::make_shared<BrdfArgs>();
+  CLI::App* app = parent.add_subcommand(
+      "brdf", "Bake a BRDF into a paraboloid-mapped SH coefficient texture (EXR + JSON sidecar)");
+  add_choice(*app, "--model", args->material.model,
+             {{"lambert", brdf::ModelKind::lambert},
+              {"phong", brdf::ModelKind::phong},
+              {"blinn-phong", brdf::ModelKind::blinn_phong},
+              {"ggx", brdf::ModelKind::ggx},
+              {"oren-nayar", brdf::ModelKind::oren_nayar},
+              {"measured", brdf::ModelKind::measured}},
+             "BRDF model")
+      ->required();
+  app->add_option("-o,--output", args->job.output, "Output OpenEXR texture (.exr)")->required();
+  app->add_option("--sidecar", args->job.sidecar,
+                  "Output JSON description (default: the output with .json)");
+  app->add_option("--albedo", args->material.albedo,
+                  "Directional albedo at normal incidence, 0..1 (lambert, phong, blinn-phong, "
+                  "oren-nayar)")
+      ->default_str("1");
+  app->add_option("--exponent", args->material.exponent,
+                  "Specular exponent n >= 0 (phong, blinn-phong)");
+  app->add_option("--alpha", args->material.alpha, "GGX alpha, 0.001..1 (ggx)");
+  app->add_option_function<double>(
+         "--roughness", [args](double r) { args->material.roughness = r; },
+         "Perceptual roughness, alpha = roughness^2 (ggx)");
+  app->add_option("--f0", args->material.f0, "Fresnel reflectance at normal incidence (ggx)")
+      ->default_str("0.04");
+  app->add_option("--sigma", args->material.sigma,
+                  "Facet slope standard deviation in radians, 0..1.5 (oren-nayar)");
+  app->add_option("--merl", args->material.merl_path, "MERL binary BRDF file (measured)");
+  add_choice(*app, "--merl-lookup", args->material.merl_lookup,
+             {{"linear", brdf::MerlLookup::linear}, {"reference", brdf::MerlLookup::reference}},
+             "Measured table lookup: multilinear, or MERL's reference bin lookup");
+  add_choice(*app, "--form", args->job.form,
+             {{"paraboloid", io::TextureForm::paraboloid}, {"isotropic", io::TextureForm::isotropic}},
+             "Texture form: R x R paraboloid map, or the N x 1 isotropic table over theta_o");
+  app->add_option("--resolution", args->job.resolution,
+                  "Texture size: R for the paraboloid (1..4096), N for the isotropic table "
+                  "(2..65536)")
+      ->default_str("64");
+  app->add_option("--lmax", args->lmax, "Highest SH degree (0..64); overrides --max-error")
+      ->check(CLI::Range(0, 64));
+  app->add_option("--max-error", args->job.max_error,
+                  "Choose the smallest lmax whose out-of-band BRDF energy fraction at the worst "
+                  "texel is at most this")
+      ->default_str("0.01");
+  app->add_option("--max-lmax", args->job.max_lmax,
+                  "Highest lmax --max-error may choose (0..64)")
+      ->check(CLI::Range(0, 64))
+      ->default_str("32");
+  add_choice(*app, "--pixel-type", args->job.pixel_type,
+             {{"float", io::PixelType::float32}, {"half", io::PixelType::half}},
+             "EXR pixel type");
+  app->add_option("--tolerance", args->job.quadrature.tolerance,
+                  "Quadrature tolerance: absolute on each coefficient, relative on the lobe "
+                  "energy")
+      ->check(CLI::PositiveNumber)
+      ->default_str("1e-06");
+  app->add_option("--max-refinement", args->job.quadrature.max_level,
+                  "Highest quadrature refinement level (1..16; orders grow 1.3x per level)")
+      ->check(CLI::Range(1, 16))
+      ->default_str("10");
+  add_exec_options(*app, args->job.exec);
+  return {app, [args, app](const Diagnostics& diag) { run_brdf(*app, *args, diag); }};
+}
+
+}  // namespace shbake::cli

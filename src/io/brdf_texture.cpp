@@ -1,0 +1,298 @@
+// SPDX-License-Identifier: MIT
+#include "io/brdf_texture.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "core/error.h"
+#include "core/version.h"
+#include "io/files.h"
+#include "io/json_text.h"
+#include "sh/coeffs.h"
+
+namespace shbake::io {
+namespace {
+
+constexpr double kHalfMax = 65504.0;
+
+std::string padded(int v, int width) {
+  std::string s = std::to_string(v);
+  return std::string(static_cast<std::size_t>(std::max(0, width - static_cast<int>(s.size()))), '0') + s;
+}
+
+// The indices a form stores, in order.
+std::vector<int> stored_indices(TextureForm form, int lmax) {
+  std::vector<int> out;
+  for (int l = 0; l <= lmax; ++l) {
+    for (int m = form == TextureForm::isotropic ? 0 : -l; m <= l; ++m) out.push_back(sh::sh_index(l, m));
+  }
+  return out;
+}
+
+const char* pixel_type_name(PixelType t) { return t == PixelType::half ? "half" : "float"; }
+
+Json convention_block() {
+  Json frame;
+  frame["name"] = "local";
+  frame["description"] =
+      "the surface's tangent frame: z = surface normal, x and y tangent, right-handed; x is "
+      "the texture's +s (right), y its +t (up); w_i points towards the light, w_o towards "
+      "the viewer";
+  frame["handedness"] = "right";
+  Json c;
+  c["basis"] = "real spherical harmonics";
+  c["normalization"] = "orthonormal";
+  c["condon_shortley_phase"] = false;
+  c["index"] = "l*(l+1)+m";
+  c["polar_axis"] = "+z (the surface normal)";
+  c["azimuth"] = "atan2(y, x)";
+  c["frame"] = frame;
+  return c;
+}
+
+Json map_block(TextureForm form) {
+  Json m;
+  if (form == TextureForm::paraboloid) {
+    m["kind"] = "paraboloid";
+    m["reference"] = "W. Heidrich, H.-P. Seidel, View-independent Environment Maps, 1998";
+    m["forward"] = "(s, t) = (x, y) / (1 + z) for w_o = (x, y, z), z >= 0";
+    m["inverse"] = "w_o = (2 s, 2 t, 1 - s^2 - t^2) / (1 + s^2 + t^2)";
+    m["jacobian"] = "dw = 4 / (1 + s^2 + t^2)^2 ds dt (2 pi over the unit disk)";
+    m["texel_centre"] =
+        "texel (i, j) of an R x R image, column i from the left, row j from the top: "
+        "s = 2 (i + 0.5) / R - 1, t = 1 - 2 (j + 0.5) / R";
+    m["outside_disk"] =
+        "texels whose centre has s^2 + t^2 > 1 hold the value of the rim direction "
+        "(s, t, 0) / |(s, t)|, so bilinear filtering does not bleed";
+    m["lookup"] = "texture coordinates u = (s + 1) / 2 to the right, v = (1 - t) / 2 downwards";
+  } else {
+    m["kind"] = "isotropic";
+    m["texel_centre"] =
+        "texel k of N: r_k = k / (N - 1) (first and last texel centres on the normal and on "
+        "the horizon), theta_o = 2 atan(r_k), w_o = (sin theta_o, 0, cos theta_o)";
+    m["lookup"] =
+        "r = tan(theta_o / 2) = sin(theta_o) / (1 + cos(theta_o)), texture coordinate "
+        "u = (0.5 + r (N - 1)) / N";
+    m["rotation"] =
+        "for w_o with azimuth phi_o = atan2(y, x): B_l,0(w_o) = T_l,0(theta_o); for m > 0 "
+        "B_l,m(w_o) = T_l,m(theta_o) cos(m phi_o) and B_l,-m(w_o) = T_l,m(theta_o) "
+        "sin(m phi_o), T the table (the z rotation of sh/z_rotation.h)";
+    m["omitted"] = "the m < 0 coefficients of the table, zero by the mirror symmetry y -> -y";
+  }
+  return m;
+}
+
+}  // namespace
+
+std::string path_relative_to(const std::string& target, const std::string& from) {
+  namespace fs = std::filesystem;
+  const fs::path t = fs::absolute(fs::path(target)).lexically_normal();
+  const fs::path base = fs::absolute(fs::path(from)).lexically_normal().parent_path();
+  const fs::path rel = t.lexically_relative(base);
+  return rel.empty() ? t.filename().string() : rel.generic_string();
+}
+
+std::vector<ExrChannel> brdf_texture_channels(TextureForm form, int lmax, int brdf_channels) {
+  const std::vector<int> idx = stored_indices(form, lmax);
+  const int digits = static_cast<int>(std::to_string(idx.back()).size());
+  std::vector<ExrChannel> out;
+  static const char* const kLetters[4] = {"R", "G", "B", "A"};
+  if (brdf_channels == 1) {
+    for (std::size_t first = 0; first < idx.size(); first += 4) {
+      const std::size_t last = std::min(first + 4, idx.size());
+      std::string layer = "sh";
+      for (std::size_t k = first; k < last; ++k) layer += "_" + padded(idx[k], digits);
+      for (std::size_t k = first; k < last; ++k) {
+        out.push_back({layer + "." + kLetters[k - first], idx[k], 0});
+      }
+    }
+  } else {
+    for (const int i : idx) {
+      const std::string layer = "sh_" + padded(i, digits);
+      for (int c = 0; c < brdf_channels; ++c) {
+        out.push_back({layer + "." + kLetters[c], i, c});
+      }
+    }
+  }
+  return out;
+}
+
+std::string format_brdf_sidecar(const BrdfTextureDocument& doc) {
+  if (doc.material == nullptr || doc.table == nullptr ||
+      doc.table->count != doc.width * doc.height) {
+    throw Error(ErrorKind::internal, "format_brdf_sidecar: incomplete document");
+  }
+  const brdf::LobeTable& t = *doc.table;
+  const brdf::Material& mat = *doc.material;
+  Json j;
+  j["format"] = kBrdfTextureFormat;
+  j["schema_version"] = kBrdfTextureSchemaVersion;
+  j["form"] = doc.form == TextureForm::paraboloid ? "paraboloid" : "isotropic";
+  Json tex;
+  tex["file"] = doc.texture_file;
+  tex["width"] = doc.width;
+  tex["height"] = doc.height;
+  tex["pixel_type"] = pixel_type_name(doc.pixel_type);
+  tex["compression"] = "zip";
+  j["texture"] = tex;
+
+  Json m;
+  m["model"] = std::string(mat.name());
+  m["description"] = mat.description();
+  Json params = Json::object();
+  for (const auto& p : mat.parameters()) {
+    if (const double* v = std::get_if<double>(&p.value)) {
+      params[p.name] = *v;
+    } else {
+      params[p.name] = std::get<std::string>(p.value);
+    }
+  }
+  m["parameters"] = params;
+  m["channels"] = mat.channels() == 1 ? Json::array({"value"}) : Json::array({"R", "G", "B"});
+  j["material"] = m;
+
+  j["lmax"] = t.lmax;
+  j["num_coeffs"] = sh::num_coeffs(t.lmax);
+  const std::vector<ExrChannel> channels = brdf_texture_channels(doc.form, t.lmax, t.channels);
+  j["stored_coeffs"] = static_cast<int>(channels.size()) / t.channels;
+
+  Json deg;
+  deg["source"] = doc.degree.source;
+  deg["max_error"] = doc.degree.max_error ? Json(*doc.degree.max_error) : Json(nullptr);
+  deg["max_lmax"] = doc.degree.max_lmax;
+  deg["worst_out_of_band_by_lmax"] = doc.degree.worst_by_lmax;
+  j["degree"] = deg;
+
+  double worst = 0.0, mean = 0.0;
+  int worst_k = 0;
+  for (int k = 0; k < t.count; ++k) {
+    const double e = t.out_of_band(k, t.lmax);
+    mean += e;
+    if (e > worst) {
+      worst = e;
+      worst_k = k;
+    }
+  }
+  mean /= t.count;
+  Json oob;
+  oob["definition"] =
+      "per texel and colour channel, e = 1 - sum_{l <= lmax} B_lm^2 / |g|^2 with "
+      "g(w_i) = f(w_i, w_o) max(0, w_i . z) and |g|^2 its squared L2 norm over the sphere";
+  oob["shading_bound"] =
+      "|L_o - L_o(lmax)| <= |L| |g| sqrt(e) for any lighting L (Cauchy-Schwarz, L2 norms over "
+      "the sphere)";
+  oob["worst"] = worst;
+  oob["worst_texel"] = Json::array({worst_k % doc.width, worst_k / doc.width});
+  oob["mean"] = mean;
+  j["out_of_band_energy"] = oob;
+
+  j["convention"] = convention_block();
+  Json co;
+  co["definition"] =
+      "B_lm(w_o) = integral over the sphere of f(w_i, w_o) max(0, w_i . z) Y_lm(w_i) dw_i, "
+      "w_i and w_o in the local frame";
+  co["shading"] =
+      "L_o(w_o) = sum_lm (D(R_world->local) L)_lm B_lm(w_o): L_lm the radiance coefficients of "
+      "the environment in the world frame (shbake project), D(R) the SH rotation matrix of the "
+      "rotation taking world directions to the local frame, w_o the view direction in the "
+      "local frame";
+  co["units"] =
+      "f in 1/sr, so B_lm has the units of Y_lm (1/sqrt(sr)) times sr: L_o has the units of "
+      "the radiance L";
+  j["coefficients"] = co;
+  j["map"] = map_block(doc.form);
+
+  Json cm;
+  cm["rule"] =
+      t.channels == 1
+          ? "each layer name lists the coefficient indices i it holds; R, G, B, A hold them in "
+            "that order"
+          : "one layer per coefficient index i (its name); R, G, B are the BRDF's colour "
+            "channels";
+  cm["columns"] = Json::array({"channel", "i", "l", "m", "component"});
+  Json rows = Json::array();
+  for (const ExrChannel& ch : channels) {
+    const int l = sh::degree_of_index(ch.index);
+    rows.push_back(Json::array({ch.name, ch.index, l, ch.index - l * (l + 1),
+                                t.channels == 1 ? "value" : (ch.component == 0 ? "R" : ch.component == 1 ? "G" : "B")}));
+  }
+  cm["channels"] = rows;
+  j["channel_mapping"] = cm;
+
+  double max_est = 0.0;
+  int unconverged = 0;
+  for (int k = 0; k < t.count; ++k) {
+    max_est = std::fmax(max_est, t.error_estimate[static_cast<std::size_t>(k)]);
+    unconverged += t.converged[static_cast<std::size_t>(k)] ? 0 : 1;
+  }
+  Json q;
+  q["method"] =
+      "Gauss-Legendre product rules in polar coordinates about the lobe axis (or over the half "
+      "vector), panels graded from the lobe width, orders raised 1.3x per level until two "
+      "levels agree (src/brdf/lobe_quadrature.h)";
+  q["tolerance"] = doc.quadrature.tolerance;
+  q["max_level"] = doc.quadrature.max_level;
+  q["max_error_estimate"] = max_est;
+  q["unconverged_texels"] = unconverged;
+  q["points_per_texel"] = static_cast<double>(t.points) / t.count;
+  j["quadrature"] = q;
+
+  Json tool;
+  tool["name"] = kToolName;
+  tool["version"] = kToolVersion;
+  j["tool"] = tool;
+  return to_json_text(j);
+}
+
+void write_brdf_texture(const std::string& exr_path, const std::string& json_path,
+                        const BrdfTextureDocument& doc) {
+  const std::string sidecar = format_brdf_sidecar(doc);
+  const brdf::LobeTable& t = *doc.table;
+  const std::vector<ExrChannel> channels = brdf_texture_channels(doc.form, t.lmax, t.channels);
+  const std::size_t nch = channels.size();
+  std::vector<float> pixels(static_cast<std::size_t>(t.count) * nch);
+  for (int k = 0; k < t.count; ++k) {
+    for (std::size_t c = 0; c < nch; ++c) {
+      const double v = t.coeff(k, channels[c].index, channels[c].component);
+      if (!std::isfinite(v) || (doc.pixel_type == PixelType::half && std::fabs(v) > kHalfMax)) {
+        throw Error(ErrorKind::limit,
+                    exr_path + ": coefficient " + std::to_string(channels[c].index) + " = " +
+                        std::to_string(v) + " does not fit the " +
+                        pixel_type_name(doc.pixel_type) + " pixel type");
+      }
+      pixels[static_cast<std::size_t>(k) * nch + c] = static_cast<float>(v);
+    }
+  }
+
+  PendingFile pending(exr_path);
+  {
+    std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create("openexr");
+    if (!out) throw Error(ErrorKind::internal, "OpenImageIO has no OpenEXR writer");
+    OIIO::ImageSpec spec(doc.width, doc.height, static_cast<int>(nch),
+                         doc.pixel_type == PixelType::half ? OIIO::TypeDesc::HALF
+                                                            : OIIO::TypeDesc::FLOAT);
+    spec.channelnames.clear();
+    for (const ExrChannel& ch : channels) spec.channelnames.push_back(ch.name);
+    spec.alpha_channel = -1;
+    spec.attribute("compression", "zip");
+    // OpenImageIO stamps the current time unless DateTime is set; an empty one writes none,
+    // which keeps the file a function of its content.
+    spec.attribute("DateTime", "");
+    spec.attribute("shbake:format", kBrdfTextureFormat);
+    spec.attribute("shbake:schema_version", kBrdfTextureSchemaVersion);
+    spec.attribute("shbake:lmax", t.lmax);
+    spec.attribute("shbake:sidecar", path_relative_to(json_path, exr_path));
+    if (!out->open(pending.temp_path(), spec) ||
+        !out->write_image(OIIO::TypeDesc::FLOAT, pixels.data()) || !out->close()) {
+      throw Error(ErrorKind::io, exr_path + ": writing the EXR: " + out->geterror());
+    }
+  }
+  write_file_atomically(json_path, sidecar);
+  pending.commit();
+}
+
+}  // namespace shbake::io
