@@ -4,14 +4,19 @@ include(Catch)
 add_executable(shbake_tests
   support/main.cpp
   support/hdri.cpp
+  support/hemisphere.cpp
   support/maps.cpp
   support/run.cpp
   support/schema.cpp
   support/temp_dir.cpp
   unit/core/axes_test.cpp
+  unit/core/gauss_legendre_test.cpp
   unit/core/parallel_test.cpp
   unit/core/sha256_test.cpp
   unit/sh/basis_test.cpp
+  unit/sh/z_rotation_test.cpp
+  unit/brdf/merl_test.cpp
+  unit/brdf/models_test.cpp
   unit/envmap/latlong_test.cpp
   unit/envmap/paraboloid_test.cpp
   unit/envmap/project_test.cpp
