@@ -9,14 +9,19 @@ add_executable(shbake_tests
   support/run.cpp
   support/schema.cpp
   support/temp_dir.cpp
+  support/zonal.cpp
   unit/core/axes_test.cpp
   unit/core/gauss_legendre_test.cpp
   unit/core/parallel_test.cpp
   unit/core/sha256_test.cpp
   unit/sh/basis_test.cpp
   unit/sh/z_rotation_test.cpp
+  unit/brdf/degree_test.cpp
+  unit/brdf/lobe_quadrature_test.cpp
   unit/brdf/merl_test.cpp
   unit/brdf/models_test.cpp
+  unit/brdf/sh_texture_test.cpp
+  unit/brdf/shading_test.cpp
   unit/envmap/latlong_test.cpp
   unit/envmap/paraboloid_test.cpp
   unit/envmap/project_test.cpp

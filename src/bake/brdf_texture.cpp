@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "core/constants.h"
 #include "core/error.h"
 #include "io/coeff_json.h"
 #include "io/files.h"
@@ -75,13 +76,24 @@ BrdfTextureResult bake_brdf_texture(const brdf::Material& material, const BrdfTe
     result.lmax = *job.lmax;
     degree.source = "lmax";
   } else {
-    const std::vector<Vec3> samples = iso ? brdf::isotropic_directions(job.resolution)
-                                          : brdf::paraboloid_radial_directions(job.resolution);
+    require(job.max_error_angle > 0.0 && job.max_error_angle <= 90.0,
+            "max error angle " + std::to_string(job.max_error_angle) +
+                " is out of range (expected (0, 90] degrees)");
+    const std::vector<Vec3> all = iso ? brdf::isotropic_directions(job.resolution)
+                                      : brdf::paraboloid_radial_directions(job.resolution);
+    std::vector<Vec3> samples;
+    const double min_z = std::cos(job.max_error_angle * kPi / 180.0) - 1e-12;
+    for (const Vec3 d : all) {
+      if (d.z >= min_z) samples.push_back(d);
+    }
+    require(!samples.empty(), "no texel lies within --max-error-angle " +
+                                  std::to_string(job.max_error_angle) + " of the normal");
     brdf::DegreeOptions d{job.max_error, job.max_lmax, job.quadrature, job.exec};
     result.choice = brdf::choose_lmax(material, samples, d);
     result.lmax = result.choice->lmax;
     degree.source = "max-error";
     degree.max_error = job.max_error;
+    degree.max_error_angle = job.max_error_angle;
     degree.worst_by_lmax = result.choice->worst_by_lmax;
   }
 

@@ -36,6 +36,9 @@ struct BrdfTextureJob {
   int resolution = 64;         ///< R (paraboloid) or N (isotropic)
   std::optional<int> lmax;     ///< overrides the choice from max_error
   double max_error = 0.01;     ///< bound on the out-of-band energy fraction (brdf/degree.h)
+  /// The bound applies to texels whose view is within this angle of the normal (degrees;
+  /// 90 = every texel, the rim included).
+  double max_error_angle = 90.0;
   int max_lmax = 32;
   brdf::QuadratureOptions quadrature;
   io::PixelType pixel_type = io::PixelType::float32;
@@ -53,7 +56,7 @@ struct BrdfTextureResult {
 };
 
 /// Throws Error(invalid_argument) for a resolution or lmax out of range (lmax 0..64,
-/// max_lmax 0..64), Error(limit) if no lmax <= max_lmax meets max_error, and whatever
+/// max_lmax 0..64) or a max_error_angle that leaves no texel, Error(limit) if no lmax <= max_lmax meets max_error, and whatever
 /// io::write_brdf_texture throws.
 BrdfTextureResult bake_brdf_texture(const brdf::Material& material, const BrdfTextureJob& job);
 

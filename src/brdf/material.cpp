@@ -2,6 +2,7 @@
 #include "brdf/material.h"
 
 #include <cmath>
+#include <sstream>
 
 #include "core/constants.h"
 #include "core/error.h"
@@ -18,10 +19,10 @@ Overload(F...) -> Overload<F...>;
 
 void require_range(const char* model, const char* what, double v, double lo, double hi) {
   if (!(v >= lo && v <= hi)) {
-    throw Error(ErrorKind::invalid_argument,
-                std::string(model) + ": " + what + " " + std::to_string(v) +
-                    " is out of range (expected " + std::to_string(lo) + " to " +
-                    std::to_string(hi) + ")");
+    std::ostringstream msg;
+    msg << model << ": " << what << " " << v << " is out of range (expected " << lo << " to "
+        << hi << ")";
+    throw Error(ErrorKind::invalid_argument, msg.str());
   }
 }
 

@@ -75,9 +75,11 @@ void check_material_options(const CLI::App& app, const BrdfArgs& args) {
     case ModelKind::measured: need("--merl"); break;
     case ModelKind::lambert: break;
   }
-  if (app.count("--lmax") > 0 && (app.count("--max-error") > 0 || app.count("--max-lmax") > 0)) {
+  if (app.count("--lmax") > 0 && (app.count("--max-error") > 0 || app.count("--max-lmax") > 0 ||
+                                  app.count("--max-error-angle") > 0)) {
     throw Error(ErrorKind::invalid_argument,
-                "--lmax fixes the degree; it cannot be combined with --max-error or --max-lmax");
+                "--lmax fixes the degree; it cannot be combined with --max-error, "
+                "--max-error-angle or --max-lmax");
   }
 }
 
@@ -110,7 +112,9 @@ void run_brdf(const CLI::App& app, BrdfArgs args, const Diagnostics& diag) {
     if (r.choice) {
       const double theta = std::acos(std::fmin(1.0, r.choice->worst_wo.z)) * 180.0 / kPi;
       msg << " chosen: out-of-band energy " << r.choice->out_of_band << " <= "
-          << args.job.max_error << " at the worst texel (theta_o " << theta << " deg)";
+          << args.job.max_error << " at the worst texel (theta_o " << theta << " deg";
+      if (args.job.max_error_angle < 90.0) msg << ", texels within " << args.job.max_error_angle << " deg";
+      msg << ")";
     } else {
       msg << " given: out-of-band energy " << r.worst_out_of_band << " at the worst texel";
     }
@@ -168,6 +172,11 @@ Command setup_brdf(CLI::App& parent) {
                   "Choose the smallest lmax whose out-of-band BRDF energy fraction at the worst "
                   "texel is at most this")
       ->default_str("0.01");
+  app->add_option("--max-error-angle", args->job.max_error_angle,
+                  "Apply --max-error to texels whose view is within this many degrees of the "
+                  "normal (90: every texel)")
+      ->check(CLI::Range(0.0, 90.0))
+      ->default_str("90");
   app->add_option("--max-lmax", args->job.max_lmax,
                   "Highest lmax --max-error may choose (0..64)")
       ->check(CLI::Range(0, 64))

@@ -163,6 +163,8 @@ std::string format_brdf_sidecar(const BrdfTextureDocument& doc) {
   Json deg;
   deg["source"] = doc.degree.source;
   deg["max_error"] = doc.degree.max_error ? Json(*doc.degree.max_error) : Json(nullptr);
+  deg["max_error_angle_deg"] =
+      doc.degree.max_error_angle ? Json(*doc.degree.max_error_angle) : Json(nullptr);
   deg["max_lmax"] = doc.degree.max_lmax;
   deg["worst_out_of_band_by_lmax"] = doc.degree.worst_by_lmax;
   j["degree"] = deg;

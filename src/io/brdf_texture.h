@@ -40,6 +40,7 @@ std::vector<ExrChannel> brdf_texture_channels(TextureForm form, int lmax, int br
 struct DegreeRecord {
   std::string source;                ///< "max-error" or "lmax"
   std::optional<double> max_error;   ///< the bound, when source is max-error
+  std::optional<double> max_error_angle;  ///< degrees from the normal the bound covers
   int max_lmax = 0;
   std::vector<double> worst_by_lmax; ///< from the degree choice (empty for source lmax)
 };
