@@ -94,6 +94,8 @@ double brute_force(const Texels& tx, const Material& m, Vec3 wo) {
 }
 
 double dot_lmax(const std::vector<double>& light, const LobeTable& b, int entry, int lmax) {
+  REQUIRE(lmax <= b.lmax);
+  REQUIRE(light.size() >= static_cast<std::size_t>(shbake::sh::num_coeffs(lmax)));
   double s = 0.0;
   for (int i = 0; i < shbake::sh::num_coeffs(lmax); ++i) s += light[static_cast<std::size_t>(i)] * b.coeff(entry, i, 0);
   return s;
@@ -160,7 +162,8 @@ TEST_CASE("real map in a random local frame: error shrinks with lmax and meets -
   }
   std::mt19937_64 rng(99);
   const Texels tx = latlong_texels(w, h, lum, random_rotation(rng));
-  const std::vector<double> light = project(tx, 16);
+  constexpr int kLightLmax = 24;  // the highest degree any material below may choose
+  const std::vector<double> light = project(tx, kLightLmax);
   double light_norm2 = 0.0;
   for (std::size_t k = 0; k < lum.size(); ++k) light_norm2 += lum[k] * lum[k] * tx.omega[k];
 
@@ -176,7 +179,7 @@ TEST_CASE("real map in a random local frame: error shrinks with lmax and meets -
     DegreeOptions d;
     d.max_error = max_error;
     const DegreeChoice choice = choose_lmax(m, paraboloid_radial_directions(res), d);
-    REQUIRE(choice.lmax <= 24);
+    REQUIRE(choice.lmax <= kLightLmax);
     BakeOptions opt;
     opt.lmax = std::max(16, choice.lmax);
     const LobeTable b = bake_directions(m, views, opt);
