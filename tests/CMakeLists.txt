@@ -6,6 +6,7 @@ add_executable(shbake_tests
   support/hdri.cpp
   support/hemisphere.cpp
   support/maps.cpp
+  support/merl_writer.cpp
   support/run.cpp
   support/schema.cpp
   support/temp_dir.cpp
@@ -28,6 +29,7 @@ add_executable(shbake_tests
   unit/io/coeff_json_test.cpp
   unit/io/files_test.cpp
   unit/io/image_reader_test.cpp
+  cli/brdf_cli_test.cpp
   cli/docs_test.cpp
   cli/errors_cli_test.cpp
   cli/project_cli_test.cpp

@@ -137,7 +137,8 @@ Command setup_brdf(CLI::App& parent) {
               {"oren-nayar", brdf::ModelKind::oren_nayar},
               {"measured", brdf::ModelKind::measured}},
              "BRDF model")
-      ->required();
+      ->required()
+      ->default_str("");
   app->add_option("-o,--output", args->job.output, "Output OpenEXR texture (.exr)")->required();
   app->add_option("--sidecar", args->job.sidecar,
                   "Output JSON description (default: the output with .json)");

@@ -2,10 +2,7 @@
 // MERL tables (src/brdf/merl.h, src/io/merl_file.h) on files this test writes from an
 // analytic coloured BRDF: MERL's database is not available here.
 //
-// The writer below is independent of the library: it builds (w_i, w_o) from the sample's
-// half/difference angles (theta_h = (ih/n_h)^2 pi/2, theta_d = id/n_d pi/2,
-// phi_d = ip/n_p pi, phi_h = 0) as MERL defines them, stores f / scale per channel, and -1
-// where either direction is below the surface, as the database does.
+// The writer (tests/support/merl_writer.h) is independent of the library.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -23,6 +20,7 @@
 #include "core/error.h"
 #include "io/merl_file.h"
 #include "support/maps.h"
+#include "support/merl_writer.h"
 #include "support/temp_dir.h"
 
 using shbake::kPi;
@@ -33,61 +31,12 @@ namespace t = shbake::test;
 namespace {
 
 constexpr double kScale[3] = {1.0 / 1500.0, 1.15 / 1500.0, 1.66 / 1500.0};
-
-// A smooth coloured BRDF: a tinted diffuse part plus a Blinn-Phong lobe.
-std::array<double, 3> analytic(Vec3 wi, Vec3 wo) {
-  const double d = lambert(wi, wo, {1.0});
-  const double s = blinn_phong(wi, wo, {30.0, 1.0});
-  return {0.5 * d + 0.3 * s, 0.3 * d + 0.3 * s, 0.1 * d + 0.3 * s};
-}
-
-struct Dirs {
-  Vec3 wi, wo;
-};
-
-Dirs from_half_diff(double theta_h, double theta_d, double phi_d) {
-  const Vec3 h{std::sin(theta_h), 0.0, std::cos(theta_h)};
-  const Vec3 d{std::sin(theta_d) * std::cos(phi_d), std::sin(theta_d) * std::sin(phi_d), std::cos(theta_d)};
-  // Undo "turn by -theta_h about y": turn d by +theta_h about y.
-  const Vec3 wi{d.x * std::cos(theta_h) + d.z * std::sin(theta_h), d.y,
-                -d.x * std::sin(theta_h) + d.z * std::cos(theta_h)};
-  const Vec3 wo = 2.0 * dot(wi, h) * h - wi;
-  return {wi, wo};
-}
-
-double sample_theta_h(double u, int n) { return (u / n) * (u / n) * 0.5 * kPi; }
-
-void put_le(std::string& out, const void* p, int bytes) {
-  unsigned char b[8];
-  std::memcpy(b, p, static_cast<std::size_t>(bytes));
-  // The host is little-endian (x86-64 / aarch64 Linux); append as stored.
-  out.append(reinterpret_cast<const char*>(b), static_cast<std::size_t>(bytes));
-}
-
-std::vector<double> make_values(int nh, int nd, int np) {
-  const std::size_t n = static_cast<std::size_t>(nh) * nd * np;
-  std::vector<double> v(3 * n);
-  for (int ih = 0; ih < nh; ++ih) {
-    for (int id = 0; id < nd; ++id) {
-      for (int ip = 0; ip < np; ++ip) {
-        const Dirs s = from_half_diff(sample_theta_h(ih, nh), id * 0.5 * kPi / nd, ip * kPi / np);
-        const std::size_t at = static_cast<std::size_t>(ip + np * (id + nd * ih));
-        const bool valid = s.wi.z > 0.0 && s.wo.z > 0.0;
-        const auto f = analytic(s.wi, s.wo);
-        for (int c = 0; c < 3; ++c) v[c * n + at] = valid ? f[static_cast<std::size_t>(c)] / kScale[c] : -1.0;
-      }
-    }
-  }
-  return v;
-}
-
-std::string merl_bytes(int nh, int nd, int np, const std::vector<double>& values) {
-  std::string out;
-  const std::int32_t dims[3] = {nh, nd, np};
-  for (const auto d : dims) put_le(out, &d, 4);
-  for (const double x : values) put_le(out, &x, 8);
-  return out;
-}
+using t::analytic_merl_brdf;
+using t::from_half_diff;
+using t::make_merl_values;
+using t::merl_bytes;
+using t::sample_theta_h;
+using Dirs = t::HalfDiffDirs;
 
 }  // namespace
 
@@ -109,7 +58,7 @@ TEST_CASE("MERL files: read back, lookups at the samples, interpolation accuracy
           "[brdf][merl][io]") {
   t::TempDir dir;
   const int nh = 90, nd = 90, np = 180;  // the database's size
-  const std::vector<double> values = make_values(nh, nd, np);
+  const std::vector<double> values = make_merl_values(nh, nd, np);
   const std::string path = dir.file("analytic.binary");
   t::write_bytes(path, merl_bytes(nh, nd, np, values));
 
@@ -147,12 +96,12 @@ TEST_CASE("MERL files: read back, lookups at the samples, interpolation accuracy
   // fine near the peak and coarse (2 degrees) far from it. Measured: 1.6e-4 absolute, 2.7e-4
   // of the peak value; the bound is 2e-3 of the peak.
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  double worst = 0.0, peak = analytic({0, 0, 1}, {0, 0, 1})[0];
+  double worst = 0.0, peak = analytic_merl_brdf({0, 0, 1}, {0, 0, 1})[0];
   for (int k = 0; k < 3000; ++k) {
     const Dirs s = from_half_diff(0.5 * kPi * u(rng) * 0.7, 0.5 * kPi * u(rng) * 0.8, kPi * (2 * u(rng) - 1));
     if (!(s.wi.z > 0.05 && s.wo.z > 0.05)) continue;
     const auto got = merl_eval(table, s.wi, s.wo, MerlLookup::linear);
-    const auto want = analytic(s.wi, s.wo);
+    const auto want = analytic_merl_brdf(s.wi, s.wo);
     for (int c = 0; c < 3; ++c) worst = std::fmax(worst, std::fabs(got[static_cast<std::size_t>(c)] - want[static_cast<std::size_t>(c)]));
   }
   INFO("worst " << worst << " peak " << peak);
@@ -184,7 +133,7 @@ TEST_CASE("MERL files: read back, lookups at the samples, interpolation accuracy
 
 TEST_CASE("MERL reader rejects malformed files", "[brdf][merl][io]") {
   t::TempDir dir;
-  const std::vector<double> values = make_values(4, 4, 8);
+  const std::vector<double> values = make_merl_values(4, 4, 8);
   const std::string good = merl_bytes(4, 4, 8, values);
   auto expect_invalid = [&](const std::string& bytes, const std::string& words) {
     const std::string path = dir.file("bad.binary");
