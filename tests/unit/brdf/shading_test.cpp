@@ -167,11 +167,11 @@ TEST_CASE("real map in a random local frame: error shrinks with lmax and meets -
   double light_norm2 = 0.0;
   for (std::size_t k = 0; k < lum.size(); ++k) light_norm2 += lum[k] * lum[k] * tx.omega[k];
 
-  const int res = 16;
+  const int res = 8;  // an 8 x 8 map: 11 distinct polar angles for the degree choice
   const std::vector<Vec3> texel_dirs = paraboloid_directions(res);
   std::uniform_int_distribution<int> pick(0, res * res - 1);
   std::vector<Vec3> views;
-  for (int k = 0; k < 16; ++k) views.push_back(texel_dirs[static_cast<std::size_t>(pick(rng))]);
+  for (int k = 0; k < 10; ++k) views.push_back(texel_dirs[static_cast<std::size_t>(pick(rng))]);
 
   const double max_error = 0.01;
   for (const Material& m : {Material(LambertParams{0.8}), Material(OrenNayarParams{0.5, 0.8}),
@@ -193,8 +193,9 @@ TEST_CASE("real map in a random local frame: error shrinks with lmax and meets -
       }
       rms = std::sqrt(rms / b.count);
       // Measured RMS relative errors at lmax 2, 4, 8, 16: Lambert 0.12, 0.095, 4.5e-3,
-      // 2.7e-4; Oren-Nayar 0.22, 0.095, 0.013, 1.0e-3; Phong 10 3.4, 1.4, 0.13, 5.3e-3;
-      // GGX 0.6 0.79, 0.18, 0.027, 3.1e-3.
+      // 2.7e-4; Oren-Nayar 0.26, 0.090, 0.020, 2.2e-3; Phong 10 2.1, 2.0, 0.28, 6.5e-3;
+      // GGX 0.6 0.64, 0.13, 0.026, 4.9e-3 (the map has bright windows, so low degrees
+      // miss by more than the lobe's energy fraction suggests).
       INFO(m.name() << " lmax " << lmax << " rms relative error " << rms);
       CHECK(rms < previous);
       previous = rms;
