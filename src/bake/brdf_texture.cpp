@@ -22,6 +22,10 @@ void require(bool ok, const std::string& message) {
 
 }  // namespace
 
+double default_tolerance(brdf::ModelKind model) noexcept {
+  return model == brdf::ModelKind::measured ? 1e-4 : brdf::QuadratureOptions{}.tolerance;
+}
+
 brdf::Material make_material(const MaterialSpec& s) {
   switch (s.model) {
     case brdf::ModelKind::lambert: return brdf::Material(brdf::LambertParams{s.albedo});

@@ -28,6 +28,11 @@ struct MaterialSpec {
   brdf::MerlLookup merl_lookup = brdf::MerlLookup::linear;
 };
 
+/// The default quadrature tolerance for a model: 1e-6, or 1e-4 for measured tables, whose
+/// multilinear interpolant has a kink at every sample (the quadrature then converges only
+/// algebraically; 1e-4 absolute is below the table's own interpolation error).
+double default_tolerance(brdf::ModelKind model) noexcept;
+
 /// Throws as brdf::Material, and as io::read_merl for measured materials.
 brdf::Material make_material(const MaterialSpec& spec);
 

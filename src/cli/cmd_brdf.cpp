@@ -99,6 +99,7 @@ void run_brdf(const CLI::App& app, BrdfArgs args, const Diagnostics& diag) {
   }
   if (args.job.sidecar.empty()) args.job.sidecar = default_sidecar(args.job.output);
   if (args.lmax >= 0) args.job.lmax = args.lmax;
+  if (app.count("--tolerance") == 0) args.job.quadrature.tolerance = bake::default_tolerance(args.material.model);
   const brdf::Material material = bake::make_material(args.material);
   const bake::BrdfTextureResult r = bake::bake_brdf_texture(material, args.job);
   if (r.unconverged > 0) {
@@ -187,7 +188,7 @@ Command setup_brdf(CLI::App& parent) {
              "EXR pixel type");
   app->add_option("--tolerance", args->job.quadrature.tolerance,
                   "Quadrature tolerance: absolute on each coefficient, relative on the lobe "
-                  "energy")
+                  "energy (1e-4 for measured)")
       ->check(CLI::PositiveNumber)
       ->default_str("1e-06");
   app->add_option("--max-refinement", args->job.quadrature.max_level,
