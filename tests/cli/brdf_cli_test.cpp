@@ -126,7 +126,7 @@ TEST_CASE("oiiotool --info -v lists the documented channel names", "[cli][brdf]"
   CHECK(r.out.find("DateTime") == std::string::npos);
 }
 
-TEST_CASE("brdf --max-error chooses and reports the degree; Lambert texels are closed-form",
+TEST_CASE("brdf --max-error chooses and reports the degree, and Lambert texels are closed-form",
           "[cli][brdf]") {
   t::TempDir dir;
   const t::RunResult r = t::run_shbake({"brdf", "--model", "lambert", "--albedo", "0.5", "--resolution", "6",

@@ -74,7 +74,7 @@ TEST_CASE("Phong at normal incidence: the degree of the closed-form zonal energi
   }
 }
 
-TEST_CASE("glossier materials get a higher degree; limits are reported", "[brdf][degree]") {
+TEST_CASE("glossier materials get a higher degree, and limits are reported", "[brdf][degree]") {
   // Views up to 75 degrees from the normal: towards the horizon the clipped glossy lobes need
   // far higher degrees (GGX alpha 0.25 keeps 25 % out of band at lmax 32 at a grazing view).
   std::vector<Vec3> samples;

@@ -53,7 +53,7 @@ TEST_CASE("Lambert texels are albedo/pi times the clamped-cosine zonal coefficie
   CHECK(std::fabs(table.out_of_band(0, 2) - (1.0 - 0.9922)) <= 1e-4);  // numerics.md: 99.22 %
 }
 
-TEST_CASE("paraboloid texels stand for the texel-centre directions; outside ones for the rim",
+TEST_CASE("paraboloid texels stand for the texel-centre directions, outside ones for the rim",
           "[brdf][texture]") {
   const int res = 8;
   const std::vector<Vec3> dirs = paraboloid_directions(res);
