@@ -29,10 +29,14 @@ Coords coords(const MerlTable& t, Vec3 wi, Vec3 wo) noexcept {
   return {h, a.theta_d / (0.5 * kPi) * t.n_d, phi_d / kPi * t.n_p};
 }
 
-double sample(const MerlTable& t, int c, int ih, int id, int ip) noexcept {
+double raw(const MerlTable& t, int c, int ih, int id, int ip) noexcept {
   const std::size_t at = static_cast<std::size_t>(c) * t.channel_size() +
                          static_cast<std::size_t>(ip + t.n_p * (id + t.n_d * ih));
-  return std::fmax(0.0, t.values[at]);
+  return t.values[at];
+}
+
+double sample(const MerlTable& t, int c, int ih, int id, int ip) noexcept {
+  return std::fmax(0.0, raw(t, c, ih, id, ip));
 }
 
 }  // namespace
@@ -68,7 +72,8 @@ std::array<double, 3> merl_eval(const MerlTable& t, Vec3 wi, Vec3 wo,
     for (int c = 0; c < 3; ++c) rgb[static_cast<std::size_t>(c)] = sample(t, c, ih, id, ip) * kMerlScale[static_cast<std::size_t>(c)];
     return rgb;
   }
-  // Multilinear: clamped in h and d, periodic in p (sample n_p is sample 0).
+  // Multilinear: clamped in h and d, periodic in p (sample n_p is sample 0). Missing
+  // corners (negative values) are left out and the weights of the others renormalised.
   const double h = std::clamp(u.h, 0.0, static_cast<double>(t.n_h - 1));
   const double d = std::clamp(u.d, 0.0, static_cast<double>(t.n_d - 1));
   const int h0 = std::min(static_cast<int>(h), std::max(t.n_h - 2, 0));
@@ -78,13 +83,23 @@ std::array<double, 3> merl_eval(const MerlTable& t, Vec3 wi, Vec3 wo,
   const int p0 = std::min(static_cast<int>(p), t.n_p - 1);
   const int p1 = (p0 + 1) % t.n_p;
   const double fh = h - h0, fd = d - d0, fp = p - p0;
+  const int ih[2] = {h0, h1}, id[2] = {d0, d1}, ip[2] = {p0, p1};
+  const double wh[2] = {1.0 - fh, fh}, wd[2] = {1.0 - fd, fd}, wp[2] = {1.0 - fp, fp};
   for (int c = 0; c < 3; ++c) {
-    auto lerp_p = [&](int ih, int id) {
-      return (1.0 - fp) * sample(t, c, ih, id, p0) + fp * sample(t, c, ih, id, p1);
-    };
-    const double v0 = (1.0 - fd) * lerp_p(h0, d0) + fd * lerp_p(h0, d1);
-    const double v1 = (1.0 - fd) * lerp_p(h1, d0) + fd * lerp_p(h1, d1);
-    rgb[static_cast<std::size_t>(c)] = ((1.0 - fh) * v0 + fh * v1) * kMerlScale[static_cast<std::size_t>(c)];
+    double sum = 0.0, weight = 0.0;
+    for (int a = 0; a < 2; ++a) {
+      for (int b = 0; b < 2; ++b) {
+        for (int e = 0; e < 2; ++e) {
+          const double v = raw(t, c, ih[a], id[b], ip[e]);
+          if (v < 0.0) continue;
+          const double w = wh[a] * wd[b] * wp[e];
+          sum += w * v;
+          weight += w;
+        }
+      }
+    }
+    rgb[static_cast<std::size_t>(c)] =
+        weight > 0.0 ? sum / weight * kMerlScale[static_cast<std::size_t>(c)] : 0.0;
   }
   return rgb;
 }

@@ -10,16 +10,21 @@
 //   theta_d = id / n_d pi / 2,      phi_d = ip / n_p pi,
 // phi_d only over [0, pi): reciprocity gives f(phi_d + pi) = f(phi_d). The stored value
 // times the channel scale (1/1500, 1.15/1500, 1.66/1500 for R, G, B) is f in 1/sr.
-// Negative stored values mark missing samples (below the horizon) and read as 0.
+// Negative stored values mark missing samples (a direction below the horizon).
 //
 // Two lookups:
 //  * reference: the bin lookup of MERL's BRDFRead.cpp: each index is the floor of its
 //    continuous coordinate (u_h = n_h sqrt(theta_h / (pi/2)), u_d = n_d theta_d / (pi/2),
 //    u_p = n_p phi_d / pi, phi_d folded into [0, pi)), clamped to the table; piecewise
-//    constant.
+//    constant; a missing sample reads as 0.
 //  * linear: multilinear interpolation between the samples at those same coordinates
 //    (clamped in theta_h and theta_d, periodic in phi_d); continuous, which suits the
-//    adaptive quadrature better. This is the default of `shbake brdf`.
+//    adaptive quadrature better. This is the default of `shbake brdf`. Missing corners of
+//    the interpolation cell are left out and the weights of the others renormalised (0 if
+//    all eight are missing): a missing sample is unmeasured, not black. Reading it as 0
+//    instead halves f along the table's horizon: for a table written from an analytic BRDF
+//    the albedo of a view 1.55 rad from the normal came out 3 % low and of an exactly
+//    grazing one 50 % low, and the jump kept the quadrature from converging there.
 //
 // [1] W. Matusik, H. Pfister, M. Brand, L. McMillan, "A Data-Driven Reflectance Model",
 //     SIGGRAPH 2003; the MERL BRDF database and its BRDFRead.cpp.

@@ -5,6 +5,7 @@
 // The writer (tests/support/merl_writer.h) is independent of the library.
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -19,6 +20,7 @@
 #include "core/constants.h"
 #include "core/error.h"
 #include "io/merl_file.h"
+#include "support/hemisphere.h"
 #include "support/maps.h"
 #include "support/merl_writer.h"
 #include "support/temp_dir.h"
@@ -107,26 +109,96 @@ TEST_CASE("MERL files: read back, lookups at the samples, interpolation accuracy
   INFO("worst " << worst << " peak " << peak);
   CHECK(worst <= 2e-3 * peak);
 
-  // The measured material bakes like the analytic one: B_00 (the directional albedo over
-  // 2 sqrt(pi)) within the table's interpolation error integrated over the lobe (measured
-  // <= 3.2e-4 relative; the bound is 2e-3) plus the quadrature tolerance (1e-5 absolute).
+  // The measured material bakes like the analytic one, every B_lm (lmax 4) up to the
+  // horizon. Reference: the library's projections of the analytic parts to 1e-9. The
+  // difference is the table's interpolation error integrated over the lobe: measured at most
+  // 3.3e-4 of B_00 (per channel) for views up to 1.55 rad, bounded by kInterpolationTol; at
+  // an exactly grazing view theta_d reaches 90 degrees, past the last sample (89), whose
+  // clamping costs 3.9e-3 of B_00 there, bounded by kHorizonTol. The quadrature adds at most
+  // its tolerance 1e-4 (about 1e-3 of B_00 >= 0.11). With missing samples read as 0 the
+  // grazing views were 3 % (1.55) and 50 % (pi/2) low.
+  constexpr double kInterpolationTol = 2e-3, kHorizonTol = 1e-2;
   MeasuredParams p;
   p.table = std::make_shared<const MerlTable>(table);
   const Material measured(std::move(p));
   REQUIRE(measured.channels() == 3);
-  QuadratureOptions q;
-  q.tolerance = 1e-5;
-  const LobeProjector projector(measured, 0, q);
-  for (const double theta : {0.0, 0.7, 1.2}) {
-    const Vec3 wo{std::sin(theta), 0.0, std::cos(theta)};
+  QuadratureOptions q, exact;
+  q.tolerance = 1e-4;  // the default of `shbake brdf` for measured tables
+  exact.tolerance = 1e-9;
+  const int lmax = 4;
+  const Material diffuse(LambertParams{1.0}), glossy(BlinnPhongParams{30.0, 1.0});
+  const LobeProjector projector(measured, lmax, q), pd(diffuse, lmax, exact), ps(glossy, lmax, exact);
+  for (const double theta : {0.0, 0.7, 1.2, 1.45, 1.55, 0.5 * kPi}) {
+    const Vec3 wo = theta == 0.5 * kPi ? Vec3{1.0, 0.0, 0.0} : Vec3{std::sin(theta), 0.0, std::cos(theta)};
     const LobeProjection got = projector.project(wo);
-    const Material diffuse(LambertParams{1.0}), glossy(BlinnPhongParams{30.0, 1.0});
-    const auto a_d = LobeProjector(diffuse, 0, q).project(wo).coeffs[0];
-    const auto a_s = LobeProjector(glossy, 0, q).project(wo).coeffs[0];
-    const double want[3] = {0.5 * a_d + 0.3 * a_s, 0.3 * a_d + 0.3 * a_s, 0.1 * a_d + 0.3 * a_s};
-    for (int c = 0; c < 3; ++c) {
-      INFO("theta_o " << theta << " channel " << c);
-      CHECK(std::fabs(got.coeffs[static_cast<std::size_t>(c)] - want[c]) <= 2e-3 * want[c]);
+    CHECK(got.converged);
+    const auto a_d = pd.project(wo).coeffs, a_s = ps.project(wo).coeffs;
+    const double tint[3] = {0.5, 0.3, 0.1};
+    const double tol = theta == 0.5 * kPi ? kHorizonTol : kInterpolationTol;
+    for (std::size_t i = 0; i < a_d.size(); ++i) {
+      for (std::size_t c = 0; c < 3; ++c) {
+        const double want = tint[c] * a_d[i] + 0.3 * a_s[i];
+        const double b00 = tint[c] * a_d[0] + 0.3 * a_s[0];
+        INFO("theta_o " << theta << " i " << i << " channel " << c);
+        CHECK(std::fabs(got.coeffs[i * 3 + c] - want) <= tol * b00);
+      }
+    }
+  }
+}
+
+TEST_CASE("measured BRDF: reciprocal, non-negative and energy-bounded", "[brdf][merl]") {
+  // The table of the analytic BRDF (a tinted Lambert + Blinn-Phong 30; albedo at most 0.8 in
+  // R) at the database's size, 90 x 90 x 180.
+  MeasuredParams p;
+  MerlTable table;
+  table.values = make_merl_values(table.n_h, table.n_d, table.n_p);
+  p.table = std::make_shared<const MerlTable>(std::move(table));
+  const Material m(std::move(p));
+  // Swapping w_i and w_o keeps theta_h and theta_d and turns phi_d by pi, which the lookup
+  // folds away; only the rounding of the angles differs (their interpolation weights move by
+  // ~1e-13 of a sample spacing), far below 1e-9 relative.
+  constexpr double kReciprocityRel = 1e-9;
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  auto random_dir = [&] {
+    const double z = u(rng), phi = 2 * kPi * u(rng);
+    const double s = std::sqrt(1 - z * z);
+    return Vec3{s * std::cos(phi), s * std::sin(phi), z};
+  };
+  for (const MerlLookup lookup : {MerlLookup::linear, MerlLookup::reference}) {
+    for (int k = 0; k < 2000; ++k) {
+      const Vec3 a = random_dir(), b = random_dir();
+      const auto fab = merl_eval(*std::get<MeasuredParams>(m.params()).table, a, b, lookup);
+      const auto fba = merl_eval(*std::get<MeasuredParams>(m.params()).table, b, a, lookup);
+      for (std::size_t c = 0; c < 3; ++c) {
+        CHECK(fab[c] >= 0.0);
+        if (lookup == MerlLookup::linear) CHECK(std::fabs(fab[c] - fba[c]) <= kReciprocityRel * fab[c]);
+      }
+    }
+  }
+  std::array<double, 3> below{};
+  m.eval({0.0, 0.6, -0.8}, {0.0, 0.0, 1.0}, below);
+  CHECK(below == std::array<double, 3>{0.0, 0.0, 0.0});
+  // White furnace with the independent normal-frame product rule (256 x 1024 nodes: its
+  // error on this kinked interpolant is at most 2.1e-6, measured against 4x finer in each
+  // angle): no channel reflects more than it receives, at any view up to the horizon; the
+  // red channel's albedo is the analytic 0.5 + 0.3 at normal incidence to within the table's
+  // interpolation error (measured 1.5e-4 relative; bound kAlbedoRel).
+  constexpr double kAlbedoRel = 2e-3;
+  const t::HemisphereRule rule{32, 8, 1024};
+  for (const double theta : {0.0, 0.5, 1.0, 1.4, 0.5 * kPi}) {
+    const Vec3 wo = theta == 0.5 * kPi ? Vec3{1.0, 0.0, 0.0} : Vec3{std::sin(theta), 0.0, std::cos(theta)};
+    for (std::size_t c = 0; c < 3; ++c) {
+      std::array<double, 3> f{};
+      const double albedo = t::hemisphere_integral(
+          [&](Vec3 wi) {
+            m.eval(wi, wo, f);
+            return f[c] * wi.z;
+          },
+          rule);
+      INFO("theta_o " << theta << " channel " << c << " albedo " << albedo);
+      CHECK(albedo <= 1.0);
+      if (theta == 0.0 && c == 0) CHECK(std::fabs(albedo - 0.8) <= kAlbedoRel * 0.8);
     }
   }
 }
