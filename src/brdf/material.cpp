@@ -117,18 +117,18 @@ LobeHint Material::lobe(Vec3 wo) const noexcept {
       return h;
     }
     case ModelKind::blinn_phong: {
-      // The half-vector angle is about half the angle from r: width 2/sqrt(n).
+      // (h . z)^n ~ exp(-n theta_h^2 / 2): width 1/sqrt(n) in the half vector's polar angle
+      // (about twice that in w_i about r).
       const double n = std::get<BlinnPhongParams>(params_).exponent;
       h.half_vector = true;
       h.width = n > 0.0 ? std::fmin(kHalfPi, 1.0 / std::sqrt(n)) : kHalfPi;
       return h;
     }
     case ModelKind::ggx:
-      // D has half width ~alpha in the half vector, ~2 alpha about r; long tails are covered
-      // by the geometric panels of the quadrature.
-      h.axis = r;
-      h.width = std::fmin(kHalfPi, 2.0 * std::get<GgxParams>(params_).alpha);
-      h.half_vector = true; h.width = std::get<GgxParams>(params_).alpha;
+      // D has half width ~alpha in the half vector (whose chart is polar about the normal);
+      // its long tails are covered by the geometrically growing panels of the quadrature.
+      h.half_vector = true;
+      h.width = std::get<GgxParams>(params_).alpha;
       return h;
     case ModelKind::measured:
       // Unknown lobe: a narrow first panel about r, geometric panels cover the rest.
