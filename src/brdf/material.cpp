@@ -62,7 +62,7 @@ Material::Material(Params params) : params_(std::move(params)) {
                    require_range("oren-nayar", "sigma", p.sigma, 0, 1.5);
                  },
                  [](const MeasuredParams& p) {
-                   if (!p.table || p.table->values.size() != 3 * p.table->channel_size() ||
+                   if (!p.table || p.table->rgb.size() != 3 * p.table->channel_size() ||
                        p.table->channel_size() == 0) {
                      throw Error(ErrorKind::invalid_argument, "measured: no complete table given");
                    }

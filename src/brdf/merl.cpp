@@ -3,8 +3,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "core/constants.h"
+#include "core/error.h"
 
 namespace shbake::brdf {
 namespace {
@@ -21,22 +23,24 @@ struct Coords {
   double h, d, p;  // continuous sample coordinates
 };
 
+// The rotations of half_diff_angles with cos/sin of phi_h and theta_h taken from h's
+// components (no trigonometric calls but the two angles the table needs), then the
+// continuous sample coordinates.
 Coords coords(const MerlTable& t, Vec3 wi, Vec3 wo) noexcept {
-  const HalfDiff a = half_diff_angles(wi, wo);
-  double phi_d = a.phi_d;
+  const Vec3 h = normalize(wi + wo);
+  const double st = std::hypot(h.x, h.y), ct = h.z;
+  const double cp = st > 0.0 ? h.x / st : 1.0, sp = st > 0.0 ? h.y / st : 0.0;
+  const Vec3 r{wi.x * cp + wi.y * sp, -wi.x * sp + wi.y * cp, wi.z};
+  const Vec3 d{r.x * ct - r.z * st, r.y, r.x * st + r.z * ct};
+  const double theta_h = std::atan2(st, ct), theta_d = std::acos(clamp_unit(d.z));
+  double phi_d = std::atan2(d.y, d.x);
   if (phi_d < 0.0) phi_d += kPi;
-  const double h = a.theta_h > 0.0 ? t.n_h * std::sqrt(a.theta_h / (0.5 * kPi)) : 0.0;
-  return {h, a.theta_d / (0.5 * kPi) * t.n_d, phi_d / kPi * t.n_p};
-}
-
-double raw(const MerlTable& t, int c, int ih, int id, int ip) noexcept {
-  const std::size_t at = static_cast<std::size_t>(c) * t.channel_size() +
-                         static_cast<std::size_t>(ip + t.n_p * (id + t.n_d * ih));
-  return t.values[at];
+  const double uh = theta_h > 0.0 ? t.n_h * std::sqrt(theta_h / (0.5 * kPi)) : 0.0;
+  return {uh, theta_d / (0.5 * kPi) * t.n_d, phi_d / kPi * t.n_p};
 }
 
 double sample(const MerlTable& t, int c, int ih, int id, int ip) noexcept {
-  return std::fmax(0.0, raw(t, c, ih, id, ip));
+  return std::fmax(0.0, t.raw(c, ih, id, ip));
 }
 
 }  // namespace
@@ -54,6 +58,25 @@ HalfDiff half_diff_angles(Vec3 wi, Vec3 wo) noexcept {
   a.theta_d = std::acos(clamp_unit(d.z));
   a.phi_d = std::atan2(d.y, d.x);
   return a;
+}
+
+MerlTable merl_table_from_planar(int n_h, int n_d, int n_p, std::span<const double> planar) {
+  MerlTable t;
+  t.n_h = n_h;
+  t.n_d = n_d;
+  t.n_p = n_p;
+  if (n_h < 1 || n_d < 1 || n_p < 1 || planar.size() != 3 * t.channel_size()) {
+    throw Error(ErrorKind::invalid_argument,
+                "MERL table: " + std::to_string(planar.size()) + " values for " +
+                    std::to_string(n_h) + " x " + std::to_string(n_d) + " x " +
+                    std::to_string(n_p) + " x 3 samples");
+  }
+  const std::size_t n = t.channel_size();
+  t.rgb.resize(3 * n);
+  for (std::size_t c = 0; c < 3; ++c) {
+    for (std::size_t k = 0; k < n; ++k) t.rgb[3 * k + c] = planar[c * n + k];
+  }
+  return t;
 }
 
 std::size_t MerlTable::channel_size() const noexcept {
@@ -85,21 +108,22 @@ std::array<double, 3> merl_eval(const MerlTable& t, Vec3 wi, Vec3 wo,
   const double fh = h - h0, fd = d - d0, fp = p - p0;
   const int ih[2] = {h0, h1}, id[2] = {d0, d1}, ip[2] = {p0, p1};
   const double wh[2] = {1.0 - fh, fh}, wd[2] = {1.0 - fd, fd}, wp[2] = {1.0 - fp, fp};
-  for (int c = 0; c < 3; ++c) {
-    double sum = 0.0, weight = 0.0;
-    for (int a = 0; a < 2; ++a) {
-      for (int b = 0; b < 2; ++b) {
-        for (int e = 0; e < 2; ++e) {
-          const double v = raw(t, c, ih[a], id[b], ip[e]);
+  std::array<double, 3> sum{0.0, 0.0, 0.0}, weight{0.0, 0.0, 0.0};
+  for (int a = 0; a < 2; ++a) {
+    for (int b = 0; b < 2; ++b) {
+      for (int e = 0; e < 2; ++e) {
+        const double w = wh[a] * wd[b] * wp[e];
+        for (std::size_t c = 0; c < 3; ++c) {
+          const double v = t.raw(static_cast<int>(c), ih[a], id[b], ip[e]);
           if (v < 0.0) continue;
-          const double w = wh[a] * wd[b] * wp[e];
-          sum += w * v;
-          weight += w;
+          sum[c] += w * v;
+          weight[c] += w;
         }
       }
     }
-    rgb[static_cast<std::size_t>(c)] =
-        weight > 0.0 ? sum / weight * kMerlScale[static_cast<std::size_t>(c)] : 0.0;
+  }
+  for (std::size_t c = 0; c < 3; ++c) {
+    rgb[c] = weight[c] > 0.0 ? sum[c] / weight[c] * kMerlScale[c] : 0.0;
   }
   return rgb;
 }

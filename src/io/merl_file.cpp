@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstring>
 #include <string>
+#include <vector>
 
 #include "core/error.h"
 #include "io/files.h"
@@ -54,20 +55,17 @@ brdf::MerlTable read_merl(const std::string& path) {
                   " for " + std::to_string(dims[0]) + " x " + std::to_string(dims[1]) + " x " +
                   std::to_string(dims[2]) + " x 3 doubles");
   }
-  brdf::MerlTable t;
-  t.n_h = dims[0];
-  t.n_d = dims[1];
-  t.n_p = dims[2];
-  t.values.resize(static_cast<std::size_t>(3 * n));
-  for (std::size_t k = 0; k < t.values.size(); ++k) {
+  std::vector<double> planar(static_cast<std::size_t>(3 * n));
+  for (std::size_t k = 0; k < planar.size(); ++k) {
     const std::uint64_t u = little_endian(data + kHeaderBytes + 8 * k, 8);
     double v;
     std::memcpy(&v, &u, sizeof v);
     if (!std::isfinite(v)) {
       bad(path, "value " + std::to_string(k) + " is not finite");
     }
-    t.values[k] = v;
+    planar[k] = v;
   }
+  brdf::MerlTable t = brdf::merl_table_from_planar(dims[0], dims[1], dims[2], planar);
   return t;
 }
 

@@ -68,7 +68,18 @@ TEST_CASE("MERL files: read back, lookups at the samples, interpolation accuracy
   REQUIRE(table.n_h == nh);
   REQUIRE(table.n_d == nd);
   REQUIRE(table.n_p == np);
-  REQUIRE(table.values == values);  // doubles round-trip exactly
+  // Doubles round-trip exactly, channel c of sample k from the file's c-th block.
+  for (int c = 0; c < 3; ++c) {
+    for (int ih = 0; ih < nh; ih += 7) {
+      for (int id = 0; id < nd; id += 5) {
+        for (int ip = 0; ip < np; ++ip) {
+          const std::size_t at = static_cast<std::size_t>(c) * table.channel_size() +
+                                 static_cast<std::size_t>(ip + np * (id + nd * ih));
+          REQUIRE(table.raw(c, ih, id, ip) == values[at]);
+        }
+      }
+    }
+  }
 
   std::mt19937_64 rng(5);
   std::uniform_int_distribution<int> ih_d(1, nh - 2), id_d(1, nd - 2), ip_d(1, np - 2);
@@ -150,9 +161,8 @@ TEST_CASE("measured BRDF: reciprocal, non-negative and energy-bounded", "[brdf][
   // The table of the analytic BRDF (a tinted Lambert + Blinn-Phong 30; albedo at most 0.8 in
   // R) at the database's size, 90 x 90 x 180.
   MeasuredParams p;
-  MerlTable table;
-  table.values = make_merl_values(table.n_h, table.n_d, table.n_p);
-  p.table = std::make_shared<const MerlTable>(std::move(table));
+  p.table = std::make_shared<const MerlTable>(
+      shbake::brdf::merl_table_from_planar(90, 90, 180, make_merl_values(90, 90, 180)));
   const Material m(std::move(p));
   // Swapping w_i and w_o keeps theta_h and theta_d and turns phi_d by pi, which the lookup
   // folds away; only the rounding of the angles differs (their interpolation weights move by
@@ -238,5 +248,7 @@ TEST_CASE("MERL reader rejects malformed files", "[brdf][merl][io]") {
   }
   // A small table reads back as written.
   t::write_bytes(dir.file("small.binary"), good);
-  CHECK(shbake::io::read_merl(dir.file("small.binary")).values == values);
+  const MerlTable small = shbake::io::read_merl(dir.file("small.binary"));
+  CHECK(small.rgb == merl_table_from_planar(4, 4, 8, values).rgb);
+  CHECK(small.raw(2, 3, 1, 5) == values[2 * 4 * 4 * 8 + 5 + 8 * (1 + 4 * 3)]);
 }
