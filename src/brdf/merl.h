@@ -60,7 +60,7 @@ struct MerlTable {
   /// 3 * n_h * n_d * n_p raw values, the three colours of a sample side by side: channel c of
   /// sample (ih, id, ip) is rgb[3 (ip + n_p (id + n_d ih)) + c]. (Files store all of R, then
   /// G, then B; interleaved, the eight corners of an interpolation touch about four cache
-  /// lines instead of twelve, which makes the lookup 2-3x faster.)
+  /// lines instead of twelve.)
   std::vector<double> rgb;
 
   std::size_t channel_size() const noexcept;
