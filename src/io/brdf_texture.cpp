@@ -105,14 +105,20 @@ std::vector<ExrChannel> brdf_texture_channels(TextureForm form, int lmax, int br
     for (std::size_t first = 0; first < idx.size(); first += 4) {
       const std::size_t last = std::min(first + 4, idx.size());
       std::string layer = "sh";
-      for (std::size_t k = first; k < last; ++k) layer += "_" + padded(idx[k], digits);
+      for (std::size_t k = first; k < last; ++k) {
+        layer += '_';
+        layer += padded(idx[k], digits);
+      }
       for (std::size_t k = first; k < last; ++k) {
         out.push_back({layer + "." + kLetters[k - first], idx[k], 0});
       }
     }
   } else {
     for (const int i : idx) {
-      const std::string layer = "sh_" + padded(i, digits);
+      // Appended rather than "sh_" + padded(...), which trips GCC 12's -Wrestrict false
+      // positive (GCC bug 105329) at -O3.
+      std::string layer = "sh_";
+      layer += padded(i, digits);
       for (int c = 0; c < brdf_channels; ++c) {
         out.push_back({layer + "." + kLetters[c], i, c});
       }
