@@ -16,7 +16,8 @@
 // Table 2 (degree): lmax chosen by --max-error 0.01 for a 32 x 32 texture and a range of
 //   roughness / exponents, over every texel and over texels within 80 degrees of the normal,
 //   the time to choose it (all texels) and to bake the texture at that degree on 2 threads
-//   (at the <= 80 degree choice when no lmax <= 32 serves every texel).
+//   (at the <= 80 degree choice when no lmax <= 32 serves every texel; no bake when neither
+//   does).
 // The measured material is a MERL table (90 x 90 x 180) sampled from an analytic coloured
 // BRDF, as MERL's database is not available here.
 //
@@ -26,6 +27,8 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -33,6 +36,7 @@
 #include "brdf/degree.h"
 #include "brdf/sh_texture.h"
 #include "core/constants.h"
+#include "core/error.h"
 
 using namespace shbake;
 using namespace shbake::brdf;
@@ -169,6 +173,17 @@ void speed_table(const Args& args) {
   table.print(args.markdown);
 }
 
+// The degree choice, or nothing when no lmax <= max_lmax meets the bound.
+std::optional<DegreeChoice> try_choose(const Material& m, std::span<const Vec3> samples,
+                                       const DegreeOptions& d) {
+  try {
+    return choose_lmax(m, samples, d);
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::limit) throw;
+    return std::nullopt;
+  }
+}
+
 void degree_table(const Args& args) {
   const bool quick = args.quick;
   const int res = 32;
@@ -202,26 +217,23 @@ void degree_table(const Args& args) {
     d.max_lmax = 32;
     d.quadrature.tolerance = tolerance;
     d.exec = Exec{2};
-    std::string all_l = "> 32", all_e = "-";
-    int bake_lmax = -1;
     const double t0 = bench::now_seconds();
-    try {
-      const DegreeChoice c = choose_lmax(m.material, radial, d);
-      all_l = std::to_string(c.lmax);
-      all_e = fmt(c.out_of_band, 4);
-      bake_lmax = c.lmax;
-    } catch (const std::exception&) {
-    }
+    const std::optional<DegreeChoice> all = try_choose(m.material, radial, d);
     const double choose_s = bench::now_seconds() - t0;
-    const DegreeChoice c80 = choose_lmax(m.material, within80, d);
-    if (bake_lmax < 0) bake_lmax = c80.lmax;
-    BakeOptions opt;
-    opt.lmax = bake_lmax;
-    opt.quadrature.tolerance = tolerance;
-    opt.exec = Exec{2};
-    const double bake_s = bench::best_time(1, [&] { (void)bake_paraboloid(m.material, res, opt); });
-    std::vector<std::string> row{m.name, all_l, all_e, std::to_string(c80.lmax), fmt(c80.out_of_band, 4),
-               fmt(choose_s, 1), fmt(bake_s, 1) + " (lmax " + std::to_string(bake_lmax) + ")"};
+    const std::optional<DegreeChoice> c80 = try_choose(m.material, within80, d);
+    auto lmax_cell = [](const std::optional<DegreeChoice>& c) { return c ? std::to_string(c->lmax) : std::string("> 32"); };
+    auto energy_cell = [](const std::optional<DegreeChoice>& c) { return c ? fmt(c->out_of_band, 4) : std::string("-"); };
+    std::string bake_cell = "-";
+    if (all || c80) {
+      BakeOptions opt;
+      opt.lmax = all ? all->lmax : c80->lmax;
+      opt.quadrature.tolerance = tolerance;
+      opt.exec = Exec{2};
+      const double bake_s = bench::best_time(1, [&] { (void)bake_paraboloid(m.material, res, opt); });
+      bake_cell = fmt(bake_s, 1) + " (lmax " + std::to_string(opt.lmax) + ")";
+    }
+    std::vector<std::string> row{m.name, lmax_cell(all), energy_cell(all), lmax_cell(c80), energy_cell(c80),
+                                 fmt(choose_s, 1), bake_cell};
     progress(row);
     table.add(std::move(row));
   }
