@@ -50,7 +50,8 @@ DegreeChoice choose_lmax(const Material& material, std::span<const Vec3> samples
       msg << "keeping the out-of-band BRDF energy within " << options.max_error
           << " needs lmax > " << options.max_lmax << " (at lmax " << options.max_lmax
           << " it is " << choice.worst_by_lmax.back()
-          << " at the worst texel); raise --max-lmax or --max-error, or give --lmax";
+          << " at the worst texel); raise --max-lmax or --max-error, lower --max-error-angle "
+             "(glossy lobes need their highest degrees at grazing views), or give --lmax";
       throw Error(ErrorKind::limit, msg.str());
     }
     probe = std::min(2 * probe, options.max_lmax);
