@@ -1,10 +1,14 @@
 // SPDX-License-Identifier: MIT
 // shbake brdf: material -> paraboloid (or isotropic) SH coefficient texture + JSON sidecar.
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "bake/brdf_texture.h"
 #include "cli/choice.h"
