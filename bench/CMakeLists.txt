@@ -22,3 +22,6 @@ target_link_libraries(bench_irradiance PRIVATE shbake_core shbake_test_warnings 
 target_compile_definitions(bench_irradiance PRIVATE
   SHBAKE_BENCH_HDRI_DIR="${PROJECT_SOURCE_DIR}/../shared/hdri"
   SHBAKE_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(bench_brdf bench_brdf.cpp bench_util.cpp)
+target_include_directories(bench_brdf PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(bench_brdf PRIVATE shbake_core shbake_test_warnings shbake_fp)

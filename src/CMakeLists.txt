@@ -6,6 +6,7 @@ add_library(shbake_core STATIC
   core/axes.cpp
   core/colorimetry.cpp
   core/error.cpp
+  core/gauss_legendre.cpp
   core/parallel.cpp
   core/rotation.cpp
   core/sha256.cpp
@@ -20,6 +21,7 @@ add_library(shbake_core STATIC
   sh/irradiance.cpp
   sh/sphere_min.cpp
   sh/window.cpp
+  sh/z_rotation.cpp
   envmap/latlong.cpp
   envmap/latlong_transform.cpp
   envmap/paraboloid.cpp
@@ -28,6 +30,13 @@ add_library(shbake_core STATIC
   envmap/project.cpp
   envmap/sun.cpp
   envmap/texel_policy.cpp
+  brdf/degree.cpp
+  brdf/lobe_quadrature.cpp
+  brdf/material.cpp
+  brdf/merl.cpp
+  brdf/models.cpp
+  brdf/sh_texture.cpp
+  io/brdf_texture.cpp
   io/coeff_json.cpp
   io/color.cpp
   io/rotation_table_io.cpp
@@ -41,6 +50,8 @@ add_library(shbake_core STATIC
   io/info_report.cpp
   bake/inspect_map.cpp
   bake/layout_choice.cpp
+  io/merl_file.cpp
+  bake/brdf_texture.cpp
   bake/project_map.cpp
   bake/rotate_coeffs.cpp
   bake/rotation_table.cpp
@@ -59,6 +70,7 @@ shbake_sanitize(shbake_core)
 add_executable(shbake
   cli/main.cpp
   cli/map_options.cpp
+  cli/cmd_brdf.cpp
   cli/cmd_project.cpp
   cli/cmd_rotate.cpp
   cli/cmd_rotation_table.cpp

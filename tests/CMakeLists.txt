@@ -5,13 +5,17 @@ add_executable(shbake_tests
   support/main.cpp
   support/hdri.cpp
   support/layout_dirs.cpp
+  support/hemisphere.cpp
   support/maps.cpp
+  support/merl_writer.cpp
   support/run.cpp
   support/schema.cpp
   support/sphere.cpp
   support/temp_dir.cpp
+  support/zonal.cpp
   unit/core/axes_test.cpp
   unit/core/colorimetry_test.cpp
+  unit/core/gauss_legendre_test.cpp
   unit/core/parallel_test.cpp
   unit/core/rotation_test.cpp
   unit/core/sha256_test.cpp
@@ -19,6 +23,13 @@ add_executable(shbake_tests
   unit/sh/rotation_test.cpp
   unit/sh/irradiance_test.cpp
   unit/sh/window_test.cpp
+  unit/sh/z_rotation_test.cpp
+  unit/brdf/degree_test.cpp
+  unit/brdf/lobe_quadrature_test.cpp
+  unit/brdf/merl_test.cpp
+  unit/brdf/models_test.cpp
+  unit/brdf/sh_texture_test.cpp
+  unit/brdf/shading_test.cpp
   unit/envmap/latlong_test.cpp
   unit/envmap/latlong_transform_test.cpp
   unit/envmap/paraboloid_test.cpp
@@ -39,6 +50,7 @@ add_executable(shbake_tests
   unit/io/files_test.cpp
   unit/io/irradiance_json_test.cpp
   unit/io/image_reader_test.cpp
+  cli/brdf_cli_test.cpp
   cli/docs_test.cpp
   cli/errors_cli_test.cpp
   cli/color_cli_test.cpp

@@ -30,5 +30,6 @@ Command setup_rotate(CLI::App& parent);
 Command setup_rotation_table(CLI::App& parent);
 Command setup_info(CLI::App& parent);
 Command setup_irradiance(CLI::App& parent);
+Command setup_brdf(CLI::App& parent);
 
 }  // namespace shbake::cli
