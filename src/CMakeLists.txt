@@ -28,6 +28,8 @@ add_library(shbake_core STATIC
   io/rotation_table_io.cpp
   io/json_text.cpp
   io/files.cpp
+  io/depfile.cpp
+  io/run_report.cpp
   io/image_reader.cpp
   io/info_report.cpp
   bake/inspect_map.cpp

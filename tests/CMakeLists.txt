@@ -9,6 +9,7 @@ add_executable(shbake_tests
   support/run.cpp
   support/schema.cpp
   support/temp_dir.cpp
+  support/tools.cpp
   unit/core/axes_test.cpp
   unit/core/colorimetry_test.cpp
   unit/core/parallel_test.cpp
@@ -30,6 +31,8 @@ add_executable(shbake_tests
   unit/io/color_test.cpp
   unit/io/rotation_io_test.cpp
   unit/io/files_test.cpp
+  unit/io/depfile_test.cpp
+  unit/io/run_report_test.cpp
   unit/io/image_reader_test.cpp
   cli/docs_test.cpp
   cli/errors_cli_test.cpp

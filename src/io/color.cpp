@@ -424,7 +424,7 @@ struct ColorContext::Impl {
 
 ColorContext::ColorContext(const ColorOptions& options) : impl_(std::make_unique<Impl>()) {
   Impl& s = *impl_;
-  const std::string& file = !options.config_file.empty() ? options.config_file : options.config_env;
+  const std::string file = config_file_in_use(options);
   if (file.empty()) {
     s.config = build_builtin_config();
     s.config_label = kBuiltinLabel;
@@ -597,6 +597,10 @@ std::string builtin_config_yaml() {
   std::ostringstream text;
   build_builtin_config()->serialize(text);
   return text.str();
+}
+
+std::string config_file_in_use(const ColorOptions& options) {
+  return !options.config_file.empty() ? options.config_file : options.config_env;
 }
 
 }  // namespace shbake::io

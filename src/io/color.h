@@ -121,4 +121,8 @@ class ColorContext {
 /// The built-in config as OCIO YAML (what `--ocio-config` reads back to the same config).
 std::string builtin_config_yaml();
 
+/// The config file ColorContext reads for `options` (config_file, else config_env), or
+/// empty for the built-in config: an input of every conversion (depfiles, reports).
+std::string config_file_in_use(const ColorOptions& options);
+
 }  // namespace shbake::io

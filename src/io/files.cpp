@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "io/files.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -123,6 +124,38 @@ void write_file_atomically(const std::string& path, std::string_view bytes) {
     throw_errno(path, "renaming the temporary file into place", errno);
   }
   temp.release();
+}
+
+namespace {
+
+// True if `path` is a regular file holding exactly `bytes`. Any doubt (missing, another
+// size, unreadable) answers false, which makes the caller write the file.
+bool file_holds(const std::string& path, std::string_view bytes) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec) || fs::file_size(path, ec) != bytes.size() || ec) return false;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  std::vector<char> buf(std::min<std::size_t>(bytes.size(), std::size_t{1} << 20));
+  std::size_t at = 0;
+  while (at < bytes.size()) {
+    const std::size_t want = std::min(buf.size(), bytes.size() - at);
+    in.read(buf.data(), static_cast<std::streamsize>(want));
+    if (static_cast<std::size_t>(in.gcount()) != want) return false;
+    if (std::memcmp(buf.data(), bytes.data() + at, want) != 0) return false;
+    at += want;
+  }
+  return in.peek() == std::char_traits<char>::eof();
+}
+
+}  // namespace
+
+WriteOutcome write_file_atomically(const std::string& path, std::string_view bytes,
+                                   const WriteOptions& options) {
+  if (options.keep_identical && path != "-" && file_holds(path, bytes)) {
+    return WriteOutcome::unchanged;
+  }
+  write_file_atomically(path, bytes);
+  return WriteOutcome::written;
 }
 
 }  // namespace shbake::io

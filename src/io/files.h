@@ -19,4 +19,21 @@ std::string read_text_file(const std::string& path);
 /// Error(io) names the path and the step that failed. path "-" writes to stdout.
 void write_file_atomically(const std::string& path, std::string_view bytes);
 
+struct WriteOptions {
+  /// Leave an existing regular file that already holds exactly `bytes` untouched, mtime
+  /// included, so that build systems comparing timestamps (Ninja `restat = 1`, Make) see
+  /// the output as unchanged and skip what depends on it. Costs one read of the old file
+  /// when its size matches.
+  bool keep_identical = false;
+};
+
+enum class WriteOutcome {
+  written,    ///< the file was (re)written
+  unchanged,  ///< keep_identical: the file already held these bytes and was not touched
+};
+
+/// write_file_atomically with options; stdout ("-") is always written.
+WriteOutcome write_file_atomically(const std::string& path, std::string_view bytes,
+                                   const WriteOptions& options);
+
 }  // namespace shbake::io
