@@ -53,6 +53,8 @@ add_executable(shbake
   cli/cmd_rotate.cpp
   cli/cmd_rotation_table.cpp
   cli/cmd_info.cpp
+  cli/output_options.cpp
+  cli/run_command.cpp
 )
 target_link_libraries(shbake PRIVATE shbake_core shbake_warnings shbake_fp CLI11::CLI11)
 shbake_sanitize(shbake)

@@ -6,7 +6,7 @@
 #include "bake/inspect_map.h"
 #include "cli/command.h"
 #include "cli/map_options.h"
-#include "io/files.h"
+#include "cli/output_options.h"
 #include "io/info_report.h"
 
 namespace shbake::cli {
@@ -19,10 +19,11 @@ struct InfoArgs {
 };
 
 void run_info(const InfoArgs& args, const Diagnostics& diag) {
+  record_map_inputs(diag, args.input);
   const bake::MapInfo info = bake::inspect_map(args.input);
   for (const auto& w : info.warnings) diag.warn(w);
-  io::write_file_atomically(args.output, args.json ? io::format_info_json(info)
-                                                   : io::format_info_text(info));
+  write_output(diag, args.output,
+               args.json ? io::format_info_json(info) : io::format_info_text(info));
 }
 
 }  // namespace
@@ -34,8 +35,10 @@ Command setup_info(CLI::App& parent) {
   add_map_input_argument(*app, args->input);
   app->add_flag("--json", args->json, "Write the report as JSON (formats/info.schema.json)");
   app->add_option("-o,--output", args->output, "Write the report to FILE instead of stdout")
-      ->default_str("-");
+      ->default_str("-")
+      ->type_name("FILE");
   add_map_input_options(*app, args->input);
+  add_output_options(*app);
   return {app, [args](const Diagnostics& diag) { run_info(*args, diag); }};
 }
 

@@ -5,10 +5,10 @@
 #include "bake/project_map.h"
 #include "cli/command.h"
 #include "cli/map_options.h"
+#include "cli/output_options.h"
 #include "core/axes.h"
 #include "core/rotation.h"
 #include "io/coeff_json.h"
-#include "io/files.h"
 #include "sh/coeffs.h"
 
 namespace shbake::cli {
@@ -27,6 +27,8 @@ void run_project(const ProjectArgs& args, const Diagnostics& diag) {
   options.axes = Axes::parse(args.axes);
   std::vector<RotationSpec> rotations;
   for (const auto& r : args.rotations) rotations.push_back(parse_rotation(r));
+  record_map_inputs(diag, args.input);
+  record_lmax(diag, options.lmax);
   bake::ProjectedMap result = bake::project_map(args.input, options, rotations);
   for (const auto& n : result.notes) diag.note(n);
   for (const auto& w : result.warnings) diag.warn(w);
@@ -37,7 +39,7 @@ void run_project(const ProjectArgs& args, const Diagnostics& diag) {
               std::to_string(result.texels.first_negative.y) + "), policy " +
               std::string(envmap::policy_name(args.input.texels.negative)) + ")");
   }
-  io::write_file_atomically(args.output, io::format_coeff_json(result.document));
+  write_output(diag, args.output, io::format_coeff_json(result.document));
 }
 
 }  // namespace
@@ -47,7 +49,9 @@ Command setup_project(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand(
       "project", "Project an environment map onto real SH and write the coefficient JSON");
   add_map_input_argument(*app, args->input);
-  app->add_option("-o,--output", args->output, "Output JSON file, or - for stdout")->required();
+  app->add_option("-o,--output", args->output, "Output JSON file, or - for stdout")
+      ->required()
+      ->type_name("FILE");
   app->add_option("--lmax", args->project.lmax, "Highest SH degree to compute")
       ->check(CLI::Range(0, sh::kMaxLmax))
       ->default_str("2");
@@ -60,6 +64,7 @@ Command setup_project(CLI::App& parent) {
                       "zyz-deg:A,B,C, matrix:M00,...,M22 or axes:SPEC (repeatable; applied in order)");
   add_map_input_options(*app, args->input);
   add_exec_options(*app, args->project.exec);
+  add_output_options(*app);
   return {app, [args](const Diagnostics& diag) { run_project(*args, diag); }};
 }
 

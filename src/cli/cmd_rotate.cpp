@@ -7,6 +7,7 @@
 #include "cli/choice.h"
 #include "cli/command.h"
 #include "cli/map_options.h"
+#include "cli/output_options.h"
 #include "core/rotation.h"
 #include "io/coeff_json.h"
 #include "io/files.h"
@@ -26,6 +27,7 @@ struct RotateArgs {
 void run_rotate(const RotateArgs& args, const Diagnostics& diag) {
   std::vector<RotationSpec> rotations;
   for (const auto& r : args.rotations) rotations.push_back(parse_rotation(r));
+  record_input(diag, args.input);
   io::CoeffDocument doc = io::parse_coeff_json(io::read_text_file(args.input), args.input);
   bake::RotateOptions options;
   if (args.method == MethodChoice::zxzxz) options.method = sh::RotationMethod::zxzxz;
@@ -33,7 +35,8 @@ void run_rotate(const RotateArgs& args, const Diagnostics& diag) {
     options.method = sh::RotationMethod::ivanic_ruedenberg;
   }
   for (const auto& w : bake::rotate_document(doc, rotations, options)) diag.warn(args.input + ": " + w);
-  io::write_file_atomically(args.output, io::format_coeff_json(doc));
+  record_lmax(diag, doc.coeffs.lmax());
+  write_output(diag, args.output, io::format_coeff_json(doc));
 }
 
 }  // namespace
@@ -43,8 +46,11 @@ Command setup_rotate(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand(
       "rotate", "Rotate an SH coefficient file (any lmax, any channels) and record the rotation");
   app->add_option("INPUT", args->input, "SH coefficient JSON (formats/sh-coefficients.schema.json)")
-      ->required();
-  app->add_option("-o,--output", args->output, "Output JSON file, or - for stdout")->required();
+      ->required()
+      ->type_name("FILE");
+  app->add_option("-o,--output", args->output, "Output JSON file, or - for stdout")
+      ->required()
+      ->type_name("FILE");
   add_rotation_option(*app, args->rotations,
                       "quat:W,X,Y,Z, axis-angle-deg:X,Y,Z,A, axis-angle-rad:X,Y,Z,A, "
                       "zyz-deg:A,B,C, zyz-rad:A,B,C, matrix:M00,...,M22 or axes:SPEC "
@@ -55,6 +61,7 @@ Command setup_rotate(CLI::App& parent) {
               {"zxzxz", MethodChoice::zxzxz},
               {"ivanic-ruedenberg", MethodChoice::ivanic_ruedenberg}},
              "Rotation method; auto picks by lmax and channel count (see shbake-rotate(1))");
+  add_output_options(*app);
   return {app, [args](const Diagnostics& diag) { run_rotate(*args, diag); }};
 }
 

@@ -7,6 +7,7 @@
 #include "cli/choice.h"
 #include "cli/command.h"
 #include "cli/map_options.h"
+#include "cli/output_options.h"
 #include "core/error.h"
 #include "io/files.h"
 #include "io/rotation_table_io.h"
@@ -43,7 +44,7 @@ std::vector<bake::NamedRotation> read_rotation_list(const std::string& path) {
   return out;
 }
 
-void run_rotation_table(const TableArgs& args, const CLI::App& app) {
+void run_rotation_table(const TableArgs& args, const CLI::App& app, const Diagnostics& diag) {
   const std::filesystem::path out(args.output);
   if (args.output == "-") usage("-o: rotation tables need a file (they come with a binary sidecar)");
   std::string data = args.data;
@@ -61,6 +62,8 @@ void run_rotation_table(const TableArgs& args, const CLI::App& app) {
       if (app.count(opt) > 0) usage(std::string(opt) + " is only for --kind frames");
     }
   }
+  if (matrices) record_input(diag, args.rotations);
+  record_lmax(diag, args.lmax);
   io::RotationTableDocument doc;
   switch (args.kind) {
     case bake::TableKind::x90: doc = bake::build_x90_table(args.lmax); break;
@@ -71,12 +74,13 @@ void run_rotation_table(const TableArgs& args, const CLI::App& app) {
   }
   const io::EncodedTable encoded = io::encode_rotation_table(doc, args.precision, data);
   const std::string data_path = (out.parent_path() / data).string();
-  io::write_file_atomically(data_path, encoded.sidecar);
+  const io::WriteOutcome sidecar = write_output(diag, data_path, encoded.sidecar);
   try {
-    io::write_file_atomically(args.output, encoded.json);
+    write_output(diag, args.output, encoded.json);
   } catch (...) {
     std::error_code ignored;
-    std::filesystem::remove(data_path, ignored);  // no sidecar without its description
+    // No new sidecar without its description; an unchanged one still matches the old JSON.
+    if (sidecar == io::WriteOutcome::written) std::filesystem::remove(data_path, ignored);
     throw;
   }
 }
@@ -99,14 +103,16 @@ Command setup_rotation_table(CLI::App& parent) {
   app->add_option("--lmax", args->lmax, "Highest SH degree")
       ->check(CLI::Range(0, sh::kMaxRotationLmax))
       ->default_str("2");
-  app->add_option("-o,--output", args->output, "Output JSON file")->required();
+  app->add_option("-o,--output", args->output, "Output JSON file")->required()->type_name("FILE");
   app->add_option("--data", args->data,
-                  "Sidecar file name, written next to the JSON (default: OUT with .bin)");
+                  "Sidecar file name, written next to the JSON (default: OUT with .bin)")
+      ->type_name("FILE");
   add_choice(*app, "--precision", args->precision,
              {{"float32", io::TablePrecision::float32}, {"float64", io::TablePrecision::float64}},
              "Real values in the sidecar: float32 or float64 (indices are always uint32)");
   app->add_option("--rotations", args->rotations,
-                  "Rotation list JSON for --kind matrices (formats/sh-rotation-list.schema.json)");
+                  "Rotation list JSON for --kind matrices (formats/sh-rotation-list.schema.json)")
+      ->type_name("FILE");
   add_choice(*app, "--grid", args->grid.grid,
              {{"paraboloid", envmap::DirectionGrid::paraboloid},
               {"octahedral", envmap::DirectionGrid::octahedral},
@@ -120,7 +126,8 @@ Command setup_rotation_table(CLI::App& parent) {
              {{"angles", bake::FrameStorage::angles}, {"matrices", bake::FrameStorage::matrices}},
              "Per texel: ZYZ angles plus the x90 table, or dense band matrices (lmax <= 8)");
   add_exec_options(*app, args->exec);
-  return {app, [args, app](const Diagnostics&) { run_rotation_table(*args, *app); }};
+  add_output_options(*app);
+  return {app, [args, app](const Diagnostics& diag) { run_rotation_table(*args, *app, diag); }};
 }
 
 }  // namespace shbake::cli

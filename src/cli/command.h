@@ -11,13 +11,20 @@
 
 namespace shbake::cli {
 
-/// Where a command sends its diagnostics (stderr, prefixed "shbake <verb>: warning: ").
+class RunLog;
+
+/// Where a command sends its diagnostics (stderr, prefixed "shbake <verb>: warning: ") and,
+/// through `log`, what it read and wrote (cli/output_options.h).
 struct Diagnostics {
   std::string command;
-  bool quiet = false;
+  bool quiet = false;     ///< -q: no warnings or notes on stderr (the report keeps them)
+  bool verbose = false;   ///< -v: also print info()
+  RunLog* log = nullptr;  ///< the record of this run; null outside a run
   void warn(const std::string& message) const;
   /// Information such as the chosen layout ("shbake <verb>: note: ").
   void note(const std::string& message) const;
+  /// Detail shown only with -v, such as the files written ("shbake <verb>: note: ").
+  void info(const std::string& message) const;
 };
 
 struct Command {

@@ -1,36 +1,16 @@
 // SPDX-License-Identifier: MIT
 // shbake entry point: parses the command line, runs one subcommand, and maps library
 // errors to the exit codes of exit_codes.h. The only place that ends the process.
-#include <cstdio>
-#include <exception>
-#include <iostream>
-#include <new>
+#include <string>
+#include <vector>
 
 #include "cli/command.h"
 #include "cli/exit_codes.h"
-#include "core/error.h"
+#include "cli/run_command.h"
 #include "core/version.h"
 
 namespace shbake::cli {
-
-void Diagnostics::warn(const std::string& message) const {
-  if (!quiet) std::cerr << "shbake " << command << ": warning: " << message << '\n';
-}
-
-void Diagnostics::note(const std::string& message) const {
-  if (!quiet) std::cerr << "shbake " << command << ": note: " << message << '\n';
-}
-
 namespace {
-
-int fail(const std::string& command, const std::string& message, ExitCode code) {
-  std::cerr << "shbake" << (command.empty() ? "" : " " + command) << ": error: " << message
-            << '\n';
-  if (code == ExitCode::usage) {
-    std::cerr << "See 'shbake" << (command.empty() ? "" : " " + command) << " --help'.\n";
-  }
-  return static_cast<int>(code);
-}
 
 std::string parsed_command_name(const CLI::App& app) {
   for (const CLI::App* sub : app.get_subcommands()) return sub->get_name();
@@ -43,6 +23,8 @@ int run(int argc, char** argv) {
                        "Print the version and exit");
   app.require_subcommand(1, 1);
   app.fallthrough(false);
+  GlobalFlags flags;
+  add_global_flags(app, flags);
 
   std::vector<Command> commands;
   commands.push_back(setup_project(app));
@@ -58,18 +40,7 @@ int run(int argc, char** argv) {
   }
 
   for (const Command& c : commands) {
-    if (!c.app->parsed()) continue;
-    const Diagnostics diag{c.app->get_name(), false};
-    try {
-      c.run(diag);
-      return static_cast<int>(ExitCode::ok);
-    } catch (const Error& e) {
-      return fail(diag.command, e.what(), exit_code_for(e.kind()));
-    } catch (const std::bad_alloc&) {
-      return fail(diag.command, "out of memory", ExitCode::limit);
-    } catch (const std::exception& e) {
-      return fail(diag.command, std::string("internal error: ") + e.what(), ExitCode::internal);
-    }
+    if (c.app->parsed()) return run_command(c, flags, std::vector<std::string>(argv + 1, argv + argc));
   }
   return fail("", "no command given", ExitCode::usage);
 }

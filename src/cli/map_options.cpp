@@ -68,7 +68,8 @@ void add_color_options(CLI::App& app, io::ColorOptions& color) {
                  "Linear colour space the coefficients are computed in")
       ->default_str(io::kDefaultWorkingSpace);
   app.add_option("--ocio-config", color.config_file,
-                 "OpenColorIO config file (default: $OCIO, else the built-in config)");
+                 "OpenColorIO config file (default: $OCIO, else the built-in config)")
+      ->type_name("FILE");
   if (const char* env = std::getenv("OCIO")) color.config_env = env;
 }
 

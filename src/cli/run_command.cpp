@@ -1,0 +1,153 @@
+// SPDX-License-Identifier: MIT
+#include "cli/run_command.h"
+
+#include <cstdio>
+#include <exception>
+#include <iostream>
+#include <new>
+#include <optional>
+
+#include "cli/output_options.h"
+#include "core/error.h"
+#include "io/depfile.h"
+#include "io/files.h"
+#include "io/run_report.h"
+
+namespace shbake::cli {
+
+void Diagnostics::warn(const std::string& message) const {
+  if (log != nullptr) log->add_warning(message);
+  if (!quiet) std::cerr << "shbake " << command << ": warning: " << message << '\n';
+}
+
+void Diagnostics::note(const std::string& message) const {
+  if (log != nullptr) log->add_note(message);
+  if (!quiet) std::cerr << "shbake " << command << ": note: " << message << '\n';
+}
+
+void Diagnostics::info(const std::string& message) const {
+  if (verbose && !quiet) std::cerr << "shbake " << command << ": note: " << message << '\n';
+}
+
+void add_global_flags(CLI::App& app, GlobalFlags& flags) {
+  CLI::Option* quiet = app.add_flag(
+      "-q,--quiet", flags.quiet, "Print only errors: no warnings or notes (reports keep them)");
+  CLI::Option* verbose = app.add_flag(
+      "-v,--verbose", flags.verbose,
+      "Also print the files written, the time of each stage and the peak memory");
+  quiet->excludes(verbose);
+}
+
+int fail(const std::string& command, const std::string& message, ExitCode code) {
+  std::cerr << "shbake" << (command.empty() ? "" : " " + command) << ": error: " << message
+            << '\n';
+  if (code == ExitCode::usage) {
+    std::cerr << "See 'shbake" << (command.empty() ? "" : " " + command) << " --help'.\n";
+  }
+  return static_cast<int>(code);
+}
+
+namespace {
+
+struct Failure {
+  ExitCode code;
+  std::string message;
+};
+
+template <class F>
+std::optional<Failure> attempt(F&& f) {
+  try {
+    f();
+    return std::nullopt;
+  } catch (const Error& e) {
+    return Failure{exit_code_for(e.kind()), e.what()};
+  } catch (const std::bad_alloc&) {
+    return Failure{ExitCode::limit, "out of memory"};
+  } catch (const std::exception& e) {
+    return Failure{ExitCode::internal, std::string("internal error: ") + e.what()};
+  }
+}
+
+std::string exit_name(ExitCode code) {
+  for (const ExitCodeInfo& info : kExitCodes) {
+    if (info.code == code) return std::string(info.name);
+  }
+  return "internal";
+}
+
+void write_depfile(const Diagnostics& diag, RunLog& log) {
+  if (log.depfile().empty()) return;
+  const std::vector<std::string> targets = log.output_files();
+  if (targets.empty()) {
+    throw Error(ErrorKind::invalid_argument,
+                "--depfile: the run wrote no file to name as its target (standard output "
+                "cannot be one)");
+  }
+  const StageTimer timer(diag, "depfile");
+  const io::WriteOutcome outcome =
+      io::write_file_atomically(log.depfile(), io::format_depfile(targets, log.input_files()),
+                                io::WriteOptions{.keep_identical = true});
+  diag.info(outcome == io::WriteOutcome::written ? "wrote depfile " + log.depfile()
+                                                 : log.depfile() + ": unchanged, not rewritten");
+}
+
+std::string mebibytes(std::int64_t bytes) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f MiB", static_cast<double>(bytes) / (1024.0 * 1024.0));
+  return text;
+}
+
+void finish_report(const Diagnostics& diag, RunLog& log, const std::optional<Failure>& failure) {
+  io::RunReport& r = log.report();
+  log.end_run_stage();
+  if (r.items.empty()) {
+    r.items.push_back({diag.command, failure ? io::ItemStatus::failed : io::ItemStatus::ok,
+                       failure ? failure->message : std::string()});
+  }
+  if (failure) {
+    r.failure = io::RunFailure{static_cast<int>(failure->code), exit_name(failure->code),
+                               failure->message};
+    r.depfile.clear();  // not written for a failed run
+  }
+  if (!log.report_path().empty()) {
+    const StageTimer timer(diag, "hash");
+    for (const std::string& path : log.input_files()) r.inputs.push_back(io::describe_input(path));
+  }
+  log.add_time("total", log.seconds_since_start());
+  r.peak_memory_bytes = io::peak_memory_bytes();
+  if (diag.verbose) {
+    std::string line = "timings:";
+    for (const io::StageTime& t : r.timings) {
+      char seconds[32];
+      std::snprintf(seconds, sizeof seconds, " %.3f s", t.seconds);
+      line += " " + t.stage + seconds + ",";
+    }
+    diag.info(line + " peak memory " + mebibytes(r.peak_memory_bytes));
+  }
+  if (!log.report_path().empty()) {
+    io::write_file_atomically(log.report_path(), io::format_run_report(r));
+  }
+}
+
+}  // namespace
+
+int run_command(const Command& command, const GlobalFlags& flags,
+                std::vector<std::string> arguments) {
+  RunLog log(*command.app, std::move(arguments));
+  const Diagnostics diag{command.app->get_name(), flags.quiet, flags.verbose, &log};
+  std::optional<Failure> failure = attempt([&] {
+    log.check_start();
+    command.run(diag);
+    log.end_run_stage();
+    write_depfile(diag, log);
+  });
+  const std::optional<Failure> report_failure = attempt([&] { finish_report(diag, log, failure); });
+  if (failure) {
+    if (report_failure) fail(diag.command, report_failure->message, report_failure->code);
+    return fail(diag.command, failure->message, failure->code);
+  }
+  if (report_failure) return fail(diag.command, report_failure->message, report_failure->code);
+  return static_cast<int>(ExitCode::ok);
+}
+
+}  // namespace shbake::cli
