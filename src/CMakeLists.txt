@@ -53,6 +53,8 @@ add_executable(shbake
   cli/cmd_rotate.cpp
   cli/cmd_rotation_table.cpp
   cli/cmd_info.cpp
+  cli/cmd_completion.cpp
+  cli/completion.cpp
   cli/output_options.cpp
   cli/run_command.cpp
 )

@@ -36,5 +36,6 @@ Command setup_project(CLI::App& parent);
 Command setup_rotate(CLI::App& parent);
 Command setup_rotation_table(CLI::App& parent);
 Command setup_info(CLI::App& parent);
+Command setup_completion(CLI::App& parent);
 
 }  // namespace shbake::cli

@@ -31,6 +31,7 @@ int run(int argc, char** argv) {
   commands.push_back(setup_rotate(app));
   commands.push_back(setup_rotation_table(app));
   commands.push_back(setup_info(app));
+  commands.push_back(setup_completion(app));
 
   try {
     app.parse(argc, argv);
