@@ -36,6 +36,7 @@ add_executable(shbake_tests
   unit/io/image_reader_test.cpp
   cli/docs_test.cpp
   cli/build_cli_test.cpp
+  cli/completion_cli_test.cpp
   cli/errors_cli_test.cpp
   cli/color_cli_test.cpp
   cli/info_cli_test.cpp
