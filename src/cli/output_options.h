@@ -9,6 +9,7 @@
 //   run_<verb>:    record_map_inputs(diag, args.input);   // a map; or record_input(diag, f)
 //                  record_lmax(diag, lmax);                // if the command has a degree
 //                  write_output(diag, path, bytes);        // for io::write_file_atomically
+//                  const StageTimer t(diag, "project");     // optional: a named stage
 // Outputs are written atomically and left untouched (mtime kept) when their bytes would
 // not change, so Ninja's `restat = 1` can prune what depends on them.
 #pragma once

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// The man pages stay in step with the command line: every long option that --help prints
-// for the tool is documented in man/shbake.1 and for each subcommand in
+// The man pages stay in step with the command line: every option, long and short, that
+// --help prints for the tool is documented in man/shbake.1 and for each subcommand in
 // man/shbake-<command>.1, shbake.1 names every command, and its EXIT STATUS lists every
 // code of src/cli/exit_codes.h.
 #include <catch2/catch.hpp>
@@ -37,6 +37,21 @@ std::set<std::string> long_options(const std::string& help) {
   return found;
 }
 
+// Short options as CLI11 lists them: at the start of a help line, "  -o,--output ...".
+std::set<std::string> short_options(const std::string& help) {
+  std::set<std::string> found;
+  const std::regex re("(^|\n) +(-[a-zA-Z])[, ]");
+  for (auto it = std::sregex_iterator(help.begin(), help.end(), re); it != std::sregex_iterator(); ++it) {
+    found.insert((*it)[2].str());
+  }
+  return found;
+}
+
+// `opt` ("-o") appears in the page as an option of its own, not inside "-only" or "-x,-y".
+bool documents_short(const std::string& page, const std::string& opt) {
+  return std::regex_search(page, std::regex("(^|[^A-Za-z0-9-])" + opt + "([^A-Za-z0-9-]|$)"));
+}
+
 std::vector<std::string> subcommands(const std::string& help) {
   std::vector<std::string> names;
   std::istringstream in(help.substr(help.find("Subcommands:")));
@@ -64,6 +79,11 @@ TEST_CASE("every long option in --help is documented in the man pages", "[cli][d
     INFO("shbake " << opt);
     CHECK(overview.find(opt) != std::string::npos);
   }
+  REQUIRE(short_options(top.out).count("-q") == 1);  // the parser below sees short options
+  for (const auto& opt : short_options(top.out)) {
+    INFO("shbake " << opt);
+    CHECK(documents_short(overview, opt));
+  }
   for (const auto& c : commands) {
     INFO("subcommand " << c);
     CHECK(overview.find(".B shbake-" + c + " (1)") != std::string::npos);
@@ -73,6 +93,10 @@ TEST_CASE("every long option in --help is documented in the man pages", "[cli][d
     for (const auto& opt : long_options(r.out)) {
       INFO(opt);
       CHECK(page.find(opt) != std::string::npos);
+    }
+    for (const auto& opt : short_options(r.out)) {
+      INFO(opt);
+      CHECK(documents_short(page, opt));
     }
   }
 }
