@@ -113,7 +113,7 @@ TEST_CASE("depfiles list all six faces, the OCIO config, and every output of a c
   }
 }
 
-TEST_CASE("rotation-table and rotate depfiles: both outputs, the -o file first; the input JSON",
+TEST_CASE("rotation-table and rotate depfiles: both outputs with the -o file first, and the input JSON",
           "[cli][depfile]") {
   t::TempDir dir;
   const std::string d = plain_dir(dir);
@@ -232,7 +232,7 @@ TEST_CASE("a failed run still writes its report, and no depfile", "[cli][report]
   CHECK(dir.entries() == std::vector<std::string>{"r.json"});
 }
 
-TEST_CASE("an output whose bytes do not change keeps its mtime; -v says so", "[cli][restat]") {
+TEST_CASE("an output whose bytes do not change keeps its mtime, and -v says so", "[cli][restat]") {
   t::TempDir dir;
   const std::string out = dir.file("sky.json");
   REQUIRE(t::run_shbake({"project", sample_map(), "-o", out}).exit_code == 0);
