@@ -46,6 +46,8 @@ add_library(shbake_core STATIC
   io/shader_text.cpp
   io/json_text.cpp
   io/files.cpp
+  io/depfile.cpp
+  io/run_report.cpp
   io/image_reader.cpp
   io/info_report.cpp
   bake/inspect_map.cpp
@@ -76,6 +78,10 @@ add_executable(shbake
   cli/cmd_rotation_table.cpp
   cli/cmd_info.cpp
   cli/cmd_irradiance.cpp
+  cli/cmd_completion.cpp
+  cli/completion.cpp
+  cli/output_options.cpp
+  cli/run_command.cpp
 )
 target_link_libraries(shbake PRIVATE shbake_core shbake_warnings shbake_fp CLI11::CLI11)
 shbake_sanitize(shbake)

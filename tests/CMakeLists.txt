@@ -13,6 +13,7 @@ add_executable(shbake_tests
   support/sphere.cpp
   support/temp_dir.cpp
   support/zonal.cpp
+  support/tools.cpp
   unit/core/axes_test.cpp
   unit/core/colorimetry_test.cpp
   unit/core/gauss_legendre_test.cpp
@@ -49,9 +50,13 @@ add_executable(shbake_tests
   unit/targets/targets_test.cpp
   unit/io/files_test.cpp
   unit/io/irradiance_json_test.cpp
+  unit/io/depfile_test.cpp
+  unit/io/run_report_test.cpp
   unit/io/image_reader_test.cpp
   cli/brdf_cli_test.cpp
   cli/docs_test.cpp
+  cli/build_cli_test.cpp
+  cli/completion_cli_test.cpp
   cli/errors_cli_test.cpp
   cli/color_cli_test.cpp
   cli/info_cli_test.cpp
@@ -80,4 +85,6 @@ shbake_sanitize(shbake_tests)
 add_dependencies(shbake_tests shbake)
 
 # A developer's own $OCIO must not change what the tests see; tests that want it set it.
-catch_discover_tests(shbake_tests PROPERTIES ENVIRONMENT "OCIO=")
+# -w NoTests: a test whose name ctest split (CMake lists split at ';') matches nothing and
+# must fail rather than pass silently.
+catch_discover_tests(shbake_tests EXTRA_ARGS -w NoTests PROPERTIES ENVIRONMENT "OCIO=")

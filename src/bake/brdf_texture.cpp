@@ -121,7 +121,7 @@ BrdfTextureResult bake_brdf_texture(const brdf::Material& material, const BrdfTe
   doc.table = &table;
   doc.degree = degree;
   doc.quadrature = job.quadrature;
-  io::write_brdf_texture(job.output, job.sidecar, doc);
+  result.files = io::encode_brdf_texture(job.output, job.sidecar, doc);
   return result;
 }
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-// From a material description to a BRDF coefficient texture on disk: build the material
-// (reading a MERL file if asked), choose lmax from the material unless given, bake the
-// paraboloid or isotropic table, write the EXR and its sidecar. The one place that strings
+// From a material description to a BRDF coefficient texture: build the material (reading
+// a MERL file if asked), choose lmax from the material unless given, bake the paraboloid
+// or isotropic table, encode the EXR and its sidecar (the caller writes them). The one place that strings
 // these stages together (used by `shbake brdf`; scene manifests can call it too).
 #pragma once
 
@@ -58,11 +58,12 @@ struct BrdfTextureResult {
   double worst_out_of_band = 0.0;            ///< at lmax, over the texels
   int unconverged = 0;                       ///< texels whose quadrature did not converge
   double max_error_estimate = 0.0;
+  io::BrdfTextureFiles files;                ///< to be written to job.output and job.sidecar
 };
 
 /// Throws Error(invalid_argument) for a resolution or lmax out of range (lmax 0..64,
 /// max_lmax 0..64) or a max_error_angle that leaves no texel, Error(limit) if no lmax <= max_lmax meets max_error, and whatever
-/// io::write_brdf_texture throws.
+/// io::encode_brdf_texture throws. Writes nothing: the caller writes result.files.
 BrdfTextureResult bake_brdf_texture(const brdf::Material& material, const BrdfTextureJob& job);
 
 }  // namespace shbake::bake

@@ -14,6 +14,7 @@
 #include "cli/choice.h"
 #include "cli/command.h"
 #include "cli/map_options.h"
+#include "cli/output_options.h"
 #include "core/constants.h"
 #include "core/error.h"
 
@@ -104,8 +105,14 @@ void run_brdf(const CLI::App& app, BrdfArgs args, const Diagnostics& diag) {
   if (args.job.sidecar.empty()) args.job.sidecar = default_sidecar(args.job.output);
   if (args.lmax >= 0) args.job.lmax = args.lmax;
   if (app.count("--tolerance") == 0) args.job.quadrature.tolerance = bake::default_tolerance(args.material.model);
+  if (args.material.model == brdf::ModelKind::measured) record_input(diag, args.material.merl_path);
+  if (args.lmax >= 0) record_lmax(diag, args.lmax);
   const brdf::Material material = bake::make_material(args.material);
-  const bake::BrdfTextureResult r = bake::bake_brdf_texture(material, args.job);
+  bake::BrdfTextureResult r = bake::bake_brdf_texture(material, args.job);
+  record_lmax(diag, r.lmax);
+  const std::vector<io::OutputFile> files{{args.job.output, std::move(r.files.exr)},
+                                          {args.job.sidecar, std::move(r.files.sidecar)}};
+  write_outputs(diag, files);
   if (r.unconverged > 0) {
     diag.warn(std::to_string(r.unconverged) + " texels did not reach the quadrature tolerance " +
               std::to_string(args.job.quadrature.tolerance) + " (largest estimate " +
@@ -144,9 +151,12 @@ Command setup_brdf(CLI::App& parent) {
              "BRDF model")
       ->required()
       ->default_str("");
-  app->add_option("-o,--output", args->job.output, "Output OpenEXR texture (.exr)")->required();
+  app->add_option("-o,--output", args->job.output, "Output OpenEXR texture (.exr)")
+      ->required()
+      ->type_name("FILE");
   app->add_option("--sidecar", args->job.sidecar,
-                  "Output JSON description (default: the output with .json)");
+                  "Output JSON description (default: the output with .json)")
+      ->type_name("FILE");
   app->add_option("--albedo", args->material.albedo,
                   "Directional albedo at normal incidence, 0..1 (lambert, phong, blinn-phong, "
                   "oren-nayar)")
@@ -161,7 +171,8 @@ Command setup_brdf(CLI::App& parent) {
       ->default_str("0.04");
   app->add_option("--sigma", args->material.sigma,
                   "Facet slope standard deviation in radians, 0..1.5 (oren-nayar)");
-  app->add_option("--merl", args->material.merl_path, "MERL binary BRDF file (measured)");
+  app->add_option("--merl", args->material.merl_path, "MERL binary BRDF file (measured)")
+      ->type_name("FILE");
   add_choice(*app, "--merl-lookup", args->material.merl_lookup,
              {{"linear", brdf::MerlLookup::linear}, {"reference", brdf::MerlLookup::reference}},
              "Measured table lookup: multilinear, or MERL's reference bin lookup");
@@ -200,6 +211,7 @@ Command setup_brdf(CLI::App& parent) {
       ->check(CLI::Range(1, 16))
       ->default_str("10");
   add_exec_options(*app, args->job.exec);
+  add_output_options(*app);
   return {app, [args, app](const Diagnostics& diag) { run_brdf(*app, *args, diag); }};
 }
 

@@ -8,6 +8,7 @@
 #include "cli/choice.h"
 #include "cli/command.h"
 #include "cli/map_options.h"
+#include "cli/output_options.h"
 #include "core/axes.h"
 #include "core/error.h"
 #include "io/files.h"
@@ -52,7 +53,14 @@ void run_irradiance(const IrradianceArgs& args, const Diagnostics& diag) {
   std::string shader_path = args.shader_output;
   if (args.shader && shader_path.empty()) shader_path = default_shader_path(args.output, *args.shader);
 
-  bake::IrradianceBake result = io::file_looks_like_json(args.input.path)
+  const bool from_coefficients = io::file_looks_like_json(args.input.path);
+  if (from_coefficients) {
+    record_input(diag, args.input.path);
+  } else {
+    record_map_inputs(diag, args.input);
+  }
+  record_lmax(diag, options.lmax);
+  bake::IrradianceBake result = from_coefficients
                                     ? bake::irradiance_from_coeff_file(args.input.path, options)
                                     : bake::irradiance_from_map(args.input, options);
   for (const auto& w : result.warnings) diag.warn(w);
@@ -65,10 +73,10 @@ void run_irradiance(const IrradianceArgs& args, const Diagnostics& diag) {
   std::string shader;
   if (args.shader) shader = bake::shader_text(result, options, request, *args.shader);
   if (!args.native_output.empty()) {
-    io::write_file_atomically(args.native_output, io::format_irradiance_json(result.document));
+    write_output(diag, args.native_output, io::format_irradiance_json(result.document));
   }
-  io::write_file_atomically(args.output, primary);
-  if (args.shader) io::write_file_atomically(shader_path, shader);
+  write_output(diag, args.output, primary);
+  if (args.shader) write_output(diag, shader_path, shader);
 }
 
 }  // namespace
@@ -80,8 +88,11 @@ Command setup_irradiance(CLI::App& parent) {
       "Irradiance SH (E_lm = A_l L_lm), Ramamoorthi-Hanrahan matrices and engine-ready outputs");
   app->add_option("INPUT", args->input.path,
                   "Environment map, or a radiance coefficient JSON written by shbake project")
-      ->required();
-  app->add_option("-o,--output", args->output, "Output file, or - for stdout")->required();
+      ->required()
+      ->type_name("FILE");
+  app->add_option("-o,--output", args->output, "Output file, or - for stdout")
+      ->required()
+      ->type_name("FILE");
   app->add_option("--lmax", args->options.lmax, "Highest SH degree of the irradiance")
       ->check(CLI::Range(0, sh::kMaxLmax))
       ->default_str("2");
@@ -116,7 +127,8 @@ Command setup_irradiance(CLI::App& parent) {
       ->check(CLI::IsMember({"glsl", "hlsl"}))
       ->type_name("glsl|hlsl");
   app->add_option("--shader-output", args->shader_output,
-                  "Where the snippet goes (default: the output's name with .glsl or .hlsl)");
+                  "Where the snippet goes (default: the output's name with .glsl or .hlsl)")
+      ->type_name("FILE");
   app->add_flag("--extract-sun", args->extract_sun,
                 "Remove compact bright sources from the map and output them as analytic lights");
   app->add_option("--sun-threshold", args->sun.threshold_ratio,
@@ -139,9 +151,11 @@ Command setup_irradiance(CLI::App& parent) {
                   "Replace the target's preset frame: a signed permutation from shbake's frame")
       ->default_str("preset");
   app->add_option("--native-output", args->native_output,
-                  "Also write the native irradiance JSON (all records) to this file");
+                  "Also write the native irradiance JSON (all records) to this file")
+      ->type_name("FILE");
   add_map_input_options(*app, args->input);
   add_exec_options(*app, args->options.exec);
+  add_output_options(*app);
   return {app, [args](const Diagnostics& diag) { run_irradiance(*args, diag); }};
 }
 

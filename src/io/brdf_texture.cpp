@@ -1,16 +1,17 @@
 // SPDX-License-Identifier: MIT
 #include "io/brdf_texture.h"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include <cmath>
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/error.h"
 #include "core/version.h"
-#include "io/files.h"
 #include "io/json_text.h"
 #include "sh/coeffs.h"
 
@@ -256,9 +257,10 @@ std::string format_brdf_sidecar(const BrdfTextureDocument& doc) {
   return to_json_text(j);
 }
 
-void write_brdf_texture(const std::string& exr_path, const std::string& json_path,
-                        const BrdfTextureDocument& doc) {
-  const std::string sidecar = format_brdf_sidecar(doc);
+BrdfTextureFiles encode_brdf_texture(const std::string& exr_path, const std::string& json_path,
+                                     const BrdfTextureDocument& doc) {
+  BrdfTextureFiles files;
+  files.sidecar = format_brdf_sidecar(doc);
   const brdf::LobeTable& t = *doc.table;
   const std::vector<ExrChannel> channels = brdf_texture_channels(doc.form, t.lmax, t.channels);
   const std::size_t nch = channels.size();
@@ -276,10 +278,13 @@ void write_brdf_texture(const std::string& exr_path, const std::string& json_pat
     }
   }
 
-  PendingFile pending(exr_path);
+  std::vector<unsigned char> encoded;
   {
+    OIIO::Filesystem::IOVecOutput memory(encoded);
     std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create("openexr");
-    if (!out) throw Error(ErrorKind::internal, "OpenImageIO has no OpenEXR writer");
+    if (!out || !out->supports("ioproxy")) {
+      throw Error(ErrorKind::internal, "OpenImageIO cannot write OpenEXR to memory");
+    }
     OIIO::ImageSpec spec(doc.width, doc.height, static_cast<int>(nch),
                          doc.pixel_type == PixelType::half ? OIIO::TypeDesc::HALF
                                                             : OIIO::TypeDesc::FLOAT);
@@ -294,13 +299,13 @@ void write_brdf_texture(const std::string& exr_path, const std::string& json_pat
     spec.attribute("shbake:schema_version", kBrdfTextureSchemaVersion);
     spec.attribute("shbake:lmax", t.lmax);
     spec.attribute("shbake:sidecar", path_relative_to(json_path, exr_path));
-    if (!out->open(pending.temp_path(), spec) ||
+    if (!out->set_ioproxy(&memory) || !out->open(exr_path, spec) ||
         !out->write_image(OIIO::TypeDesc::FLOAT, pixels.data()) || !out->close()) {
-      throw Error(ErrorKind::io, exr_path + ": writing the EXR: " + out->geterror());
+      throw Error(ErrorKind::io, exr_path + ": encoding the EXR: " + out->geterror());
     }
   }
-  write_file_atomically(json_path, sidecar);
-  pending.commit();
+  files.exr.assign(encoded.begin(), encoded.end());
+  return files;
 }
 
 }  // namespace shbake::io

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// BRDF coefficient textures on disk: an OpenEXR image of the coefficients and its JSON
-// sidecar (formats/brdf-sh-texture.schema.json), written together or not at all.
+// BRDF coefficient textures: an OpenEXR image of the coefficients and its JSON sidecar
+// (formats/brdf-sh-texture.schema.json), encoded in memory to be written together or not
+// at all (io::write_files_atomically).
 //
 // Channels. Each EXR layer's name lists the SH indices i = l(l+1)+m it holds, zero-padded to
 // one width per file so that names sort in index order:
@@ -64,11 +65,18 @@ std::string path_relative_to(const std::string& target, const std::string& from)
 /// The sidecar JSON (deterministic: fixed key order, shortest round-trip numbers).
 std::string format_brdf_sidecar(const BrdfTextureDocument& doc);
 
-/// Writes the EXR to `exr_path` and the sidecar to `json_path`: the EXR goes to a temporary
-/// file in its folder, the sidecar is written atomically, then the EXR is renamed into
-/// place, so a failure leaves neither. Throws Error(io) for I/O failures and Error(limit)
-/// if a coefficient does not fit the half range with PixelType::half.
-void write_brdf_texture(const std::string& exr_path, const std::string& json_path,
-                        const BrdfTextureDocument& doc);
+/// The EXR and sidecar bytes of a texture.
+struct BrdfTextureFiles {
+  std::string exr;      ///< OpenEXR, ZIP-compressed, no DateTime stamp (a function of content)
+  std::string sidecar;  ///< format_brdf_sidecar
+};
+
+/// Encodes the texture in memory; `exr_path` and `json_path` are where the caller will
+/// write them (each names the other, relative to itself). Throws Error(limit) if a
+/// coefficient does not fit the half range with PixelType::half, Error(internal) if
+/// OpenImageIO cannot encode OpenEXR to memory. Write both with
+/// io::write_files_atomically, so that a failure leaves neither.
+BrdfTextureFiles encode_brdf_texture(const std::string& exr_path, const std::string& json_path,
+                                     const BrdfTextureDocument& doc);
 
 }  // namespace shbake::io

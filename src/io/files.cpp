@@ -1,11 +1,14 @@
 // SPDX-License-Identifier: MIT
 #include "io/files.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include <fcntl.h>
@@ -173,6 +176,68 @@ void PendingFile::commit() {
     throw_errno(path_, "renaming the temporary file into place", errno);
   }
   temp_.clear();
+}
+
+namespace {
+
+// True if `path` is a regular file holding exactly `bytes`. Any doubt (missing, another
+// size, unreadable) answers false, which makes the caller write the file.
+bool file_holds(const std::string& path, std::string_view bytes) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec) || fs::file_size(path, ec) != bytes.size() || ec) return false;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  std::vector<char> buf(std::min<std::size_t>(bytes.size(), std::size_t{1} << 20));
+  std::size_t at = 0;
+  while (at < bytes.size()) {
+    const std::size_t want = std::min(buf.size(), bytes.size() - at);
+    in.read(buf.data(), static_cast<std::streamsize>(want));
+    if (static_cast<std::size_t>(in.gcount()) != want) return false;
+    if (std::memcmp(buf.data(), bytes.data() + at, want) != 0) return false;
+    at += want;
+  }
+  return in.peek() == std::char_traits<char>::eof();
+}
+
+}  // namespace
+
+WriteOutcome write_file_atomically(const std::string& path, std::string_view bytes,
+                                   const WriteOptions& options) {
+  if (options.keep_identical && path != "-" && file_holds(path, bytes)) {
+    return WriteOutcome::unchanged;
+  }
+  write_file_atomically(path, bytes);
+  return WriteOutcome::written;
+}
+
+std::vector<WriteOutcome> write_files_atomically(std::span<const OutputFile> files,
+                                                 const WriteOptions& options) {
+  std::vector<WriteOutcome> outcomes(files.size(), WriteOutcome::unchanged);
+  std::vector<std::unique_ptr<PendingFile>> pending(files.size());
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    const OutputFile& f = files[i];
+    if (f.path == "-") {
+      throw Error(ErrorKind::invalid_argument,
+                  "<stdout>: a group of outputs cannot be written to standard output");
+    }
+    if (options.keep_identical && file_holds(f.path, f.bytes)) continue;
+    pending[i] = std::make_unique<PendingFile>(f.path);
+    const int fd = ::open(pending[i]->temp_path().c_str(), O_WRONLY | O_TRUNC);
+    if (fd < 0) throw_errno(f.path, "opening the temporary file", errno);
+    try {
+      write_all(fd, f.bytes, f.path);
+    } catch (...) {
+      ::close(fd);
+      throw;
+    }
+    if (::close(fd) != 0) throw_errno(f.path, "closing", errno);
+  }
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    if (!pending[i]) continue;
+    pending[i]->commit();
+    outcomes[i] = WriteOutcome::written;
+  }
+  return outcomes;
 }
 
 }  // namespace shbake::io

@@ -2,8 +2,10 @@
 // Whole-file helpers: hashing inputs and writing outputs atomically.
 #pragma once
 
+#include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace shbake::io {
 
@@ -43,5 +45,36 @@ class PendingFile {
   std::string path_;
   std::string temp_;
 };
+
+struct WriteOptions {
+  /// Leave an existing regular file that already holds exactly `bytes` untouched, mtime
+  /// included, so that build systems comparing timestamps (Ninja `restat = 1`, Make) see
+  /// the output as unchanged and skip what depends on it. Costs one read of the old file
+  /// when its size matches.
+  bool keep_identical = false;
+};
+
+enum class WriteOutcome {
+  written,    ///< the file was (re)written
+  unchanged,  ///< keep_identical: the file already held these bytes and was not touched
+};
+
+/// write_file_atomically with options; stdout ("-") is always written.
+WriteOutcome write_file_atomically(const std::string& path, std::string_view bytes,
+                                   const WriteOptions& options);
+
+/// One file of a group written together.
+struct OutputFile {
+  std::string path;   ///< a file path ("-" is refused: a group cannot share stdout)
+  std::string bytes;
+};
+
+/// Writes a group of files (e.g. a texture and its sidecar) as one step: each file that
+/// changes is first written in full to a temporary file in its folder, and only when all of
+/// them are written are they renamed into place, so a failure before the renames leaves
+/// none of them. Outcomes are in the order of `files`. Throws Error(io) naming the file and
+/// the step, Error(invalid_argument) for "-".
+std::vector<WriteOutcome> write_files_atomically(std::span<const OutputFile> files,
+                                                 const WriteOptions& options);
 
 }  // namespace shbake::io

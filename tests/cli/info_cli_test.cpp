@@ -107,7 +107,7 @@ TEST_CASE("info reports header, layout, statistics and the weighted mean of a sy
   CHECK(z["statistics"]["nan_texels"] == 1);  // statistics stay those of the file
 }
 
-TEST_CASE("info text names the layout and why; an unknown layout is reported, not fatal",
+TEST_CASE("info text names the layout and why, and an unknown layout is reported, not fatal",
           "[cli][info]") {
   t::TempDir dir;
   t::write_image(dir.file("ll.exr"), 64, 32, std::vector<float>(64 * 32 * 3, 0.5f));
