@@ -15,6 +15,7 @@ add_library(shbake_core STATIC
   sh/rotation.cpp
   sh/rotation_ir.cpp
   sh/rotation_zxzxz.cpp
+  sh/polar_permutation.cpp
   envmap/cube.cpp
   sh/evaluate.cpp
   sh/irradiance.cpp

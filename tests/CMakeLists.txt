@@ -17,6 +17,7 @@ add_executable(shbake_tests
   unit/core/sha256_test.cpp
   unit/sh/basis_test.cpp
   unit/sh/rotation_test.cpp
+  unit/sh/polar_permutation_test.cpp
   unit/sh/irradiance_test.cpp
   unit/sh/window_test.cpp
   unit/envmap/latlong_test.cpp
