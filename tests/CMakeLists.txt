@@ -33,6 +33,7 @@ add_executable(shbake_tests
   unit/bake/irradiance_bruteforce_test.cpp
   unit/bake/window_hdri_test.cpp
   unit/bake/sun_test.cpp
+  unit/bake/strip_queue_test.cpp
   unit/io/coeff_json_test.cpp
   unit/io/color_test.cpp
   unit/io/rotation_io_test.cpp
