@@ -43,6 +43,7 @@ add_library(shbake_core STATIC
   bake/inspect_map.cpp
   bake/layout_choice.cpp
   bake/project_map.cpp
+  bake/projection_method.cpp
   bake/strip_queue.cpp
   bake/rotate_coeffs.cpp
   bake/rotation_table.cpp

@@ -33,6 +33,7 @@ add_executable(shbake_tests
   unit/bake/irradiance_bruteforce_test.cpp
   unit/bake/window_hdri_test.cpp
   unit/bake/sun_test.cpp
+  unit/bake/projection_method_test.cpp
   unit/bake/strip_queue_test.cpp
   unit/io/coeff_json_test.cpp
   unit/io/color_test.cpp
@@ -47,6 +48,7 @@ add_executable(shbake_tests
   cli/info_cli_test.cpp
   cli/layouts_cli_test.cpp
   cli/project_cli_test.cpp
+  cli/separable_cli_test.cpp
   cli/rotate_cli_test.cpp
   cli/rotation_table_cli_test.cpp
   cli/irradiance_cli_test.cpp

@@ -3,9 +3,11 @@
 
 #include <cstdio>
 #include <functional>
+#include <future>
 #include <memory>
 
 #include "bake/rotate_coeffs.h"
+#include "bake/strip_queue.h"
 #include "core/error.h"
 #include "io/color.h"
 #include "io/files.h"
@@ -102,36 +104,39 @@ OpenedMap open_map(const MapInput& input, std::vector<std::string>& warnings,
   return m;
 }
 
-// Reads every strip of every file, conditions it and hands the clean ones to visit(layout
-// row, rows, rgb); six face files are the rows of one virtual strip. After the last strip,
-// throws for non-finite texels under NonFinitePolicy::error. Returns the number of values
-// the colour conversion saturated.
+// Reads every strip of every file (decoding overlapped with the work on the previous strip
+// when exec allows a second thread, bake/strip_queue.h), conditions it and hands the clean
+// ones to visit(layout row, rows, rgb); six face files are the rows of one virtual strip.
+// Every strip is conditioned and visited on the calling thread in ascending order, so
+// results do not depend on the overlap. After the last strip, throws for non-finite texels
+// under NonFinitePolicy::error. Returns the number of values the colour conversion
+// saturated.
 std::int64_t stream_map(OpenedMap& m, const MapInput& input, const Exec& exec, ProjectedMap& out,
                         const std::function<void(int, int, std::span<const float>)>& visit) {
-  std::vector<float> rgb;
+  std::vector<io::ImageReader*> readers;
+  std::vector<int> row0;  // first layout row of each file
+  int rows_before = 0;
+  for (const auto& r : m.readers) {
+    readers.push_back(r.get());
+    row0.push_back(rows_before);
+    rows_before += r->header().height;
+  }
+  StripQueueOptions queue_options;
+  queue_options.background = resolve_threads(exec) > 1;
+  StripQueue queue(readers, queue_options);
   bool poisoned = false;  // a non-finite value is pending an error: stop passing strips on
   std::int64_t saturated = 0;  // values the colour conversion took beyond the float range
   std::size_t bad_file = 0;
-  int row0 = 0;  // first layout row of the current file
-  for (std::size_t k = 0; k < m.readers.size(); ++k) {
-    io::ImageReader& reader = *m.readers[k];
-    const int width = reader.header().width, height = reader.header().height;
-    const int strip = reader.strip_rows();
-    for (int y0 = 0; y0 < height; y0 += strip) {
-      const int y1 = std::min(height, y0 + strip);
-      rgb.resize(static_cast<std::size_t>(3) * static_cast<std::size_t>(width) *
-                 static_cast<std::size_t>(y1 - y0));
-      reader.read_rgb_rows(y0, y1, rgb);
-      const std::int64_t negative_before = out.texels.negative;
-      if (!poisoned &&
-          !condition_strip(rgb, width, y0, input, m.colours[k], exec, out, saturated)) {
-        poisoned = true;
-        bad_file = k;
-      }
-      if (negative_before == 0 && out.texels.negative > 0) out.negative_file = m.files[k];
-      if (!poisoned) visit(row0 + y0, y1 - y0, rgb);
+  while (const std::optional<StripQueue::Strip> s = queue.next()) {
+    const int width = readers[s->file]->header().width;
+    const std::int64_t negative_before = out.texels.negative;
+    if (!poisoned &&
+        !condition_strip(s->rgb, width, s->y0, input, m.colours[s->file], exec, out, saturated)) {
+      poisoned = true;
+      bad_file = s->file;
     }
-    row0 += height;
+    if (negative_before == 0 && out.texels.negative > 0) out.negative_file = m.files[s->file];
+    if (!poisoned) visit(row0[s->file] + s->y0, s->rows, s->rgb);
   }
   if (poisoned) {
     const auto& t = out.texels;
@@ -156,7 +161,8 @@ void scan_map(const MapInput& input, const StripObserver& observer, const Exec& 
 }
 
 ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& base_options,
-                         std::span<const RotationSpec> rotations, const StripObserver& observer) {
+                         std::span<const RotationSpec> rotations, const StripObserver& observer,
+                         const PipelineOptions& pipeline) {
   envmap::ProjectOptions options = base_options;
   for (const RotationSpec& r : rotations) options.rotation = r.matrix * options.rotation;
   ProjectedMap out;
@@ -164,24 +170,34 @@ ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& ba
   const std::vector<std::string>& files = m.files;
   const io::ImageHeader& h = m.readers.front()->header();
   const ChosenLayout& chosen = m.chosen;
-  envmap::Projector projector(*chosen.layout, options);
+  const ProjectionMethod method =
+      resolve_projection_method(pipeline.method, *chosen.layout, options, files.front());
+  const std::unique_ptr<MapIntegrator> integrator = make_integrator(method, *chosen.layout, options);
+  // The SHA-256 of every file only reads the files: with threads to spare it runs beside
+  // the decoding and projection instead of after them.
+  std::future<std::vector<std::string>> hashes = std::async(
+      resolve_threads(options.exec) > 1 ? std::launch::async : std::launch::deferred, [&files] {
+        std::vector<std::string> digests;
+        for (const std::string& f : files) digests.push_back(io::sha256_file(f));
+        return digests;
+      });
   const std::int64_t saturated =
       stream_map(m, input, options.exec, out, [&](int y0, int rows, std::span<const float> rgb) {
         if (observer) observer(*chosen.layout, y0, rows, rgb);
-        projector.add_rows(y0, rows, rgb);
+        integrator->add_rows(y0, rows, rgb);
       });
 
   io::CoeffDocument& doc = out.document;
   doc.kind = "radiance";
   doc.channels = {"R", "G", "B"};
-  doc.coeffs = projector.result();
+  doc.coeffs = integrator->result();
   doc.axes = options.axes.to_string();
   if (!(base_options.rotation == Mat3::identity())) {
     record_frame_rotation(doc, {matrix_text(base_options.rotation), base_options.rotation,
-                                "project", "texel directions"});
+                                "project", integrator->rotation_method()});
   }
   for (const RotationSpec& r : rotations) {
-    record_frame_rotation(doc, {r.text, r.matrix, "project", "texel directions"});
+    record_frame_rotation(doc, {r.text, r.matrix, "project", integrator->rotation_method()});
   }
   doc.color_space = m.colours.front().record();
   if (saturated > 0) {
@@ -193,7 +209,8 @@ ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& ba
 
   io::SourceRecord src;
   src.path = files.front();
-  src.sha256 = io::sha256_file(files.front());
+  const std::vector<std::string> sha256 = hashes.get();
+  src.sha256 = sha256.front();
   src.width = h.width;
   src.height = h.height;
   src.subimage = h.subimage;
@@ -202,13 +219,14 @@ ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& ba
   src.cube_convention = chosen.cube_convention;
   src.channels = h.channel_mapping;
   if (files.size() == 6) {
-    for (const std::string& f : files) src.faces.push_back({f, io::sha256_file(f)});
+    for (std::size_t k = 0; k < files.size(); ++k) src.faces.push_back({files[k], sha256[k]});
   }
   doc.source = src;
 
   io::ProjectionRecord pr;
-  pr.texels = projector.texel_count();
-  pr.solid_angle_sum = projector.solid_angle_sum();
+  pr.method = std::string(projection_method_name(integrator->method()));
+  pr.texels = integrator->texel_count();
+  pr.solid_angle_sum = integrator->solid_angle_sum();
   pr.negative_values = out.texels.negative;
   pr.negative_policy = std::string(envmap::policy_name(input.texels.negative));
   pr.nonfinite_values = out.texels.nonfinite();

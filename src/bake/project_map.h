@@ -1,12 +1,18 @@
 // SPDX-License-Identifier: MIT
-// From an image file on disk to SH coefficients: open, choose the layout, read strips,
-// apply the texel policy and the colour conversion (io/color.h), project. The one place that strings the stages together, used by
-// every command that reads an environment map.
+// From an image file on disk to SH coefficients: the one place that strings the stages
+// together, used by every command that reads an environment map. Stages, per strip:
+//   1. decode (io::ImageReader; on a reader thread overlapped with stages 2-4 of the
+//      previous strip when --threads allows, bake/strip_queue.h),
+//   2. condition: texel policy and colour conversion (io/color.h),
+//   3. observe (the caller's StripObserver),
+//   4. integrate (bake/projection_method.h: per-texel or separable),
+// then the coefficients and every record. Stages 2-4 run on the calling thread in strip
+// order, so the result is identical whether or not decoding overlaps.
 //
-// Memory: every layout streams. Rows are read in strips (io::ImageReader) and projected as
-// they arrive, because each layout gives the geometry of any row on its own
-// (envmap/layout.h); six face files are read one after the other as the rows of one
-// virtual 1x6 strip. Peak memory is one strip plus the accumulators, whatever the height.
+// Memory: every layout streams. Rows are read in strips and projected as they arrive,
+// because each layout gives the geometry of any row on its own (envmap/layout.h); six face
+// files are read one after the other as the rows of one virtual 1x6 strip. Peak memory is
+// a few strips (StripQueueOptions::buffers) plus the accumulators, whatever the height.
 #pragma once
 
 #include <cstdint>
@@ -16,6 +22,7 @@
 #include <vector>
 
 #include "bake/layout_choice.h"
+#include "bake/projection_method.h"
 #include "core/parallel.h"
 #include "core/rotation.h"
 #include "envmap/project.h"
@@ -57,6 +64,11 @@ struct ProjectedMap {
 using StripObserver =
     std::function<void(const envmap::Layout& layout, int y0, int rows, std::span<const float> rgb)>;
 
+/// How project_map integrates (see bake/projection_method.h).
+struct PipelineOptions {
+  ProjectionMethod method = ProjectionMethod::automatic;
+};
+
 /// Projects the map at `input.path`. Throws shbake::Error for every failure, with a message
 /// naming the file and the stage (see io::ImageReader for the I/O cases); non-finite
 /// texels under NonFinitePolicy::error give Error(invalid_input) with their count and the
@@ -68,9 +80,13 @@ using StripObserver =
 /// options.rotation, in order, and recorded in the document's frame and `rotations`
 /// (as is a non-identity options.rotation, as a matrix: step). `observer`, if set, sees
 /// each strip (in working-space values, after the texel policy) before it is projected.
+/// `pipeline.method` chooses the integration (resolve_projection_method, with its errors,
+/// raised once the layout is known and before any pixel is read); the method used is
+/// recorded in the document's projection record.
 ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& options,
                          std::span<const RotationSpec> rotations = {},
-                         const StripObserver& observer = {});
+                         const StripObserver& observer = {},
+                         const PipelineOptions& pipeline = {});
 
 /// Reads the map strip by strip exactly as project_map does (same files, layout choice,
 /// texel policy, colour conversion and errors) and shows every strip to `observer`,

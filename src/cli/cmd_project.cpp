@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: MIT
 // shbake project: environment map -> radiance SH coefficient JSON.
 #include <memory>
+#include <string>
 
 #include "bake/project_map.h"
+#include "cli/choice.h"
 #include "cli/command.h"
 #include "cli/map_options.h"
 #include "core/axes.h"
@@ -19,6 +21,7 @@ struct ProjectArgs {
   envmap::ProjectOptions project;
   std::string axes = "x,y,z";
   std::vector<std::string> rotations;
+  bake::PipelineOptions pipeline;
   std::string output;
 };
 
@@ -27,7 +30,7 @@ void run_project(const ProjectArgs& args, const Diagnostics& diag) {
   options.axes = Axes::parse(args.axes);
   std::vector<RotationSpec> rotations;
   for (const auto& r : args.rotations) rotations.push_back(parse_rotation(r));
-  bake::ProjectedMap result = bake::project_map(args.input, options, rotations);
+  bake::ProjectedMap result = bake::project_map(args.input, options, rotations, {}, args.pipeline);
   for (const auto& n : result.notes) diag.note(n);
   for (const auto& w : result.warnings) diag.warn(w);
   if (result.texels.negative > 0) {
@@ -58,6 +61,12 @@ Command setup_project(CLI::App& parent) {
   add_rotation_option(*app, args->rotations,
                       "Then rotate directions: quat:W,X,Y,Z, axis-angle-deg:X,Y,Z,A, "
                       "zyz-deg:A,B,C, matrix:M00,...,M22 or axes:SPEC (repeatable; applied in order)");
+  add_choice(*app, "--method", args->pipeline.method,
+             {{"auto", bake::ProjectionMethod::automatic},
+              {"per-texel", bake::ProjectionMethod::per_texel},
+              {"separable", bake::ProjectionMethod::separable}},
+             "How to sum the projection: per-texel (any layout), separable (lat-long maps "
+             "only; much faster, most at high lmax), or auto (separable where it applies)");
   add_map_input_options(*app, args->input);
   add_exec_options(*app, args->project.exec);
   return {app, [args](const Diagnostics& diag) { run_project(*args, diag); }};

@@ -121,6 +121,7 @@ void parse_records(const Json& j, CoeffDocument& doc, const std::string& name) {
   if (const auto it = j.find("projection"); it != j.end()) {
     if (!it->is_object()) bad(name, "field 'projection' must be an object");
     ProjectionRecord p;
+    if (it->contains("method")) p.method = string_field(*it, "method", name, "projection");
     p.texels = int_field(*it, "texels", name, "projection");
     const Json& sa = require(*it, "solid_angle_sum", name);
     if (!sa.is_number()) bad(name, "projection.solid_angle_sum must be a number");

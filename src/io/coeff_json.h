@@ -59,6 +59,9 @@ struct ProjectionRecord {
   std::string negative_policy = "keep";
   std::string nonfinite_policy = "error";
   std::int64_t nonfinite_values = 0;
+  /// How the quadrature was summed: "per-texel" or "separable"; empty (not written) in
+  /// files from before the field existed.
+  std::string method;
 };
 
 /// One rotation of the frame: applied to texel directions after --axes (`project
@@ -68,7 +71,7 @@ struct RotationStep {
   std::string spec;        ///< as given, e.g. "zyz-deg:10,20,30"
   Mat3 matrix;             ///< orthogonal, row-major, w' = matrix w
   std::string applied_by;  ///< "project" or "rotate"
-  std::string method;      ///< "texel directions", "zxzxz" or "ivanic-ruedenberg"
+  std::string method;      ///< "texel directions", "zxzxz", "ivanic-ruedenberg" or "signed permutation"
 };
 
 struct CoeffDocument {

@@ -104,6 +104,7 @@ Json source_json(const SourceRecord& s) {
 Json projection_json(const ProjectionRecord& p) {
   Json pr;
   pr["quadrature"] = "texel centres, exact texel solid angles, double accumulation";
+  if (!p.method.empty()) pr["method"] = p.method;
   pr["texels"] = p.texels;
   pr["solid_angle_sum"] = p.solid_angle_sum;
   pr["negative_values"] = p.negative_values;

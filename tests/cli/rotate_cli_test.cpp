@@ -104,7 +104,8 @@ TEST_CASE("rotate with axes equals project with --axes; project --rotation equal
   CHECK(ra["convention"]["frame"] == pa["convention"]["frame"]);
 
   const std::string spec = "zyz-deg:40,65,-20";
-  const json pr = run_to({"project", sample_map(), "-o", direct, "--lmax", "6", "--axes=x,z,-y", "--rotation", spec}, direct);
+  const json pr = run_to({"project", sample_map(), "-o", direct, "--lmax", "6", "--axes=x,z,-y", "--rotation", spec,
+                          "--method", "per-texel"}, direct);
   const json rr = run_to({"rotate", axes, "-o", rot, "--rotation", spec}, rot);
   CHECK(max_diff(pr, rr) <= 1e-13 * max_coeff(p));
   CHECK(pr["convention"]["frame"] == rr["convention"]["frame"]);

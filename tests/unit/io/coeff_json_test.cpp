@@ -35,7 +35,7 @@ CoeffDocument sample_document(int lmax) {
   src.layout_source = "aspect ratio";
   src.channels = "R,G,B";
   doc.source = src;
-  doc.projection = shbake::io::ProjectionRecord{2048, 12.566370614359172, 0, "keep", "error", 0};
+  doc.projection = shbake::io::ProjectionRecord{2048, 12.566370614359172, 0, "keep", "error", 0, "per-texel"};
   return doc;
 }
 
@@ -54,6 +54,8 @@ TEST_CASE("coefficient JSON round-trips every double exactly", "[io][json]") {
                       doc.coeffs.data().size_bytes()) == 0);
     CHECK(back.axes == "x,z,-y");
     CHECK(back.channels == doc.channels);
+    REQUIRE(back.projection);
+    CHECK(back.projection->method == "per-texel");
     CHECK(format_coeff_json(doc) == text);  // deterministic
   }
 }

@@ -36,7 +36,7 @@ IrradianceDocument full_document() {
   src.layout_source = "aspect ratio";
   src.channels = "R,G,B";
   doc.source = src;
-  doc.projection = shbake::io::ProjectionRecord{2048, 12.566370614359172, 0, "keep", "error", 0};
+  doc.projection = shbake::io::ProjectionRecord{2048, 12.566370614359172, 0, "keep", "error", 0, "separable"};
   doc.window.name = "nonnegative";
   doc.window.family = "sinc4";
   doc.window.width = 7.5;

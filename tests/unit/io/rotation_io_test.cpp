@@ -45,7 +45,7 @@ TEST_CASE("coefficient files keep frame rotations, the rotation history and the 
   src.layout_source = "flag";
   src.channels = "R,G,B";
   doc.source = src;
-  doc.projection = io::ProjectionRecord{32, 12.5, 1, "keep", "zero", 2};
+  doc.projection = io::ProjectionRecord{32, 12.5, 1, "keep", "zero", 2, ""};
   doc.color_space.input = "lin_rec709";
   doc.color_space.input_source = "format default";
   const std::string text = io::format_coeff_json(doc);
@@ -62,6 +62,7 @@ TEST_CASE("coefficient files keep frame rotations, the rotation history and the 
   CHECK(back.source->sha256 == src.sha256);
   REQUIRE(back.projection);
   CHECK(back.projection->nonfinite_values == 2);
+  CHECK(back.projection->method.empty());  // absent, as in files from before the field
   CHECK(io::format_coeff_json(back) == text);  // nothing lost on a round trip
 
   // A damaged matrix is refused.

@@ -1,0 +1,137 @@
+// SPDX-License-Identifier: MIT
+#include "bake/projection_method.h"
+
+#include <string>
+
+#include "core/axes.h"
+#include "core/error.h"
+#include "core/rotation.h"
+#include "envmap/latlong.h"
+#include "envmap/latlong_transform.h"
+#include "sh/polar_permutation.h"
+#include "sh/rotation.h"
+
+namespace shbake::bake {
+namespace {
+
+bool is_latlong(const envmap::Layout& layout) noexcept {
+  return dynamic_cast<const envmap::LatLongLayout*>(&layout) != nullptr;
+}
+
+/// Whether the separable method reaches the requested frame (see the header).
+bool reachable(const envmap::ProjectOptions& options) {
+  return options.lmax <= sh::kMaxRotationLmax || sh::keeps_polar_axis(grid_to_frame(options));
+}
+
+class PerTexel final : public MapIntegrator {
+ public:
+  PerTexel(const envmap::Layout& layout, const envmap::ProjectOptions& options)
+      : projector_(layout, options) {}
+  void add_rows(int y0, int rows, std::span<const float> rgb) override {
+    projector_.add_rows(y0, rows, rgb);
+  }
+  sh::ShCoeffs result() const override { return projector_.result(); }
+  std::int64_t texel_count() const override { return projector_.texel_count(); }
+  double solid_angle_sum() const override { return projector_.solid_angle_sum(); }
+  ProjectionMethod method() const noexcept override { return ProjectionMethod::per_texel; }
+  std::string rotation_method() const override { return "texel directions"; }
+
+ private:
+  envmap::Projector projector_;
+};
+
+class Separable final : public MapIntegrator {
+ public:
+  Separable(const envmap::Layout& layout, const envmap::ProjectOptions& options)
+      : transform_(layout.width(), layout.height(), options.lmax, options.exec),
+        frame_(grid_to_frame(options)), polar_(sh::keeps_polar_axis(frame_)),
+        width_(layout.width()), height_(layout.height()) {}
+
+  void add_rows(int y0, int rows, std::span<const float> rgb) override {
+    transform_.add_rows(y0, rows, rgb);
+    // Every lat-long texel has a non-zero solid angle; rows are summed in ascending order.
+    for (int y = y0; y < y0 + rows; ++y) {
+      solid_angle_ += width_ * envmap::latlong_texel_solid_angle(y, width_, height_);
+    }
+    texels_ += std::int64_t{width_} * rows;
+  }
+
+  sh::ShCoeffs result() const override {
+    const sh::ShCoeffs grid = transform_.result();
+    if (polar_) return sh::apply_polar_permutation(grid, frame_);
+    return sh::rotate(grid, frame_, {sh::RotationMethod::zxzxz, false});
+  }
+  std::int64_t texel_count() const override { return texels_; }
+  double solid_angle_sum() const override { return solid_angle_; }
+  ProjectionMethod method() const noexcept override { return ProjectionMethod::separable; }
+  std::string rotation_method() const override {
+    return polar_ ? "signed permutation" : std::string(sh::method_name(sh::RotationMethod::zxzxz));
+  }
+
+ private:
+  envmap::LatLongTransform transform_;
+  Mat3 frame_;
+  bool polar_;
+  int width_;
+  int height_;
+  double solid_angle_ = 0.0;
+  std::int64_t texels_ = 0;
+};
+
+}  // namespace
+
+std::string_view projection_method_name(ProjectionMethod method) noexcept {
+  switch (method) {
+    case ProjectionMethod::automatic: return "auto";
+    case ProjectionMethod::per_texel: return "per-texel";
+    case ProjectionMethod::separable: return "separable";
+  }
+  return "auto";
+}
+
+Mat3 grid_to_frame(const envmap::ProjectOptions& options) {
+  const Mat3 grid = axes_matrix(Axes::parse(kGridAxes));
+  return options.rotation * axes_matrix(options.axes) * transpose(grid);
+}
+
+ProjectionMethod resolve_projection_method(ProjectionMethod requested,
+                                           const envmap::Layout& layout,
+                                           const envmap::ProjectOptions& options,
+                                           const std::string& file) {
+  switch (requested) {
+    case ProjectionMethod::per_texel: return requested;
+    case ProjectionMethod::separable:
+      if (!is_latlong(layout)) {
+        throw Error(ErrorKind::invalid_argument,
+                    file + ": --method separable needs a lat-long map, the layout is " +
+                        std::string(layout.name()) + " (use --method auto or per-texel)");
+      }
+      if (!reachable(options)) {
+        throw Error(ErrorKind::unsupported,
+                    file + ": --method separable at lmax " + std::to_string(options.lmax) +
+                        " reaches only frames that keep the grid's polar axis (+Y; e.g. --axes " +
+                        std::string(kGridAxes) + " or x,-z,y) above lmax " +
+                        std::to_string(sh::kMaxRotationLmax) +
+                        ", the highest degree this version rotates (use --method per-texel)");
+      }
+      return requested;
+    case ProjectionMethod::automatic: break;
+  }
+  if (is_latlong(layout) && options.lmax >= kSeparableMinLmax && reachable(options)) {
+    return ProjectionMethod::separable;
+  }
+  return ProjectionMethod::per_texel;
+}
+
+std::unique_ptr<MapIntegrator> make_integrator(ProjectionMethod method,
+                                               const envmap::Layout& layout,
+                                               const envmap::ProjectOptions& options) {
+  switch (method) {
+    case ProjectionMethod::separable: return std::make_unique<Separable>(layout, options);
+    case ProjectionMethod::per_texel: return std::make_unique<PerTexel>(layout, options);
+    case ProjectionMethod::automatic: break;
+  }
+  throw Error(ErrorKind::internal, "make_integrator: the method must be resolved first");
+}
+
+}  // namespace shbake::bake

@@ -1,0 +1,92 @@
+// SPDX-License-Identifier: MIT
+// The integration stage of project_map: conditioned strips in, coefficients in the
+// requested frame out, by one of two methods that compute the same quadrature
+// (formats/conventions.md, "Projection"):
+//
+//  * per-texel (envmap::Projector): the basis at every texel direction, O(W H lmax^2), any
+//    layout, any frame; rotations act on the texel directions.
+//  * separable (envmap::LatLongTransform, lat-long only): per-row Fourier sums and one
+//    Legendre evaluation per row, O(W H lmax + H lmax^2). It yields coefficients c_g in the
+//    grid frame g = P d (P the --axes permutation "z,x,y", whose polar axis is the image's
+//    +Y); the requested frame w' = Q A d (A = --axes, Q = the product of the rotations) is
+//    reached by rotating the coefficients: c = D(M) c_g with M = Q A P^T (sh/rotation.h).
+//    When M is a signed permutation keeping the polar axis (the grid frame itself, or a
+//    Z-up frame such as --axes x,-z,y) D(M) only swaps and negates values
+//    (sh/polar_permutation.h), exactly, at any lmax. Otherwise D(M) is applied by zxzxz,
+//    accurate to rounding (max |D D^T - I| <= 2e-15 up to lmax 128, research/numerics.md
+//    sec. 5.3), for lmax <= sh::kMaxRotationLmax (its X90 table would need 0.5 GiB at 512
+//    and grows as lmax^3 beyond).
+//
+// The two agree to rounding: tests/unit/bake/projection_method_test.cpp checks 1e-10 of
+// the largest coefficient (max |a - b| / max |b| over every index and channel) at several
+// lmax, sizes (odd widths included) and frames. Both are deterministic (rows dealt to
+// lanes fixed by lmax, envmap/project.h), so results are byte-identical for any --threads.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "core/mat3.h"
+#include "envmap/layout.h"
+#include "envmap/project.h"
+#include "sh/coeffs.h"
+
+namespace shbake::bake {
+
+enum class ProjectionMethod { automatic, per_texel, separable };
+
+/// "auto", "per-texel" or "separable", as on the command line and in outputs.
+std::string_view projection_method_name(ProjectionMethod method) noexcept;
+
+/// Lowest lmax at which `auto` chooses the separable method for a lat-long map. Measured
+/// with `bench_separable --crossover` (README "Separable projection"): against this
+/// version's per-texel kernel the separable method is faster at every lmax, 7 to 9 times
+/// at lmax 0 to 4 (one row's Fourier sums cost 6 multiply-adds per texel and m, the
+/// per-texel kernel evaluates (lmax + 1)^2 basis functions). A faster per-texel kernel for
+/// low lmax would move this up; re-run the crossover table then.
+inline constexpr int kSeparableMinLmax = 0;
+
+/// The frame the separable transform computes in, as an --axes spec.
+inline constexpr std::string_view kGridAxes = "z,x,y";
+
+/// M = Q A P^T: the rotation from the grid frame to the requested one (see above).
+Mat3 grid_to_frame(const envmap::ProjectOptions& options);
+
+/// The method that integrates `layout` under `options`: `requested` unless automatic;
+/// automatic picks separable for a lat-long layout with lmax >= kSeparableMinLmax whose
+/// frame it can reach (see above), else per-texel. Throws Error(invalid_argument) when
+/// separable is requested for a layout other than lat-long (`file` names the map), and
+/// Error(unsupported) when it is requested above sh::kMaxRotationLmax for a frame that
+/// needs a general rotation.
+ProjectionMethod resolve_projection_method(ProjectionMethod requested,
+                                           const envmap::Layout& layout,
+                                           const envmap::ProjectOptions& options,
+                                           const std::string& file);
+
+/// Strips of float RGB rows in ascending order (envmap::Projector's contract), then the
+/// coefficients in the frame w' = options.rotation options.axes d.
+class MapIntegrator {
+ public:
+  virtual ~MapIntegrator() = default;
+  virtual void add_rows(int y0, int rows, std::span<const float> rgb) = 0;
+  /// The coefficients (3 channels). Throws Error(internal) before every row was added.
+  virtual sh::ShCoeffs result() const = 0;
+  /// Texels with non-zero solid angle seen so far, and the sum of their solid angles.
+  virtual std::int64_t texel_count() const = 0;
+  virtual double solid_angle_sum() const = 0;
+  virtual ProjectionMethod method() const noexcept = 0;
+  /// How the frame's rotations reached the coefficients, as recorded in a rotation step:
+  /// "texel directions", "zxzxz" or "signed permutation".
+  virtual std::string rotation_method() const = 0;
+};
+
+/// An integrator of `method` (per_texel or separable, as resolve_projection_method
+/// returned it). `layout` must outlive it.
+std::unique_ptr<MapIntegrator> make_integrator(ProjectionMethod method,
+                                               const envmap::Layout& layout,
+                                               const envmap::ProjectOptions& options);
+
+}  // namespace shbake::bake

@@ -1,0 +1,176 @@
+// SPDX-License-Identifier: MIT
+// The separable integrator (lat-long transform in the grid frame, then D(M) into the
+// requested frame) against the per-texel integrator (the basis at every texel direction
+// of the requested frame): the same quadrature by two algorithms, so they agree to
+// rounding whatever the map holds. Relative difference, as everywhere in this issue:
+// max |a - b| over every index and channel divided by max |b|.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <tuple>
+
+#include "bake/projection_method.h"
+#include "core/axes.h"
+#include "core/error.h"
+#include "core/rotation.h"
+#include "envmap/cube.h"
+#include "envmap/latlong.h"
+#include "sh/rotation.h"
+#include "support/maps.h"
+
+using namespace shbake;
+using bake::ProjectionMethod;
+using sh::ShCoeffs;
+
+namespace {
+
+// Rounding of two double sums over the same texels plus one zxzxz rotation (<= 2e-15 of
+// the band norm): measured 5e-16 to 4e-15 of the largest coefficient in these cases (and
+// 2e-15 at lmax 64 on 512 x 256). The issue's requirement is 1e-10; this checks 1e-13.
+constexpr double kAgreement = 1e-13;
+
+// Smooth terms, a sharp lobe (high degrees) and a step (all degrees), all channels
+// different.
+std::vector<float> test_map(int w, int h) {
+  return test::render_latlong(w, h, [](Vec3 d) {
+    const double spot = std::exp(60.0 * (d.x * 0.36 + d.y * 0.48 + d.z * 0.8 - 1.0));
+    return test::Rgb{1.0 + 0.5 * d.x + d.y * d.z, 0.1 + 300.0 * spot,
+                     std::fabs(d.z) + (d.x > 0.3 ? 2.0 : 0.0)};
+  });
+}
+
+ShCoeffs integrate(ProjectionMethod method, const envmap::Layout& layout,
+                   const envmap::ProjectOptions& options, const std::vector<float>& img, int strip) {
+  const auto integrator = bake::make_integrator(method, layout, options);
+  const int w = layout.width(), h = layout.height();
+  for (int y0 = 0; y0 < h; y0 += strip) {
+    const int rows = std::min(strip, h - y0);
+    integrator->add_rows(y0, rows, std::span<const float>(img).subspan(
+                                       std::size_t{3} * static_cast<std::size_t>(w) * static_cast<std::size_t>(y0),
+                                       std::size_t{3} * static_cast<std::size_t>(w) * static_cast<std::size_t>(rows)));
+  }
+  return integrator->result();
+}
+
+double relative_difference(const ShCoeffs& a, const ShCoeffs& b) {
+  double worst = 0.0, scale = 0.0;
+  for (std::size_t i = 0; i < a.data().size(); ++i) {
+    worst = std::max(worst, std::fabs(a.data()[i] - b.data()[i]));
+    scale = std::max(scale, std::fabs(b.data()[i]));
+  }
+  return worst / scale;
+}
+
+envmap::ProjectOptions frame(int lmax, const std::string& axes, const Mat3& rotation = Mat3::identity()) {
+  envmap::ProjectOptions o;
+  o.lmax = lmax;
+  o.axes = Axes::parse(axes);
+  o.rotation = rotation;
+  o.exec = Exec{2};
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("separable and per-texel integrators agree in every kind of frame", "[bake][separable]") {
+  const Mat3 general = parse_rotation("zyz-deg:40,65,-20").matrix;
+  const Mat3 turn_y = parse_rotation("axis-angle-deg:0,1,0,30").matrix;  // about the grid's pole
+  for (auto [w, h, lmax] : std::vector<std::tuple<int, int, int>>{
+           {64, 32, 6}, {257, 129, 12}, {101, 50, 24}, {201, 101, 40}, {9, 5, 20}}) {
+    const envmap::LatLongLayout layout(w, h);
+    const std::vector<float> img = test_map(w, h);
+    for (const auto& [axes, rotation] : std::vector<std::pair<std::string, Mat3>>{
+             {"x,y,z", Mat3::identity()},  // default: a general rotation of the grid
+             {"z,x,y", Mat3::identity()},  // the grid frame: identity
+             {"x,-z,y", Mat3::identity()},  // Z-up: keeps the polar axis, exact permutation
+             {"-x,y,z", Mat3::identity()},  // a mirror
+             {"x,y,z", general},
+             {"x,z,-y", turn_y}}) {
+      const envmap::ProjectOptions o = frame(lmax, axes, rotation);
+      const ShCoeffs reference = integrate(ProjectionMethod::per_texel, layout, o, img, 16);
+      const ShCoeffs fast = integrate(ProjectionMethod::separable, layout, o, img, 7);
+      INFO(w << "x" << h << " lmax " << lmax << " axes " << axes);
+      CHECK(relative_difference(fast, reference) <= kAgreement);
+    }
+  }
+}
+
+TEST_CASE("separable integrator above the rotation limit in a polar frame", "[bake][separable]") {
+  // lmax 520 > sh::kMaxRotationLmax on a tiny map (the sums exercise m > W, where the
+  // Fourier sums wrap around): reached exactly through the polar permutation.
+  const int w = 6, h = 3, lmax = sh::kMaxRotationLmax + 8;
+  const envmap::LatLongLayout layout(w, h);
+  const std::vector<float> img = test_map(w, h);
+  const envmap::ProjectOptions o = frame(lmax, "x,-z,y");
+  REQUIRE(bake::resolve_projection_method(ProjectionMethod::automatic, layout, o, "m") ==
+          ProjectionMethod::separable);
+  const ShCoeffs reference = integrate(ProjectionMethod::per_texel, layout, o, img, 3);
+  const ShCoeffs fast = integrate(ProjectionMethod::separable, layout, o, img, 2);
+  // The two evaluate the basis by different routes (per direction, or at azimuth 0 times
+  // exact Fourier factors), whose rounding grows about linearly with l (sh/basis.h):
+  // measured 1.3e-13 here and 2.2e-13 on 16 x 8, against ~2e-15 at lmax 64.
+  constexpr double kHighDegreeAgreement = 1e-12;
+  CHECK(relative_difference(fast, reference) <= kHighDegreeAgreement);
+}
+
+TEST_CASE("separable integrator is byte-identical for any thread count and strip size",
+          "[bake][separable]") {
+  const int w = 131, h = 65;
+  const envmap::LatLongLayout layout(w, h);
+  const std::vector<float> img = test_map(w, h);
+  envmap::ProjectOptions o = frame(16, "x,y,z", parse_rotation("quat:0.9,0.1,0.3,0.2").matrix);
+  o.exec = Exec{1};
+  const ShCoeffs reference = integrate(ProjectionMethod::separable, layout, o, img, h);
+  for (int threads : {2, 3}) {
+    for (int strip : {1, 8, 64}) {
+      o.exec = Exec{threads};
+      const ShCoeffs c = integrate(ProjectionMethod::separable, layout, o, img, strip);
+      CHECK(std::memcmp(c.data().data(), reference.data().data(), c.data().size_bytes()) == 0);
+    }
+  }
+}
+
+TEST_CASE("separable integrator reports every texel and 4 pi", "[bake][separable]") {
+  const envmap::LatLongLayout layout(99, 40);
+  const auto integrator = bake::make_integrator(ProjectionMethod::separable, layout, frame(8, "x,y,z"));
+  const std::vector<float> img(std::size_t{3} * 99 * 40, 1.0f);
+  integrator->add_rows(0, 40, img);
+  CHECK(integrator->texel_count() == 99 * 40);
+  // Rows summed in order: rounding of 40 additions.
+  CHECK(std::fabs(integrator->solid_angle_sum() - 4 * M_PI) <= 1e-13);
+  CHECK(integrator->method() == ProjectionMethod::separable);
+  CHECK(integrator->rotation_method() == "zxzxz");
+  CHECK_THROWS_AS(bake::make_integrator(ProjectionMethod::separable, layout, frame(8, "x,-z,y"))->result(),
+                  Error);  // no rows added yet
+}
+
+TEST_CASE("projection method choice", "[bake][separable]") {
+  const envmap::LatLongLayout latlong(64, 32);
+  const envmap::CubeLayout cube(envmap::CubeArrangement::strip_v, 8, envmap::CubeConvention::openexr);
+  using bake::resolve_projection_method;
+  const auto resolve = [](ProjectionMethod m, const envmap::Layout& l, const envmap::ProjectOptions& o) {
+    return resolve_projection_method(m, l, o, "sky.exr");
+  };
+  const int cross = bake::kSeparableMinLmax;
+  if (cross > 0) {
+    CHECK(resolve(ProjectionMethod::automatic, latlong, frame(cross - 1, "x,y,z")) == ProjectionMethod::per_texel);
+  }
+  CHECK(resolve(ProjectionMethod::automatic, latlong, frame(cross, "x,y,z")) == ProjectionMethod::separable);
+  CHECK(resolve(ProjectionMethod::automatic, cube, frame(64, "x,y,z")) == ProjectionMethod::per_texel);
+  CHECK(resolve(ProjectionMethod::per_texel, latlong, frame(64, "x,y,z")) == ProjectionMethod::per_texel);
+  CHECK(resolve(ProjectionMethod::separable, latlong, frame(1, "x,y,z")) == ProjectionMethod::separable);
+  // Above the rotation limit only polar frames are reachable.
+  const int high = sh::kMaxRotationLmax + 1;
+  CHECK(resolve(ProjectionMethod::automatic, latlong, frame(high, "x,y,z")) == ProjectionMethod::per_texel);
+  CHECK(resolve(ProjectionMethod::automatic, latlong, frame(high, "z,x,y")) == ProjectionMethod::separable);
+  CHECK_THROWS_MATCHES(resolve(ProjectionMethod::separable, latlong, frame(high, "x,y,z")), Error,
+                       Catch::Predicate<Error>([](const Error& e) { return e.kind() == ErrorKind::unsupported; }));
+  CHECK_THROWS_MATCHES(resolve(ProjectionMethod::separable, cube, frame(8, "x,y,z")), Error,
+                       Catch::Predicate<Error>([](const Error& e) {
+                         return e.kind() == ErrorKind::invalid_argument &&
+                                std::string(e.what()).find("sky.exr") != std::string::npos &&
+                                std::string(e.what()).find("strip-v") != std::string::npos;
+                       }));
+}
