@@ -6,6 +6,11 @@
 #include <cstring>
 #include <string_view>
 
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
+#define SHBAKE_SHA_NI 1
+#endif
+
 namespace shbake {
 namespace {
 
@@ -25,13 +30,7 @@ constexpr std::uint32_t rotr(std::uint32_t v, int n) noexcept {
   return (v >> n) | (v << (32 - n));
 }
 
-}  // namespace
-
-Sha256::Sha256() noexcept
-    : h_{0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a, 0x510e527f, 0x9b05688c, 0x1f83d9ab,
-         0x5be0cd19} {}
-
-void Sha256::compress(const std::uint8_t* block) noexcept {
+void compress_portable(std::array<std::uint32_t, 8>& state, const std::uint8_t* block) noexcept {
   std::array<std::uint32_t, 64> w{};
   for (std::size_t i = 0; i < 16; ++i) {
     w[i] = (std::uint32_t{block[4 * i]} << 24) | (std::uint32_t{block[4 * i + 1]} << 16) |
@@ -42,8 +41,8 @@ void Sha256::compress(const std::uint8_t* block) noexcept {
     const std::uint32_t s1 = rotr(w[i - 2], 17) ^ rotr(w[i - 2], 19) ^ (w[i - 2] >> 10);
     w[i] = w[i - 16] + s0 + w[i - 7] + s1;
   }
-  std::uint32_t a = h_[0], b = h_[1], c = h_[2], d = h_[3];
-  std::uint32_t e = h_[4], f = h_[5], g = h_[6], h = h_[7];
+  std::uint32_t a = state[0], b = state[1], c = state[2], d = state[3];
+  std::uint32_t e = state[4], f = state[5], g = state[6], h = state[7];
   for (std::size_t i = 0; i < 64; ++i) {
     const std::uint32_t s1 = rotr(e, 6) ^ rotr(e, 11) ^ rotr(e, 25);
     const std::uint32_t ch = (e & f) ^ (~e & g);
@@ -60,8 +59,77 @@ void Sha256::compress(const std::uint8_t* block) noexcept {
     b = a;
     a = t1 + t2;
   }
-  h_[0] += a; h_[1] += b; h_[2] += c; h_[3] += d;
-  h_[4] += e; h_[5] += f; h_[6] += g; h_[7] += h;
+  state[0] += a; state[1] += b; state[2] += c; state[3] += d;
+  state[4] += e; state[5] += f; state[6] += g; state[7] += h;
+}
+
+#ifdef SHBAKE_SHA_NI
+bool cpu_has_sha() noexcept { return __builtin_cpu_supports("sha") && __builtin_cpu_supports("sse4.1"); }
+
+// The same rounds on the SHA extensions. The state lives as ABEF / CDGH in two registers;
+// each sha256rnds2 does two rounds with the low two words of W + K; the message schedule
+// keeps four groups of four words, group g + 4 = msg2(msg1(g, g+1) + (words 9..12 after g),
+// g + 3). Layout and shuffles as in Intel's reference code (see the header).
+__attribute__((target("sha,sse4.1"))) void compress_sha_ni(std::array<std::uint32_t, 8>& state,
+                                                           const std::uint8_t* data,
+                                                           std::size_t blocks) noexcept {
+  const __m128i byte_swap = _mm_set_epi64x(0x0c0d0e0f08090a0bULL, 0x0405060700010203ULL);
+  __m128i tmp = _mm_loadu_si128(reinterpret_cast<const __m128i*>(&state[0]));
+  __m128i state1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(&state[4]));
+  tmp = _mm_shuffle_epi32(tmp, 0xB1);                // CDAB
+  state1 = _mm_shuffle_epi32(state1, 0x1B);          // EFGH
+  __m128i state0 = _mm_alignr_epi8(tmp, state1, 8);  // ABEF
+  state1 = _mm_blend_epi16(state1, tmp, 0xF0);       // CDGH
+  for (; blocks > 0; --blocks, data += 64) {
+    const __m128i abef = state0, cdgh = state1;
+    __m128i msg[4];
+    for (int g = 0; g < 4; ++g) {
+      msg[g] = _mm_shuffle_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(data + 16 * g)), byte_swap);
+    }
+    for (int g = 0; g < 16; ++g) {
+      const __m128i k = _mm_loadu_si128(reinterpret_cast<const __m128i*>(&kRound[static_cast<std::size_t>(4 * g)]));
+      const __m128i wk = _mm_add_epi32(msg[g & 3], k);
+      state1 = _mm_sha256rnds2_epu32(state1, state0, wk);
+      state0 = _mm_sha256rnds2_epu32(state0, state1, _mm_shuffle_epi32(wk, 0x0E));
+      if (g < 12) {
+        __m128i next = _mm_sha256msg1_epu32(msg[g & 3], msg[(g + 1) & 3]);
+        next = _mm_add_epi32(next, _mm_alignr_epi8(msg[(g + 3) & 3], msg[(g + 2) & 3], 4));
+        msg[g & 3] = _mm_sha256msg2_epu32(next, msg[(g + 3) & 3]);
+      }
+    }
+    state0 = _mm_add_epi32(state0, abef);
+    state1 = _mm_add_epi32(state1, cdgh);
+  }
+  tmp = _mm_shuffle_epi32(state0, 0x1B);        // FEBA
+  state1 = _mm_shuffle_epi32(state1, 0xB1);     // DCHG
+  state0 = _mm_blend_epi16(tmp, state1, 0xF0);  // DCBA
+  state1 = _mm_alignr_epi8(state1, tmp, 8);     // ABEF
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(&state[0]), state0);
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(&state[4]), state1);
+}
+#endif
+
+}  // namespace
+
+Sha256::Sha256(Sha256Engine engine) noexcept
+    : hardware_(false),
+      h_{0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a, 0x510e527f, 0x9b05688c, 0x1f83d9ab,
+         0x5be0cd19} {
+#ifdef SHBAKE_SHA_NI
+  hardware_ = engine == Sha256Engine::automatic && cpu_has_sha();
+#else
+  (void)engine;
+#endif
+}
+
+void Sha256::compress(const std::uint8_t* data, std::size_t blocks) noexcept {
+#ifdef SHBAKE_SHA_NI
+  if (hardware_) {
+    compress_sha_ni(h_, data, blocks);
+    return;
+  }
+#endif
+  for (std::size_t b = 0; b < blocks; ++b) compress_portable(h_, data + 64 * b);
 }
 
 void Sha256::update(std::span<const std::byte> data) noexcept {
@@ -75,10 +143,12 @@ void Sha256::update(std::span<const std::byte> data) noexcept {
     p += take;
     n -= take;
     if (buffered_ < buffer_.size()) return;
-    compress(buffer_.data());
+    compress(buffer_.data(), 1);
     buffered_ = 0;
   }
-  for (; n >= 64; n -= 64, p += 64) compress(p);
+  compress(p, n / 64);
+  p += n / 64 * 64;
+  n %= 64;
   std::memcpy(buffer_.data(), p, n);
   buffered_ = n;
 }

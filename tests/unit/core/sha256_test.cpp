@@ -12,14 +12,19 @@
 #include "support/temp_dir.h"
 
 namespace {
-std::string sha(const std::string& s) {
-  shbake::Sha256 h;
+std::string sha(const std::string& s, shbake::Sha256Engine engine = shbake::Sha256Engine::automatic) {
+  shbake::Sha256 h(engine);
   h.update(s);
   return h.hex_digest();
 }
 }  // namespace
 
 TEST_CASE("sha256 matches the FIPS 180-4 example vectors", "[core][sha256]") {
+  CHECK(sha("", shbake::Sha256Engine::portable) == "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  CHECK(sha("abc", shbake::Sha256Engine::portable) ==
+        "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  CHECK(sha(std::string(1000000, 'a'), shbake::Sha256Engine::portable) ==
+        "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
   CHECK(sha("") == "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
   CHECK(sha("abc") == "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
   CHECK(sha("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq") ==
@@ -37,6 +42,17 @@ TEST_CASE("sha256 is independent of how the data is split", "[core][sha256]") {
     shbake::Sha256 h;
     for (std::size_t i = 0; i < data.size(); i += piece) h.update(std::string_view(data).substr(i, piece));
     CHECK(h.hex_digest() == whole);
+  }
+}
+
+TEST_CASE("sha256: the hardware rounds equal the portable ones", "[core][sha256]") {
+  // On a CPU without the SHA extensions both are the portable rounds and this is trivial;
+  // on one with them (x86-64 since Goldmont / Zen) it compares the two implementations.
+  std::mt19937 rng(17);
+  for (std::size_t n : {0u, 1u, 63u, 64u, 65u, 127u, 128u, 1000u, 4096u, 100003u}) {
+    std::string data(n, '\0');
+    for (char& c : data) c = static_cast<char>(rng());
+    CHECK(sha(data) == sha(data, shbake::Sha256Engine::portable));
   }
 }
 
