@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "bake/project_map.h"
 
+#include <bit>
+#include <cstdint>
 #include <cstdio>
 #include <functional>
 #include <future>
@@ -15,19 +17,44 @@
 namespace shbake::bake {
 namespace {
 
+// Which texel policies can have anything to do in a strip, from one branch-free pass over
+// the bits (vectorised; the policies' own loops branch per value): a value is non-finite
+// when its exponent bits are all ones, and can be negative only when its sign bit is set.
+struct StripBits {
+  bool nonfinite = false;
+  bool sign = false;
+};
+
+StripBits scan_bits(std::span<const float> rgb) noexcept {
+  std::uint32_t nonfinite = 0, sign = 0;
+  for (const float v : rgb) {
+    const auto b = std::bit_cast<std::uint32_t>(v);
+    nonfinite |= static_cast<std::uint32_t>((b & 0x7f800000u) == 0x7f800000u);
+    sign |= b >> 31;
+  }
+  return {nonfinite != 0, sign != 0};
+}
+
 // File values -> working-space values for one strip: the non-finite policy on the file's
 // values (so counts and coordinates are the file's), the colour conversion, then the
 // negative policy on working-space values (what is integrated). Returns false, converting
-// nothing, once a non-finite value waits for an error.
+// nothing, once a non-finite value waits for an error. A policy is skipped when the scan
+// shows it would neither count nor change anything, which leaves every value as it is.
 bool condition_strip(std::span<float> rgb, int width, int y0, const MapInput& input,
                      const io::ColorConversion& colour, const Exec& exec, ProjectedMap& out,
                      std::int64_t& saturated) {
-  envmap::apply_nonfinite_policy(rgb, width, y0, input.texels, out.texels);
-  if (input.texels.nonfinite == envmap::NonFinitePolicy::error && out.texels.nonfinite() > 0) {
-    return false;
+  const StripBits bits = scan_bits(rgb);
+  if (bits.nonfinite) {
+    envmap::apply_nonfinite_policy(rgb, width, y0, input.texels, out.texels);
+    if (input.texels.nonfinite == envmap::NonFinitePolicy::error && out.texels.nonfinite() > 0) {
+      return false;
+    }
   }
   saturated += colour.apply(rgb, exec);
-  envmap::apply_negative_policy(rgb, width, y0, input.texels, out.texels);
+  // Unchanged values with clear sign bits stay non-negative; anything else is checked.
+  if (bits.sign || bits.nonfinite || colour.kind() != io::ColorConversion::Kind::none) {
+    envmap::apply_negative_policy(rgb, width, y0, input.texels, out.texels);
+  }
   return true;
 }
 

@@ -7,7 +7,10 @@
 //   3. observe (the caller's StripObserver),
 //   4. integrate (bake/projection_method.h: per-texel or separable),
 // then the coefficients and every record. Stages 2-4 run on the calling thread in strip
-// order, so the result is identical whether or not decoding overlaps.
+// order, so the result is identical whether or not decoding overlaps. A stage that changes
+// the texels' layout (such as resampling to a lower resolution) belongs between 3 and 4: it
+// takes conditioned strips and feeds strips of its own layout to an integrator made for
+// that layout (make_integrator).
 //
 // Memory: every layout streams. Rows are read in strips and projected as they arrive,
 // because each layout gives the geometry of any row on its own (envmap/layout.h); six face

@@ -43,9 +43,9 @@ std::string_view projection_method_name(ProjectionMethod method) noexcept;
 
 /// Lowest lmax at which `auto` chooses the separable method for a lat-long map. Measured
 /// with `bench_separable --crossover` (README "Separable projection"): against this
-/// version's per-texel kernel the separable method is faster at every lmax, 7 to 9 times
-/// at lmax 0 to 4 (one row's Fourier sums cost 6 multiply-adds per texel and m, the
-/// per-texel kernel evaluates (lmax + 1)^2 basis functions). A faster per-texel kernel for
+/// version's per-texel kernel the separable method is faster at every lmax, 4 to 13 times
+/// at lmax 0 to 4 on a 2048 x 1024 map (one row's Fourier sums cost 6 multiply-adds per
+/// texel and m, the per-texel kernel evaluates (lmax + 1)^2 basis functions). A faster per-texel kernel for
 /// low lmax would move this up; re-run the crossover table then.
 inline constexpr int kSeparableMinLmax = 0;
 

@@ -24,8 +24,9 @@ namespace shbake::bake {
 struct StripQueueOptions {
   bool background = true;
   /// Strip buffers in the ring (at least 2 with a reader thread: one being decoded, one
-  /// being worked on).
-  int buffers = 3;
+  /// being worked on). Four let the reader decode the next DWAB chunk of 256 rows (four
+  /// strips) while the caller is still on the previous one.
+  int buffers = 4;
 };
 
 class StripQueue {

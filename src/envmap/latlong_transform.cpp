@@ -79,30 +79,53 @@ void LatLongTransform::add_rows(int y0, int rows, std::span<const float> rgb) {
     const int first = y0 + (static_cast<int>(k) - y0 % p + p) % p;
     for (int yy = first; yy < y0 + rows; yy += p) {
       const float* px = rgb.data() + static_cast<std::size_t>(yy - y0) * w * 3;
-      // F_m = e^{i m phi_0} sum_x L_x e^{-2 pi i (m x mod W) / W}.
-      for (std::size_t m = 0; m < nm; ++m) {
-        double r0 = 0, r1 = 0, r2 = 0, i0 = 0, i1 = 0, i2 = 0;
+      // m = 0 is the row's plain sum (e^0 = 1).
+      double r0 = 0, r1 = 0, r2 = 0;
+      for (std::size_t x = 0; x < w; ++x) {
+        r0 += static_cast<double>(px[3 * x]);
+        r1 += static_cast<double>(px[3 * x + 1]);
+        r2 += static_cast<double>(px[3 * x + 2]);
+      }
+      re[0] = r0;
+      re[1] = r1;
+      re[2] = r2;
+      im[0] = im[1] = im[2] = 0.0;
+      // F_m = e^{i m phi_0} sum_x L_x e^{-2 pi i (m x mod W) / W}, m >= 1; even and odd x
+      // in separate sums (two independent chains), added at the end.
+      for (std::size_t m = 1; m < nm; ++m) {
+        double ra[3] = {0, 0, 0}, ia[3] = {0, 0, 0}, rb[3] = {0, 0, 0}, ib[3] = {0, 0, 0};
         const std::size_t step = m % w;
         std::size_t idx = 0;  // (m x) mod W
-        for (std::size_t x = 0; x < w; ++x) {
-          const double c = s.root_cos[idx], sn = -s.root_sin[idx];
-          const double a = px[3 * x], b = px[3 * x + 1], d = px[3 * x + 2];
-          r0 += a * c;
-          i0 += a * sn;
-          r1 += b * c;
-          i1 += b * sn;
-          r2 += d * c;
-          i2 += d * sn;
+        std::size_t x = 0;
+        for (; x + 1 < w; x += 2) {
+          const double ca = s.root_cos[idx], sa = -s.root_sin[idx];
           idx += step;
           if (idx >= w) idx -= w;
+          const double cb = s.root_cos[idx], sb = -s.root_sin[idx];
+          idx += step;
+          if (idx >= w) idx -= w;
+          for (std::size_t c = 0; c < 3; ++c) {
+            const double a = px[3 * x + c], b = px[3 * x + 3 + c];
+            ra[c] += a * ca;
+            ia[c] += a * sa;
+            rb[c] += b * cb;
+            ib[c] += b * sb;
+          }
+        }
+        if (x < w) {
+          const double ca = s.root_cos[idx], sa = -s.root_sin[idx];
+          for (std::size_t c = 0; c < 3; ++c) {
+            const double a = px[3 * x + c];
+            ra[c] += a * ca;
+            ia[c] += a * sa;
+          }
         }
         const double pc = s.phase_cos[m], ps = s.phase_sin[m];
-        re[3 * m] = pc * r0 - ps * i0;
-        im[3 * m] = ps * r0 + pc * i0;
-        re[3 * m + 1] = pc * r1 - ps * i1;
-        im[3 * m + 1] = ps * r1 + pc * i1;
-        re[3 * m + 2] = pc * r2 - ps * i2;
-        im[3 * m + 2] = ps * r2 + pc * i2;
+        for (std::size_t c = 0; c < 3; ++c) {
+          const double rs = ra[c] + rb[c], is = ia[c] + ib[c];
+          re[3 * m + c] = pc * rs - ps * is;
+          im[3 * m + c] = ps * rs + pc * is;
+        }
       }
       // Row part: Y at azimuth 0 gives P̄_l0 and sqrt(2) P̄_lm (m > 0), zero for m < 0.
       const double theta = kPi * (yy + 0.5) / s.height;

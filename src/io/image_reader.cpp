@@ -276,24 +276,31 @@ void ImageReader::read_rgb_rows(int y0, int y1, std::span<float> out) {
       out.size() != 3 * width * rows) {
     throw Error(ErrorKind::internal, s.path + ": read_rgb_rows called with a bad strip");
   }
-  s.raw.resize(width * rows * nch);
+  const auto c0 = static_cast<std::size_t>(s.source_channel[0] - s.first_channel);
+  const auto c1 = static_cast<std::size_t>(s.source_channel[1] - s.first_channel);
+  const auto c2 = static_cast<std::size_t>(s.source_channel[2] - s.first_channel);
+  // R, G, B stored as three adjacent channels in that order: read straight into `out`.
+  const bool direct = nch == 3 && c0 == 0 && c1 == 1 && c2 == 2;
+  float* dst = out.data();
+  if (!direct) {
+    s.raw.resize(width * rows * nch);
+    dst = s.raw.data();
+  }
   bool ok = false;
   if (h.tiled) {
     ok = s.input->read_tiles(h.subimage, 0, s.origin_x, s.origin_x + h.width, s.origin_y + y0,
                              s.origin_y + y1, 0, 1, s.first_channel, s.end_channel,
-                             OIIO::TypeFloat, s.raw.data());
+                             OIIO::TypeFloat, dst);
   } else {
     ok = s.input->read_scanlines(h.subimage, 0, s.origin_y + y0, s.origin_y + y1, 0,
-                                 s.first_channel, s.end_channel, OIIO::TypeFloat, s.raw.data());
+                                 s.first_channel, s.end_channel, OIIO::TypeFloat, dst);
   }
   if (!ok) {
     throw Error(ErrorKind::invalid_input,
                 s.path + ": reading rows " + std::to_string(y0) + "-" + std::to_string(y1 - 1) +
                     ": " + oiio_error(s.input.get()) + " (corrupt or truncated file?)");
   }
-  const auto c0 = static_cast<std::size_t>(s.source_channel[0] - s.first_channel);
-  const auto c1 = static_cast<std::size_t>(s.source_channel[1] - s.first_channel);
-  const auto c2 = static_cast<std::size_t>(s.source_channel[2] - s.first_channel);
+  if (direct) return;
   for (std::size_t t = 0, n = width * rows; t < n; ++t) {
     const float* px = s.raw.data() + t * nch;
     out[3 * t] = px[c0];
