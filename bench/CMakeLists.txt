@@ -22,3 +22,13 @@ target_link_libraries(bench_irradiance PRIVATE shbake_core shbake_test_warnings 
 target_compile_definitions(bench_irradiance PRIVATE
   SHBAKE_BENCH_HDRI_DIR="${PROJECT_SOURCE_DIR}/../shared/hdri"
   SHBAKE_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(bench_separable bench_separable.cpp bench_util.cpp)
+target_include_directories(bench_separable PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(bench_separable PRIVATE shbake_core shbake_test_warnings shbake_fp)
+add_executable(bench_decode bench_decode.cpp bench_util.cpp)
+target_include_directories(bench_decode PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(bench_decode PRIVATE shbake_core shbake_test_warnings shbake_fp PkgConfig::OIIO)
+target_compile_definitions(bench_decode PRIVATE
+  SHBAKE_BENCH_HDRI_DIR="${PROJECT_SOURCE_DIR}/../shared/hdri"
+  SHBAKE_BENCH_EXE="$<TARGET_FILE:shbake>")
+add_dependencies(bench_decode shbake)
