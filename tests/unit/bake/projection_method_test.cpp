@@ -77,8 +77,9 @@ envmap::ProjectOptions frame(int lmax, const std::string& axes, const Mat3& rota
 TEST_CASE("separable and per-texel integrators agree in every kind of frame", "[bake][separable]") {
   const Mat3 general = parse_rotation("zyz-deg:40,65,-20").matrix;
   const Mat3 turn_y = parse_rotation("axis-angle-deg:0,1,0,30").matrix;  // about the grid's pole
+  // Even and odd sizes, m beyond the width (9 x 5 at lmax 20), and the tiny 1 x 1 and 2 x 1.
   for (auto [w, h, lmax] : std::vector<std::tuple<int, int, int>>{
-           {64, 32, 6}, {257, 129, 12}, {101, 50, 24}, {201, 101, 40}, {9, 5, 20}}) {
+           {64, 32, 6}, {257, 129, 12}, {101, 50, 24}, {201, 101, 40}, {9, 5, 20}, {1, 1, 3}, {2, 1, 4}}) {
     const envmap::LatLongLayout layout(w, h);
     const std::vector<float> img = test_map(w, h);
     for (const auto& [axes, rotation] : std::vector<std::pair<std::string, Mat3>>{
