@@ -16,6 +16,7 @@ add_library(shbake_core STATIC
   sh/rotation.cpp
   sh/rotation_ir.cpp
   sh/rotation_zxzxz.cpp
+  sh/polar_permutation.cpp
   envmap/cube.cpp
   sh/evaluate.cpp
   sh/irradiance.cpp
@@ -55,6 +56,8 @@ add_library(shbake_core STATIC
   io/merl_file.cpp
   bake/brdf_texture.cpp
   bake/project_map.cpp
+  bake/projection_method.cpp
+  bake/strip_queue.cpp
   bake/rotate_coeffs.cpp
   bake/rotation_table.cpp
   bake/irradiance.cpp

@@ -22,6 +22,7 @@ add_executable(shbake_tests
   unit/core/sha256_test.cpp
   unit/sh/basis_test.cpp
   unit/sh/rotation_test.cpp
+  unit/sh/polar_permutation_test.cpp
   unit/sh/irradiance_test.cpp
   unit/sh/window_test.cpp
   unit/sh/z_rotation_test.cpp
@@ -44,6 +45,8 @@ add_executable(shbake_tests
   unit/bake/irradiance_bruteforce_test.cpp
   unit/bake/window_hdri_test.cpp
   unit/bake/sun_test.cpp
+  unit/bake/projection_method_test.cpp
+  unit/bake/strip_queue_test.cpp
   unit/io/coeff_json_test.cpp
   unit/io/color_test.cpp
   unit/io/rotation_io_test.cpp
@@ -62,6 +65,7 @@ add_executable(shbake_tests
   cli/info_cli_test.cpp
   cli/layouts_cli_test.cpp
   cli/project_cli_test.cpp
+  cli/separable_cli_test.cpp
   cli/rotate_cli_test.cpp
   cli/rotation_table_cli_test.cpp
   cli/irradiance_cli_test.cpp
