@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Projection throughput (lat-long, per-texel kernel): Mtexel/s for lmax 2, 8, 16 on a
+// Projection throughput (lat-long, the projector's default kernel: the row kernel of
+// envmap/latlong_rows.h at lmax 2, per-texel above; bench_kernel compares the two): Mtexel/s for lmax 2, 8, 16 on a
 // synthetic 4096 x 2048 map and on a real map, with 1 and 2 threads.
 //
 // Error column: on the synthetic map, the largest coefficient error against the known

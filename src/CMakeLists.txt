@@ -17,6 +17,7 @@ add_library(shbake_core STATIC
   sh/rotation_zxzxz.cpp
   envmap/cube.cpp
   envmap/latlong.cpp
+  envmap/latlong_rows.cpp
   envmap/latlong_transform.cpp
   envmap/paraboloid.cpp
   envmap/direction_grid.cpp

@@ -17,6 +17,7 @@ add_executable(shbake_tests
   unit/sh/basis_test.cpp
   unit/sh/rotation_test.cpp
   unit/envmap/latlong_test.cpp
+  unit/envmap/latlong_rows_test.cpp
   unit/envmap/latlong_transform_test.cpp
   unit/envmap/paraboloid_test.cpp
   unit/envmap/direction_grid_test.cpp

@@ -6,6 +6,9 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/rotation.h"
+#include "envmap/latlong.h"
+#include "envmap/latlong_rows.h"
 
 namespace shbake::envmap {
 namespace {
@@ -35,6 +38,19 @@ Projector::Projector(const Layout& layout, const ProjectOptions& options)
   lanes_ = std::make_unique<Lane[]>(static_cast<std::size_t>(lane_count_));
   const auto n = static_cast<std::size_t>(basis_.size()) * 3;
   for (int k = 0; k < lane_count_; ++k) lanes_[static_cast<std::size_t>(k)].acc.assign(n, 0.0);
+  const auto* latlong = dynamic_cast<const LatLongLayout*>(&layout);
+  if (latlong != nullptr && options.kernel == ProjectKernel::automatic &&
+      options.lmax <= kMaxRowKernelLmax) {
+    Mat3 frame = axes_matrix(options.axes);
+    if (rotate_) frame = options.rotation * frame;
+    row_kernel_ = std::make_unique<LatLongRowKernel>(latlong->width(), latlong->height(),
+                                                     options.lmax, frame);
+  }
+}
+
+std::string Projector::kernel_name() const {
+  if (!row_kernel_) return "per-texel";
+  return "latlong-rows (" + std::string(row_kernel_->isa_name()) + ")";
 }
 
 Projector::~Projector() = default;
@@ -52,13 +68,28 @@ void Projector::add_rows(int y0, int rows, std::span<const float> rgb) {
 
   parallel_for(options_.exec, static_cast<std::size_t>(lane_count_), [&](std::size_t k) {
     Lane& lane = lanes_[k];
+    const int p = lane_count_;
+    // First row of this strip that belongs to lane k (rows y with y mod P == k).
+    const int first = y0 + static_cast<int>((static_cast<int>(k) - y0 % p + p) % p);
+    if (row_kernel_) {
+      // Same lanes and row order as below, in the kernel's grid frame (see result());
+      // the solid angle is counted per row (W dOmega).
+      LatLongRowKernel::Scratch scratch;
+      std::vector<double> row(n * 3);
+      for (int yy = first; yy < y0 + rows; yy += p) {
+        std::fill(row.begin(), row.end(), 0.0);
+        row_kernel_->add_row(yy, rgb.subspan(static_cast<std::size_t>(yy - y0) * w * 3, w * 3),
+                             row, scratch);
+        lane.texels += width;
+        lane.solid_angle += static_cast<double>(width) * row_kernel_->row_solid_angle(yy);
+        for (std::size_t i = 0; i < row.size(); ++i) lane.acc[i] += row[i];
+      }
+      return;
+    }
     std::vector<Vec3> dirs(w);
     std::vector<double> omega(w);
     std::vector<double> y(n);
     std::vector<double> row(n * 3);
-    // First row of this strip that belongs to lane k (rows y with y mod P == k).
-    const int p = lane_count_;
-    int first = y0 + static_cast<int>((static_cast<int>(k) - y0 % p + p) % p);
     for (int yy = first; yy < y0 + rows; yy += p) {
       layout_.row_geometry(yy, dirs, omega);
       std::fill(row.begin(), row.end(), 0.0);
@@ -98,6 +129,11 @@ sh::ShCoeffs Projector::result() const {
   for (int k = 0; k < lane_count_; ++k) {
     const auto& acc = lanes_[static_cast<std::size_t>(k)].acc;
     for (std::size_t i = 0; i < acc.size(); ++i) data[i] += acc[i];
+  }
+  if (row_kernel_) {  // the lanes hold grid-frame coefficients
+    sh::ShCoeffs framed(options_.lmax, 3);
+    row_kernel_->to_frame(out.data(), framed.data());
+    return framed;
   }
   return out;
 }

@@ -14,11 +14,17 @@
 //
 // Streaming: rows arrive in strips (add_rows), so memory is one strip plus P lane
 // accumulators, independent of the image height.
+//
+// Kernels: for a LatLongLayout at lmax <= 4 each row is projected by the exact separable
+// kernel of envmap/latlong_rows.h (same lanes and row order; the frame change is applied
+// once to the sum), which agrees with the per-texel sum to rounding; every other layout or
+// lmax, or ProjectKernel::per_texel, evaluates the basis at every texel (the reference).
 #pragma once
 
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <string>
 
 #include "core/axes.h"
 #include "core/mat3.h"
@@ -29,11 +35,19 @@
 
 namespace shbake::envmap {
 
+class LatLongRowKernel;
+
+enum class ProjectKernel {
+  automatic,  ///< the fastest exact kernel for the layout and lmax (see above)
+  per_texel,  ///< always the per-texel reference path
+};
+
 struct ProjectOptions {
   int lmax = 2;
   Axes axes;  ///< directions are re-expressed by this before the basis is evaluated
   Mat3 rotation;  ///< then by this orthogonal matrix (w' = rotation w)
   Exec exec;
+  ProjectKernel kernel = ProjectKernel::automatic;
 };
 
 class Projector {
@@ -61,6 +75,9 @@ class Projector {
   std::int64_t texel_count() const noexcept;
   double solid_angle_sum() const noexcept;
 
+  /// "latlong-rows (avx512)" etc. for the row kernel, or "per-texel".
+  std::string kernel_name() const;
+
   /// Number of lanes P used for lmax (a function of lmax only).
   static int lane_count(int lmax) noexcept;
 
@@ -70,6 +87,7 @@ class Projector {
   ProjectOptions options_;
   sh::Basis basis_;
   bool rotate_;  // options_.rotation is not the identity
+  std::unique_ptr<LatLongRowKernel> row_kernel_;  // set when the row kernel applies
   int next_row_ = 0;
   std::unique_ptr<Lane[]> lanes_;
   int lane_count_;

@@ -1,0 +1,250 @@
+// SPDX-License-Identifier: MIT
+// Low-lmax projection against the memory-bandwidth limit (issue 7, deliverable 1).
+//
+// For each in-memory float RGB lat-long buffer (4096x2048 and 8192x4096; --quick: 2048x1024)
+// and each thread count (1 and all hardware threads), in the same run and on the same
+// buffer:
+//   * stream: a plain streaming sum of every float of the buffer, the fastest of two
+//     variants (8-lane double sums; 16-lane float sums), both with 4 independent
+//     accumulators per lane and built for AVX-512/AVX2/baseline like the kernel, split
+//     into the same 64 contiguous parts over the same threads. Its GB/s is what this
+//     machine can read; the kernel's "ratio" is its GB/s over this one.
+//   * latlong-rows lmax 0..4: envmap::Projector with the default kernel (the row kernel,
+//     envmap/latlong_rows.h), the whole buffer given as one strip.
+//   * per-texel lmax 0..4: the same projector forced to ProjectKernel::per_texel (the old
+//     general path, the reference), timed once.
+// GB/s counts the buffer's bytes (12 per texel). "max error" is
+// max_i |c_i - ref_i| / max_i |ref_i| over all coefficients and channels against the
+// per-texel result of the same lmax. "= 1 thread" says whether the result is byte-identical
+// to the 1-thread run. Peak RSS is the process's high-water mark so far (it includes the
+// buffer itself).
+//
+// Usage: bench_kernel [--markdown] [--quick]
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "bench_util.h"
+#include "core/parallel.h"
+#include "envmap/latlong.h"
+#include "envmap/latlong_rows.h"
+#include "envmap/project.h"
+
+using namespace shbake;
+using bench::fmt;
+using bench::sci;
+
+namespace {
+
+typedef float V8f __attribute__((vector_size(32)));
+typedef float V16f __attribute__((vector_size(64)));
+typedef double V8d __attribute__((vector_size(64)));
+
+[[gnu::always_inline]] inline double sum_double_body(const float* p, std::size_t n) {
+  V8d a0 = {}, a1 = {}, a2 = {}, a3 = {};
+  std::size_t i = 0;
+  for (; i + 32 <= n; i += 32) {
+    V8f f0, f1, f2, f3;
+    std::memcpy(&f0, p + i, sizeof f0);
+    std::memcpy(&f1, p + i + 8, sizeof f1);
+    std::memcpy(&f2, p + i + 16, sizeof f2);
+    std::memcpy(&f3, p + i + 24, sizeof f3);
+    a0 += __builtin_convertvector(f0, V8d);
+    a1 += __builtin_convertvector(f1, V8d);
+    a2 += __builtin_convertvector(f2, V8d);
+    a3 += __builtin_convertvector(f3, V8d);
+  }
+  const V8d a = (a0 + a1) + (a2 + a3);
+  double s = 0.0;
+  for (int k = 0; k < 8; ++k) s += a[k];
+  for (; i < n; ++i) s += p[i];
+  return s;
+}
+
+[[gnu::always_inline]] inline double sum_float_body(const float* p, std::size_t n) {
+  V16f a0 = {}, a1 = {}, a2 = {}, a3 = {};
+  std::size_t i = 0;
+  for (; i + 64 <= n; i += 64) {
+    V16f f0, f1, f2, f3;
+    std::memcpy(&f0, p + i, sizeof f0);
+    std::memcpy(&f1, p + i + 16, sizeof f1);
+    std::memcpy(&f2, p + i + 32, sizeof f2);
+    std::memcpy(&f3, p + i + 48, sizeof f3);
+    a0 += f0;
+    a1 += f1;
+    a2 += f2;
+    a3 += f3;
+  }
+  const V16f a = (a0 + a1) + (a2 + a3);
+  double s = 0.0;
+  for (int k = 0; k < 16; ++k) s += a[k];
+  for (; i < n; ++i) s += p[i];
+  return s;
+}
+
+using SumFn = double (*)(const float*, std::size_t);
+double sum_double_base(const float* p, std::size_t n) { return sum_double_body(p, n); }
+double sum_float_base(const float* p, std::size_t n) { return sum_float_body(p, n); }
+#if defined(__x86_64__) && defined(__GNUC__)
+[[gnu::target("avx2")]] double sum_double_avx2(const float* p, std::size_t n) { return sum_double_body(p, n); }
+[[gnu::target("avx2")]] double sum_float_avx2(const float* p, std::size_t n) { return sum_float_body(p, n); }
+[[gnu::target("avx512f")]] double sum_double_avx512(const float* p, std::size_t n) { return sum_double_body(p, n); }
+[[gnu::target("avx512f")]] double sum_float_avx512(const float* p, std::size_t n) { return sum_float_body(p, n); }
+#endif
+
+struct SumVariant {
+  const char* name;
+  SumFn fn;
+};
+
+std::vector<SumVariant> sum_variants() {
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (__builtin_cpu_supports("avx512f")) {
+    return {{"double lanes, avx512", sum_double_avx512}, {"float lanes, avx512", sum_float_avx512}};
+  }
+  if (__builtin_cpu_supports("avx2")) {
+    return {{"double lanes, avx2", sum_double_avx2}, {"float lanes, avx2", sum_float_avx2}};
+  }
+#endif
+  return {{"double lanes, baseline", sum_double_base}, {"float lanes, baseline", sum_float_base}};
+}
+
+// The streaming sum over `parts` contiguous parts on exec's threads, added in part order.
+double stream_sum(const std::vector<float>& buf, SumFn fn, const Exec& exec) {
+  constexpr std::size_t kParts = 64;
+  std::vector<double> part(kParts, 0.0);
+  const std::size_t n = buf.size();
+  parallel_for(exec, kParts, [&](std::size_t k) {
+    const std::size_t a = n * k / kParts, b = n * (k + 1) / kParts;
+    part[k] = fn(buf.data() + a, b - a);
+  });
+  double s = 0.0;
+  for (double v : part) s += v;
+  return s;
+}
+
+// Deterministic content: a smooth sky, noise and a small bright sun (values 0 .. ~5e4).
+std::vector<float> make_map(int w, int h) {
+  std::vector<float> rgb(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 3);
+  std::uint32_t state = 12345u;
+  for (int y = 0; y < h; ++y) {
+    const double sky = 0.5 + 0.5 * std::cos(3.14159265358979 * (y + 0.5) / h);
+    for (int x = 0; x < w; ++x) {
+      const std::size_t t = (static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)) * 3;
+      for (int c = 0; c < 3; ++c) {
+        state ^= state << 13;
+        state ^= state >> 17;
+        state ^= state << 5;
+        const double noise = static_cast<double>(state >> 8) / 16777216.0;
+        rgb[t + static_cast<std::size_t>(c)] = static_cast<float>(sky * (1.0 + 0.3 * c) + 0.2 * noise);
+      }
+      const int dx = x - w / 3, dy = y - h / 4;
+      if (dx * dx + dy * dy < 9) rgb[t] = rgb[t + 1] = rgb[t + 2] = 5e4f;
+    }
+  }
+  return rgb;
+}
+
+sh::ShCoeffs project(const std::vector<float>& rgb, int w, int h, int lmax, int threads,
+                     envmap::ProjectKernel kernel, std::string* name = nullptr) {
+  const envmap::LatLongLayout layout(w, h);
+  envmap::ProjectOptions opt;
+  opt.lmax = lmax;
+  opt.exec = Exec{threads};
+  opt.kernel = kernel;
+  envmap::Projector p(layout, opt);
+  p.add_rows(0, h, rgb);
+  if (name != nullptr) *name = p.kernel_name();
+  return p.result();
+}
+
+double relative_error(const sh::ShCoeffs& a, const sh::ShCoeffs& ref) {
+  double diff = 0.0, scale = 0.0;
+  for (std::size_t i = 0; i < ref.data().size(); ++i) {
+    diff = std::max(diff, std::fabs(a.data()[i] - ref.data()[i]));
+    scale = std::max(scale, std::fabs(ref.data()[i]));
+  }
+  return scale > 0.0 ? diff / scale : diff;
+}
+
+bool bitwise_equal(const sh::ShCoeffs& a, const sh::ShCoeffs& b) {
+  return a.data().size() == b.data().size() &&
+         std::memcmp(a.data().data(), b.data().data(), a.data().size_bytes()) == 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool markdown = false, quick = false;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--markdown") == 0) markdown = true;
+    if (std::strcmp(argv[i], "--quick") == 0) quick = true;
+  }
+  const int repeats = quick ? 2 : 3;
+  const int all = resolve_threads(Exec{});
+  std::vector<int> thread_counts{1};
+  if (all > 1) thread_counts.push_back(all);
+  std::vector<std::pair<int, int>> sizes{{4096, 2048}, {8192, 4096}};
+  if (quick) sizes = {{2048, 1024}};
+
+  bench::Table table({"map", "threads", "kernel", "lmax", "time s", "Mtexel/s", "GB/s",
+                      "ratio to stream", "max error", "= 1 thread", "peak RSS MiB"});
+  std::vector<std::string> ratios;
+  for (auto [w, h] : sizes) {
+    const std::vector<float> rgb = make_map(w, h);
+    const double texels = static_cast<double>(w) * h;
+    const double bytes = static_cast<double>(rgb.size() * sizeof(float));
+    const std::string map = std::to_string(w) + "x" + std::to_string(h);
+    std::vector<sh::ShCoeffs> reference, one_thread;
+    std::vector<double> reference_time;
+    for (int lmax = 0; lmax <= envmap::kMaxRowKernelLmax; ++lmax) {
+      reference_time.push_back(bench::best_time(1, [&] {
+        reference.push_back(project(rgb, w, h, lmax, all, envmap::ProjectKernel::per_texel));
+      }));
+    }
+    for (int threads : thread_counts) {
+      const Exec exec{threads};
+      double stream_gbs = 0.0;
+      for (const SumVariant& v : sum_variants()) {
+        double value = 0.0;
+        const double t = bench::best_time(repeats, [&] { value = stream_sum(rgb, v.fn, exec); });
+        stream_gbs = std::max(stream_gbs, bytes / t / 1e9);
+        table.add({map, std::to_string(threads), std::string("stream (") + v.name + ")", "-",
+                   fmt(t, 4), fmt(texels / t / 1e6, 0), fmt(bytes / t / 1e9, 2), "-",
+                   "sum " + sci(value), "-", fmt(bench::peak_rss_mib(), 0)});
+      }
+      for (int lmax = 0; lmax <= envmap::kMaxRowKernelLmax; ++lmax) {
+        sh::ShCoeffs c(0, 3);
+        std::string name;
+        const double t = bench::best_time(repeats, [&] {
+          c = project(rgb, w, h, lmax, threads, envmap::ProjectKernel::automatic, &name);
+        });
+        if (threads == 1) one_thread.push_back(c);
+        const double gbs = bytes / t / 1e9;
+        const std::string ratio = fmt(100.0 * gbs / stream_gbs, 0) + "%";
+        if (threads == all) ratios.push_back(map + " lmax " + std::to_string(lmax) + ": " + ratio);
+        table.add({map, std::to_string(threads), name, std::to_string(lmax), fmt(t, 4),
+                   fmt(texels / t / 1e6, 0), fmt(gbs, 2), ratio,
+                   sci(relative_error(c, reference[static_cast<std::size_t>(lmax)])),
+                   threads == 1 ? "-" : (bitwise_equal(c, one_thread[static_cast<std::size_t>(lmax)]) ? "yes" : "NO"),
+                   fmt(bench::peak_rss_mib(), 0)});
+      }
+    }
+    for (int lmax = 0; lmax <= envmap::kMaxRowKernelLmax; ++lmax) {
+      const double t = reference_time[static_cast<std::size_t>(lmax)];
+      const double gbs = bytes / t / 1e9;
+      table.add({map, std::to_string(all), "per-texel (reference)", std::to_string(lmax),
+                 fmt(t, 3), fmt(texels / t / 1e6, 1), fmt(gbs, 3), "-", "0 (is the reference)",
+                 "-", fmt(bench::peak_rss_mib(), 0)});
+    }
+  }
+  table.print(markdown);
+  std::printf("\nrow kernel throughput / streaming sum, %d threads: ", all);
+  for (std::size_t i = 0; i < ratios.size(); ++i) std::printf("%s%s", i ? "; " : "", ratios[i].c_str());
+  std::printf("\n");
+  return 0;
+}
