@@ -11,9 +11,12 @@
 //     machine can read; the kernel's "ratio" is its GB/s over this one.
 //   * latlong-rows lmax 0..4: envmap::Projector with the default kernel (the row kernel,
 //     envmap/latlong_rows.h), the whole buffer given as one strip.
+//   * row kernel build X (direct): the baseline, AVX2 and default builds of the row
+//     kernel's unit loop at lmax 4, called row by row on one thread (no Projector).
 //   * per-texel lmax 0..4: the same projector forced to ProjectKernel::per_texel (the old
 //     general path, the reference), timed once.
-// GB/s counts the buffer's bytes (12 per texel). "max error" is
+// GB/s counts the buffer's bytes (12 per texel). CPU/wall is the process CPU time over the
+// wall time of the fastest run (see timed()). "max error" is
 // max_i |c_i - ref_i| / max_i |ref_i| over all coefficients and channels against the
 // per-texel result of the same lmax. "= 1 thread" says whether the result is byte-identical
 // to the 1-thread run. Peak RSS is the process's high-water mark so far (it includes the
@@ -25,6 +28,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -171,6 +175,30 @@ double relative_error(const sh::ShCoeffs& a, const sh::ShCoeffs& ref) {
   return scale > 0.0 ? diff / scale : diff;
 }
 
+// The fastest of `repeats` runs: its wall time and the process CPU time it used. CPU/wall
+// near the thread count means the run had its cores; far below, it waited for them
+// (the machine was busy) and the time says more about the load than about the code.
+struct Timing {
+  double wall = 1e300;
+  double cpu = 0.0;
+};
+double process_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+template <class F>
+Timing timed(int repeats, F&& f) {
+  Timing best;
+  for (int r = 0; r < repeats; ++r) {
+    const double c0 = process_cpu_seconds(), t0 = bench::now_seconds();
+    f();
+    const double wall = bench::now_seconds() - t0, cpu = process_cpu_seconds() - c0;
+    if (wall < best.wall) best = {wall, cpu};
+  }
+  return best;
+}
+
 bool bitwise_equal(const sh::ShCoeffs& a, const sh::ShCoeffs& b) {
   return a.data().size() == b.data().size() &&
          std::memcmp(a.data().data(), b.data().data(), a.data().size_bytes()) == 0;
@@ -184,15 +212,15 @@ int main(int argc, char** argv) {
     if (std::strcmp(argv[i], "--markdown") == 0) markdown = true;
     if (std::strcmp(argv[i], "--quick") == 0) quick = true;
   }
-  const int repeats = quick ? 2 : 3;
+  const int repeats = quick ? 3 : 7;
   const int all = resolve_threads(Exec{});
   std::vector<int> thread_counts{1};
   if (all > 1) thread_counts.push_back(all);
   std::vector<std::pair<int, int>> sizes{{4096, 2048}, {8192, 4096}};
   if (quick) sizes = {{2048, 1024}};
 
-  bench::Table table({"map", "threads", "kernel", "lmax", "time s", "Mtexel/s", "GB/s",
-                      "ratio to stream", "max error", "= 1 thread", "peak RSS MiB"});
+  bench::Table table({"map", "threads", "kernel", "lmax", "time s", "CPU/wall", "Mtexel/s",
+                      "GB/s", "ratio to stream", "max error", "= 1 thread", "peak RSS MiB"});
   std::vector<std::string> ratios;
   for (auto [w, h] : sizes) {
     const std::vector<float> rgb = make_map(w, h);
@@ -200,9 +228,9 @@ int main(int argc, char** argv) {
     const double bytes = static_cast<double>(rgb.size() * sizeof(float));
     const std::string map = std::to_string(w) + "x" + std::to_string(h);
     std::vector<sh::ShCoeffs> reference, one_thread;
-    std::vector<double> reference_time;
+    std::vector<Timing> reference_time;
     for (int lmax = 0; lmax <= envmap::kMaxRowKernelLmax; ++lmax) {
-      reference_time.push_back(bench::best_time(1, [&] {
+      reference_time.push_back(timed(1, [&] {
         reference.push_back(project(rgb, w, h, lmax, all, envmap::ProjectKernel::per_texel));
       }));
     }
@@ -211,34 +239,60 @@ int main(int argc, char** argv) {
       double stream_gbs = 0.0;
       for (const SumVariant& v : sum_variants()) {
         double value = 0.0;
-        const double t = bench::best_time(repeats, [&] { value = stream_sum(rgb, v.fn, exec); });
+        const Timing tm = timed(repeats, [&] { value = stream_sum(rgb, v.fn, exec); });
+        const double t = tm.wall;
         stream_gbs = std::max(stream_gbs, bytes / t / 1e9);
         table.add({map, std::to_string(threads), std::string("stream (") + v.name + ")", "-",
-                   fmt(t, 4), fmt(texels / t / 1e6, 0), fmt(bytes / t / 1e9, 2), "-",
+                   fmt(t, 4), fmt(tm.cpu / t, 2), fmt(texels / t / 1e6, 0), fmt(bytes / t / 1e9, 2), "-",
                    "sum " + sci(value), "-", fmt(bench::peak_rss_mib(), 0)});
       }
       for (int lmax = 0; lmax <= envmap::kMaxRowKernelLmax; ++lmax) {
         sh::ShCoeffs c(0, 3);
         std::string name;
-        const double t = bench::best_time(repeats, [&] {
+        const Timing tm = timed(repeats, [&] {
           c = project(rgb, w, h, lmax, threads, envmap::ProjectKernel::automatic, &name);
         });
+        const double t = tm.wall;
         if (threads == 1) one_thread.push_back(c);
         const double gbs = bytes / t / 1e9;
         const std::string ratio = fmt(100.0 * gbs / stream_gbs, 0) + "%";
         if (threads == all) ratios.push_back(map + " lmax " + std::to_string(lmax) + ": " + ratio);
         table.add({map, std::to_string(threads), name, std::to_string(lmax), fmt(t, 4),
-                   fmt(texels / t / 1e6, 0), fmt(gbs, 2), ratio,
+                   fmt(tm.cpu / t, 2), fmt(texels / t / 1e6, 0), fmt(gbs, 2), ratio,
                    sci(relative_error(c, reference[static_cast<std::size_t>(lmax)])),
                    threads == 1 ? "-" : (bitwise_equal(c, one_thread[static_cast<std::size_t>(lmax)]) ? "yes" : "NO"),
                    fmt(bench::peak_rss_mib(), 0)});
       }
     }
+    // The instruction-set builds of the row kernel at lmax 4, one thread, rows in order.
+    for (envmap::RowIsa isa : {envmap::RowIsa::baseline, envmap::RowIsa::avx2, envmap::RowIsa::best}) {
+      const envmap::LatLongRowKernel kernel(w, h, 4, Mat3::identity(), isa);
+      std::vector<double> grid(75), out(75);
+      const Timing tm = timed(repeats, [&] {
+        envmap::LatLongRowKernel::Scratch scratch;
+        std::fill(grid.begin(), grid.end(), 0.0);
+        const std::size_t row = static_cast<std::size_t>(w) * 3;
+        for (int y = 0; y < h; ++y) {
+          const std::span<const float> r(rgb.data() + static_cast<std::size_t>(y) * row, row);
+          kernel.add_row(y, r, grid, scratch,
+                         y + 1 < h ? std::span<const float>(r.data() + row, row) : std::span<const float>{});
+        }
+        kernel.to_frame(grid, out);
+      });
+      const double t = tm.wall;
+      sh::ShCoeffs c(4, 3);
+      std::copy(out.begin(), out.end(), c.data().begin());
+      const std::string name = "row kernel build " + std::string(kernel.isa_name()) + " (direct)";
+      table.add({map, "1", name, "4", fmt(t, 4), fmt(tm.cpu / t, 2), fmt(texels / t / 1e6, 0),
+                 fmt(bytes / t / 1e9, 2),
+                 "-", sci(relative_error(c, reference[4])), "-", fmt(bench::peak_rss_mib(), 0)});
+    }
     for (int lmax = 0; lmax <= envmap::kMaxRowKernelLmax; ++lmax) {
-      const double t = reference_time[static_cast<std::size_t>(lmax)];
+      const Timing tm = reference_time[static_cast<std::size_t>(lmax)];
+      const double t = tm.wall;
       const double gbs = bytes / t / 1e9;
       table.add({map, std::to_string(all), "per-texel (reference)", std::to_string(lmax),
-                 fmt(t, 3), fmt(texels / t / 1e6, 1), fmt(gbs, 3), "-", "0 (is the reference)",
+                 fmt(t, 3), fmt(tm.cpu / t, 2), fmt(texels / t / 1e6, 1), fmt(gbs, 3), "-", "0 (is the reference)",
                  "-", fmt(bench::peak_rss_mib(), 0)});
     }
   }

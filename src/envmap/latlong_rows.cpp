@@ -18,6 +18,7 @@ namespace shbake::envmap {
 // Everything the unit loop reads and writes.
 struct detail::RowUnitArgs {
   const float* rgb;
+  const float* next;  // the row to prefetch while this one runs, or null
   int width;
   int lmax;
   const double* tables;
@@ -28,14 +29,12 @@ struct detail::RowUnitArgs {
 
 namespace {
 
-constexpr int kLanes = 8;         // partial sums per (k, channel); the vector width
-constexpr int kGroup = 16;        // units staged by one vector step
-constexpr int kBlockUnits = 128;  // units staged at a time (12 x 1 KiB, stays in L1)
-constexpr int kCombos = 4;        // Ce, Co, Se, So (see SHBAKE_UNIT_COMBOS)
+constexpr int kLanes = 8;   // partial sums per (k, channel): the vector width in doubles
+constexpr int kGroup = 16;  // units per step of the vector loop; also the staged tail's size
+constexpr int kCombos = 4;  // Ce, Co, Se, So (see SHBAKE_UNIT_COMBOS)
 template <int L>
 constexpr std::size_t kTerms = 2 * L + 1;  // Fourier terms k of lmax L
 
-typedef float V8f __attribute__((vector_size(32)));
 typedef float V16f __attribute__((vector_size(64)));
 typedef double V8d __attribute__((vector_size(64)));
 typedef double V16d __attribute__((vector_size(128)));
@@ -61,7 +60,7 @@ using UnitArgs = detail::RowUnitArgs;
 // a and b); for odd W only a and b (b absent for the middle texel).
 struct Units {
   int count;   // number of units
-  int groups;  // units [0, groups) are staged by the vector step (kGroup at a time)
+  int groups;  // units [0, groups) go through the vector loop, the rest (< kGroup) staged
   bool quads;  // W even
 };
 Units units_of(int width) noexcept {
@@ -69,7 +68,7 @@ Units units_of(int width) noexcept {
     const int h = width / 2;
     return {(h + 1) / 2, h / 2 / kGroup * kGroup, true};
   }
-  return {(width + 1) / 2, 0, false};
+  return {(width + 1) / 2, width / 2 / kGroup * kGroup, false};
 }
 
 // The four combinations of unit u's texels for one channel:
@@ -141,11 +140,11 @@ inline void stage_unit(const float* rgb, int width, const Units& units, int u, d
       }
     }
     SHBAKE_UNIT_COMBOS(double, a, b, c, d, ce, co, se, so);
-    double* out = stage + ch * kBlockUnits + i;
+    double* out = stage + ch * kGroup + i;
     out[0] = ce;
-    out[3 * kBlockUnits] = co;
-    out[6 * kBlockUnits] = se;
-    out[9 * kBlockUnits] = so;
+    out[3 * kGroup] = co;
+    out[6 * kGroup] = se;
+    out[9 * kGroup] = so;
   }
 }
 
@@ -162,7 +161,7 @@ template <int L>
     V8d in[kCombos][3];
 #pragma GCC unroll 12
     for (int q = 0; q < kCombos * 3; ++q) {
-      std::memcpy(&in[q / 3][q % 3], stage + q * kBlockUnits + i, sizeof(V8d));
+      std::memcpy(&in[q / 3][q % 3], stage + q * kGroup + i, sizeof(V8d));
     }
 #pragma GCC unroll 3
     for (int ch = 0; ch < 3; ++ch) acc[0][ch] += in[0][ch];
@@ -200,16 +199,19 @@ template <int L>
   }
 }
 
-template <int L, int CH>
+// Q: quads (even W); otherwise pairs, with c = d = 0.
+template <int L, int CH, bool Q>
 [[gnu::always_inline]] inline void group_channel(const float* pa, const float* pb,
                                                  const float* pc, const float* pd,
                                                  const double* tables, std::ptrdiff_t stride,
                                                  V8d (*acc)[3]) noexcept {
-  V16f a, b, c, d;
+  V16f a, b, c = {}, d = {};
   load_forward<CH>(pa, &a);
   load_reversed<CH>(pb, &b);
-  load_reversed<CH>(pc, &c);
-  load_forward<CH>(pd, &d);
+  if constexpr (Q) {
+    load_reversed<CH>(pc, &c);
+    load_forward<CH>(pd, &d);
+  }
   V8d va[2], vb[2], vc[2], vd[2];
   widen(&a, &va[0], &va[1]);
   widen(&b, &vb[0], &vb[1]);
@@ -219,10 +221,10 @@ template <int L, int CH>
   add_terms<L>(va[1], vb[1], vc[1], vd[1], tables + kLanes, stride, acc, CH);
 }
 
-// Units [0, end) in whole groups of 16 with all four texels, read from the row and added
+// Units [0, end) in whole groups of 16 with all their texels, read from the row and added
 // straight to the sums (nothing is staged): per group, units g..g+7 and then g+8..g+15
-// go to partials 0..7.
-template <int L>
+// go to partials 0..7. Q as in group_channel.
+template <int L, bool Q>
 [[gnu::always_inline]] inline void fused_groups(const UnitArgs& u, int end) noexcept {
   V8d acc[kTerms<L>][3];
   std::memcpy(acc, u.sums, sizeof acc);
@@ -232,10 +234,21 @@ template <int L>
     const float* pb = u.rgb + 3 * (u.width - kGroup - g);
     const float* pc = u.rgb + 3 * (h - kGroup - g);
     const float* pd = u.rgb + 3 * (h + g);
+    if (u.next != nullptr) {
+      // This group's share of the next row (as many floats as the group reads: 12 per
+      // quad, 6 per pair, so the groups together cover that row once), one cache line of
+      // 16 floats at a time, with a low-locality hint (prefetcht2) so that the lines do not
+      // push this row's data out of L1. Reading a row's streams straight from memory does
+      // not overlap with the arithmetic (measured: about 2x slower than from cache here).
+      constexpr int kFloatsPerUnit = Q ? 12 : 6;
+      for (int f = 0; f < kFloatsPerUnit * kGroup; f += 16) {
+        __builtin_prefetch(u.next + kFloatsPerUnit * g + f, 0, 1);
+      }
+    }
     const double* tab = u.tables + g;
-    group_channel<L, 0>(pa, pb, pc, pd, tab, u.stride, acc);
-    group_channel<L, 1>(pa, pb, pc, pd, tab, u.stride, acc);
-    group_channel<L, 2>(pa, pb, pc, pd, tab, u.stride, acc);
+    group_channel<L, 0, Q>(pa, pb, pc, pd, tab, u.stride, acc);
+    group_channel<L, 1, Q>(pa, pb, pc, pd, tab, u.stride, acc);
+    group_channel<L, 2, Q>(pa, pb, pc, pd, tab, u.stride, acc);
   }
   std::memcpy(u.sums, acc, sizeof acc);
 }
@@ -246,13 +259,19 @@ template <int L>
 [[gnu::always_inline]] inline void unit_loop(const UnitArgs& u) noexcept {
   std::fill(u.sums, u.sums + 3 * (2 * L + 1) * kLanes, 0.0);
   const Units units = units_of(u.width);
-  fused_groups<L>(u, units.groups);
-  // The remaining units, staged (zero-padded to the lanes) and added.
-  for (int u0 = units.groups; u0 < units.count; u0 += kBlockUnits) {
-    const int nb = std::min(kBlockUnits, units.count - u0);
-    const int padded = (nb + kLanes - 1) / kLanes * kLanes;
-    for (int i = 0; i < padded; ++i) stage_unit(u.rgb, u.width, units, u0 + i, u.stage, i);
-    accumulate_staged<L>(u.stage, padded, u.tables + u0, u.stride, u.sums);
+  if (units.quads) {
+    fused_groups<L, true>(u, units.groups);
+  } else {
+    fused_groups<L, false>(u, units.groups);
+  }
+  // The remaining units (fewer than kGroup), staged zero-padded to the lanes and added.
+  const int rest = units.count - units.groups;
+  if (rest > 0) {
+    const int padded = (rest + kLanes - 1) / kLanes * kLanes;
+    for (int i = 0; i < padded; ++i) {
+      stage_unit(u.rgb, u.width, units, units.groups + i, u.stage, i);
+    }
+    accumulate_staged<L>(u.stage, padded, u.tables + units.groups, u.stride, u.sums);
   }
 }
 
@@ -296,14 +315,12 @@ LatLongRowKernel::LatLongRowKernel(int width, int height, int lmax, const Mat3& 
   loop_ = units_baseline;
   isa_ = 0;
 #ifdef SHBAKE_ROW_KERNEL_X86
-  if (isa == RowIsa::best) {
-    if (__builtin_cpu_supports("avx512f")) {
-      loop_ = units_avx512;
-      isa_ = 2;
-    } else if (__builtin_cpu_supports("avx2")) {
-      loop_ = units_avx2;
-      isa_ = 1;
-    }
+  if (isa == RowIsa::best && __builtin_cpu_supports("avx512f")) {
+    loop_ = units_avx512;
+    isa_ = 2;
+  } else if (isa != RowIsa::baseline && __builtin_cpu_supports("avx2")) {
+    loop_ = units_avx2;
+    isa_ = 1;
   }
 #else
   (void)isa;
@@ -341,13 +358,13 @@ double LatLongRowKernel::row_solid_angle(int y) const noexcept {
 }
 
 void LatLongRowKernel::add_row(int y, std::span<const float> rgb, std::span<double> out,
-                               Scratch& s) const {
+                               Scratch& s, std::span<const float> next) const {
   const auto kc = static_cast<std::size_t>(2 * lmax_ + 1);
-  s.stage.resize(static_cast<std::size_t>(kCombos * 3 * kBlockUnits));
+  s.stage.resize(static_cast<std::size_t>(kCombos * 3 * kGroup));
   s.sums.resize(3 * kc * kLanes);
   s.legendre.resize(static_cast<std::size_t>(sh::num_coeffs(lmax_)));
-  const UnitArgs args{rgb.data(), width_, lmax_, tables_.data(), table_stride_,
-                      s.stage.data(), s.sums.data()};
+  const UnitArgs args{rgb.data(), next.empty() ? nullptr : next.data(), width_, lmax_,
+                      tables_.data(), table_stride_, s.stage.data(), s.sums.data()};
   loop_(args);
 
   // S_k,c: the 8 partial sums added in a fixed tree.

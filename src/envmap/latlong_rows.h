@@ -56,7 +56,8 @@ inline constexpr int kMaxRowKernelLmax = 4;
 /// Which build of the SIMD unit loop to run.
 enum class RowIsa {
   best,      ///< the widest the CPU supports (default)
-  baseline,  ///< the portable build (SSE2 on x86-64), for tests and comparison
+  avx2,      ///< the AVX2 build if the CPU has AVX2, else the baseline
+  baseline,  ///< the portable build (SSE2 on x86-64)
 };
 
 class LatLongRowKernel {
@@ -85,9 +86,11 @@ class LatLongRowKernel {
 
   /// Adds row y's grid-frame coefficients dOmega_y sum_x L_c(x) Y_i(G d_x) to
   /// out[3 i + c]. Preconditions: 0 <= y < height; rgb.size() == 3 * width (float R, G, B
-  /// per texel, finite); out.size() == 3 * (lmax + 1)^2.
-  void add_row(int y, std::span<const float> rgb, std::span<double> out,
-               Scratch& scratch) const;
+  /// per texel, finite); out.size() == 3 * (lmax + 1)^2. `next`, when not empty, is the
+  /// row the caller adds after this one (3 * width floats): it is prefetched into the
+  /// cache while this row runs and does not change the result.
+  void add_row(int y, std::span<const float> rgb, std::span<double> out, Scratch& scratch,
+               std::span<const float> next = {}) const;
 
   /// out = the coefficients of `grid` (a sum of add_row results) in the target frame.
   /// grid and out hold 3 * (lmax + 1)^2 values and do not overlap.

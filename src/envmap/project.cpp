@@ -73,13 +73,17 @@ void Projector::add_rows(int y0, int rows, std::span<const float> rgb) {
     const int first = y0 + static_cast<int>((static_cast<int>(k) - y0 % p + p) % p);
     if (row_kernel_) {
       // Same lanes and row order as below, in the kernel's grid frame (see result());
-      // the solid angle is counted per row (W dOmega).
+      // the solid angle is counted per row (W dOmega). The lane's next row of the strip is
+      // prefetched while a row runs.
       LatLongRowKernel::Scratch scratch;
       std::vector<double> row(n * 3);
+      const auto strip_row = [&](int r) {
+        return rgb.subspan(static_cast<std::size_t>(r - y0) * w * 3, w * 3);
+      };
       for (int yy = first; yy < y0 + rows; yy += p) {
         std::fill(row.begin(), row.end(), 0.0);
-        row_kernel_->add_row(yy, rgb.subspan(static_cast<std::size_t>(yy - y0) * w * 3, w * 3),
-                             row, scratch);
+        row_kernel_->add_row(yy, strip_row(yy), row, scratch,
+                             yy + p < y0 + rows ? strip_row(yy + p) : std::span<const float>{});
         lane.texels += width;
         lane.solid_angle += static_cast<double>(width) * row_kernel_->row_solid_angle(yy);
         for (std::size_t i = 0; i < row.size(); ++i) lane.acc[i] += row[i];

@@ -183,30 +183,39 @@ TEST_CASE("row kernel is byte-identical for any thread count and strip size",
 
 TEST_CASE("every instruction-set build of the row kernel gives the same bytes",
           "[envmap][latlong_rows]") {
-  // The portable build against the one this CPU runs by default (identical when the CPU
-  // has neither AVX2 nor AVX-512; the name is printed so that the log shows which ran).
+  // The portable build against the AVX2 and the default build of this CPU (the same
+  // build when the CPU lacks the instructions; the names are in the failure message).
   const Mat3 frame = shbake::parse_rotation("zyz-deg:10,80,45").matrix;
   for (int w : {1, 2, 3, 63, 64, 66, 127, 130, 1000, 4096}) {
     const int h = 3;
     const std::vector<float> img = test_map(w, h);
     for (int lmax = 0; lmax <= shbake::envmap::kMaxRowKernelLmax; ++lmax) {
-      const LatLongRowKernel best(w, h, lmax, frame, RowIsa::best);
-      const LatLongRowKernel baseline(w, h, lmax, frame, RowIsa::baseline);
-      CHECK(baseline.isa_name() == "baseline");
-      LatLongRowKernel::Scratch s1, s2;
       const auto n = static_cast<std::size_t>(3 * (lmax + 1) * (lmax + 1));
-      std::vector<double> a(n, 0.0), b(n, 0.0);
-      for (int y = 0; y < h; ++y) {
-        const std::span<const float> row(img.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(w) * 3,
-                                         static_cast<std::size_t>(w) * 3);
-        best.add_row(y, row, a, s1);
-        baseline.add_row(y, row, b, s2);
-      }
-      std::vector<double> fa(n), fb(n);
-      best.to_frame(a, fa);
-      baseline.to_frame(b, fb);
-      INFO("width " << w << " lmax " << lmax << ": " << best.isa_name() << " vs baseline");
-      CHECK(std::memcmp(fa.data(), fb.data(), n * sizeof(double)) == 0);
+      const auto run = [&](RowIsa isa, std::string& name) {
+        const LatLongRowKernel k(w, h, lmax, frame, isa);
+        name = k.isa_name();
+        LatLongRowKernel::Scratch scratch;
+        std::vector<double> grid(n, 0.0), out(n);
+        for (int y = 0; y < h; ++y) {
+          const auto offset = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) * 3;
+          const std::span<const float> row(img.data() + offset, static_cast<std::size_t>(w) * 3);
+          // The next row is prefetched when there is one; that must not change anything.
+          const std::span<const float> next =
+              y + 1 < h ? std::span<const float>(row.data() + row.size(), row.size()) : std::span<const float>{};
+          k.add_row(y, row, grid, scratch, isa == RowIsa::baseline ? std::span<const float>{} : next);
+        }
+        k.to_frame(grid, out);
+        return out;
+      };
+      std::string base_name, avx2_name, best_name;
+      const std::vector<double> base = run(RowIsa::baseline, base_name);
+      const std::vector<double> avx2 = run(RowIsa::avx2, avx2_name);
+      const std::vector<double> best = run(RowIsa::best, best_name);
+      CHECK(base_name == "baseline");
+      INFO("width " << w << " lmax " << lmax << ": " << best_name << " and " << avx2_name
+                    << " vs baseline");
+      CHECK(std::memcmp(avx2.data(), base.data(), n * sizeof(double)) == 0);
+      CHECK(std::memcmp(best.data(), base.data(), n * sizeof(double)) == 0);
     }
   }
 }
