@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: MIT
 // Low-lmax projection against the memory-bandwidth limit (issue 7, deliverable 1).
 //
-// For each in-memory float RGB lat-long buffer (4096x2048 and 8192x4096; --quick: 2048x1024)
-// and each thread count (1 and all hardware threads), in the same run and on the same
-// buffer:
+// For each in-memory float RGB lat-long buffer (4096x2048 and 8192x4096; --quick: 2048x1024,
+// which fits a 32 MiB L3 and so is a smoke test only) and each thread count (1 and all
+// hardware threads), in the same run and on the same buffer, repeated round-robin (every
+// repeat runs each item once; each item keeps its fastest run):
 //   * stream: a plain streaming sum of every float of the buffer, the fastest of two
 //     variants (8-lane double sums; 16-lane float sums), both with 4 independent
 //     accumulators per lane and built for AVX-512/AVX2/baseline like the kernel, split
@@ -212,7 +213,7 @@ int main(int argc, char** argv) {
     if (std::strcmp(argv[i], "--markdown") == 0) markdown = true;
     if (std::strcmp(argv[i], "--quick") == 0) quick = true;
   }
-  const int repeats = quick ? 3 : 7;
+  const int repeats = quick ? 3 : 9;
   const int all = resolve_threads(Exec{});
   std::vector<int> thread_counts{1};
   if (all > 1) thread_counts.push_back(all);
@@ -236,31 +237,49 @@ int main(int argc, char** argv) {
     }
     for (int threads : thread_counts) {
       const Exec exec{threads};
-      double stream_gbs = 0.0;
-      for (const SumVariant& v : sum_variants()) {
-        double value = 0.0;
-        const Timing tm = timed(repeats, [&] { value = stream_sum(rgb, v.fn, exec); });
-        const double t = tm.wall;
-        stream_gbs = std::max(stream_gbs, bytes / t / 1e9);
-        table.add({map, std::to_string(threads), std::string("stream (") + v.name + ")", "-",
-                   fmt(t, 4), fmt(tm.cpu / t, 2), fmt(texels / t / 1e6, 0), fmt(bytes / t / 1e9, 2), "-",
-                   "sum " + sci(value), "-", fmt(bench::peak_rss_mib(), 0)});
+      // Round-robin: each repeat runs every stream variant and every lmax once, so that a
+      // change in the machine's load hits all of them alike; each keeps its fastest run.
+      const std::vector<SumVariant> variants = sum_variants();
+      const int kernels = envmap::kMaxRowKernelLmax + 1;
+      std::vector<Timing> stream_time(variants.size()), kernel_time(static_cast<std::size_t>(kernels));
+      std::vector<double> stream_value(variants.size());
+      std::vector<sh::ShCoeffs> result(static_cast<std::size_t>(kernels), sh::ShCoeffs(0, 3));
+      std::string name;
+      const auto keep = [](Timing& best, const Timing& t) {
+        if (t.wall < best.wall) best = t;
+      };
+      for (int r = 0; r < repeats; ++r) {
+        for (std::size_t v = 0; v < variants.size(); ++v) {
+          keep(stream_time[v], timed(1, [&] { stream_value[v] = stream_sum(rgb, variants[v].fn, exec); }));
+        }
+        for (int lmax = 0; lmax < kernels; ++lmax) {
+          const auto l = static_cast<std::size_t>(lmax);
+          keep(kernel_time[l], timed(1, [&] {
+            result[l] = project(rgb, w, h, lmax, threads, envmap::ProjectKernel::automatic, &name);
+          }));
+        }
       }
-      for (int lmax = 0; lmax <= envmap::kMaxRowKernelLmax; ++lmax) {
-        sh::ShCoeffs c(0, 3);
-        std::string name;
-        const Timing tm = timed(repeats, [&] {
-          c = project(rgb, w, h, lmax, threads, envmap::ProjectKernel::automatic, &name);
-        });
-        const double t = tm.wall;
+      double stream_gbs = 0.0;
+      for (std::size_t v = 0; v < variants.size(); ++v) {
+        const double t = stream_time[v].wall;
+        stream_gbs = std::max(stream_gbs, bytes / t / 1e9);
+        table.add({map, std::to_string(threads), std::string("stream (") + variants[v].name + ")", "-",
+                   fmt(t, 4), fmt(stream_time[v].cpu / t, 2), fmt(texels / t / 1e6, 0),
+                   fmt(bytes / t / 1e9, 2), "-", "sum " + sci(stream_value[v]), "-",
+                   fmt(bench::peak_rss_mib(), 0)});
+      }
+      for (int lmax = 0; lmax < kernels; ++lmax) {
+        const auto l = static_cast<std::size_t>(lmax);
+        const sh::ShCoeffs& c = result[l];
+        const double t = kernel_time[l].wall;
         if (threads == 1) one_thread.push_back(c);
         const double gbs = bytes / t / 1e9;
         const std::string ratio = fmt(100.0 * gbs / stream_gbs, 0) + "%";
         if (threads == all) ratios.push_back(map + " lmax " + std::to_string(lmax) + ": " + ratio);
         table.add({map, std::to_string(threads), name, std::to_string(lmax), fmt(t, 4),
-                   fmt(tm.cpu / t, 2), fmt(texels / t / 1e6, 0), fmt(gbs, 2), ratio,
-                   sci(relative_error(c, reference[static_cast<std::size_t>(lmax)])),
-                   threads == 1 ? "-" : (bitwise_equal(c, one_thread[static_cast<std::size_t>(lmax)]) ? "yes" : "NO"),
+                   fmt(kernel_time[l].cpu / t, 2), fmt(texels / t / 1e6, 0), fmt(gbs, 2), ratio,
+                   sci(relative_error(c, reference[l])),
+                   threads == 1 ? "-" : (bitwise_equal(c, one_thread[l]) ? "yes" : "NO"),
                    fmt(bench::peak_rss_mib(), 0)});
       }
     }
