@@ -35,3 +35,6 @@ target_compile_definitions(bench_decode PRIVATE
   SHBAKE_BENCH_HDRI_DIR="${PROJECT_SOURCE_DIR}/../shared/hdri"
   SHBAKE_BENCH_EXE="$<TARGET_FILE:shbake>")
 add_dependencies(bench_decode shbake)
+add_executable(bench_kernel bench_kernel.cpp bench_util.cpp)
+target_include_directories(bench_kernel PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(bench_kernel PRIVATE shbake_core shbake_test_warnings shbake_fp)

@@ -24,6 +24,7 @@ add_library(shbake_core STATIC
   sh/window.cpp
   sh/z_rotation.cpp
   envmap/latlong.cpp
+  envmap/latlong_rows.cpp
   envmap/latlong_transform.cpp
   envmap/paraboloid.cpp
   envmap/direction_grid.cpp

@@ -33,6 +33,7 @@ add_executable(shbake_tests
   unit/brdf/sh_texture_test.cpp
   unit/brdf/shading_test.cpp
   unit/envmap/latlong_test.cpp
+  unit/envmap/latlong_rows_test.cpp
   unit/envmap/latlong_transform_test.cpp
   unit/envmap/paraboloid_test.cpp
   unit/envmap/direction_grid_test.cpp

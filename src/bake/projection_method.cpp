@@ -7,6 +7,7 @@
 #include "core/error.h"
 #include "core/rotation.h"
 #include "envmap/latlong.h"
+#include "envmap/latlong_rows.h"
 #include "envmap/latlong_transform.h"
 #include "sh/polar_permutation.h"
 #include "sh/rotation.h"
@@ -23,21 +24,39 @@ bool reachable(const envmap::ProjectOptions& options) {
   return options.lmax <= sh::kMaxRotationLmax || sh::keeps_polar_axis(grid_to_frame(options));
 }
 
-class PerTexel final : public MapIntegrator {
+envmap::ProjectOptions with_kernel(envmap::ProjectOptions options, envmap::ProjectKernel kernel) {
+  options.kernel = kernel;
+  return options;
+}
+
+// per-texel, or row-kernel: envmap::Projector with the kernel of that name.
+class ProjectorIntegrator final : public MapIntegrator {
  public:
-  PerTexel(const envmap::Layout& layout, const envmap::ProjectOptions& options)
-      : projector_(layout, options) {}
+  ProjectorIntegrator(const envmap::Layout& layout, const envmap::ProjectOptions& options,
+                      ProjectionMethod method)
+      : projector_(layout, with_kernel(options, method == ProjectionMethod::row_kernel
+                                                    ? envmap::ProjectKernel::automatic
+                                                    : envmap::ProjectKernel::per_texel)),
+        method_(method) {
+    if (method == ProjectionMethod::row_kernel && !projector_.uses_row_kernel()) {
+      throw Error(ErrorKind::internal, "make_integrator: the row kernel does not apply here");
+    }
+  }
   void add_rows(int y0, int rows, std::span<const float> rgb) override {
     projector_.add_rows(y0, rows, rgb);
   }
   sh::ShCoeffs result() const override { return projector_.result(); }
   std::int64_t texel_count() const override { return projector_.texel_count(); }
   double solid_angle_sum() const override { return projector_.solid_angle_sum(); }
-  ProjectionMethod method() const noexcept override { return ProjectionMethod::per_texel; }
-  std::string rotation_method() const override { return "texel directions"; }
+  ProjectionMethod method() const noexcept override { return method_; }
+  std::string rotation_method() const override {
+    if (method_ == ProjectionMethod::per_texel) return "texel directions";
+    return std::string(sh::method_name(sh::RotationMethod::ivanic_ruedenberg));
+  }
 
  private:
   envmap::Projector projector_;
+  ProjectionMethod method_;
 };
 
 class Separable final : public MapIntegrator {
@@ -85,6 +104,7 @@ std::string_view projection_method_name(ProjectionMethod method) noexcept {
     case ProjectionMethod::automatic: return "auto";
     case ProjectionMethod::per_texel: return "per-texel";
     case ProjectionMethod::separable: return "separable";
+    case ProjectionMethod::row_kernel: return "row-kernel";
   }
   return "auto";
 }
@@ -115,7 +135,19 @@ ProjectionMethod resolve_projection_method(ProjectionMethod requested,
                         ", the highest degree this version rotates (use --method per-texel)");
       }
       return requested;
+    case ProjectionMethod::row_kernel:
+      if (!is_latlong(layout) || options.lmax > envmap::kMaxRowKernelLmax) {
+        throw Error(ErrorKind::invalid_argument,
+                    file + ": --method row-kernel needs a lat-long map and lmax <= " +
+                        std::to_string(envmap::kMaxRowKernelLmax) + " (the layout is " +
+                        std::string(layout.name()) + ", lmax " + std::to_string(options.lmax) +
+                        "; use --method auto)");
+      }
+      return requested;
     case ProjectionMethod::automatic: break;
+  }
+  if (is_latlong(layout) && options.lmax <= envmap::kMaxRowKernelLmax) {
+    return ProjectionMethod::row_kernel;
   }
   if (is_latlong(layout) && options.lmax >= kSeparableMinLmax && reachable(options)) {
     return ProjectionMethod::separable;
@@ -128,7 +160,9 @@ std::unique_ptr<MapIntegrator> make_integrator(ProjectionMethod method,
                                                const envmap::ProjectOptions& options) {
   switch (method) {
     case ProjectionMethod::separable: return std::make_unique<Separable>(layout, options);
-    case ProjectionMethod::per_texel: return std::make_unique<PerTexel>(layout, options);
+    case ProjectionMethod::per_texel:
+    case ProjectionMethod::row_kernel:
+      return std::make_unique<ProjectorIntegrator>(layout, options, method);
     case ProjectionMethod::automatic: break;
   }
   throw Error(ErrorKind::internal, "make_integrator: the method must be resolved first");

@@ -3,8 +3,14 @@
 // requested frame out, by one of two methods that compute the same quadrature
 // (formats/conventions.md, "Projection"):
 //
-//  * per-texel (envmap::Projector): the basis at every texel direction, O(W H lmax^2), any
-//    layout, any frame; rotations act on the texel directions.
+//  * per-texel (envmap::Projector, ProjectKernel::per_texel): the basis at every texel
+//    direction, O(W H lmax^2), any layout, any frame; rotations act on the texel directions.
+//    The reference the others are tested against.
+//  * row-kernel (envmap::Projector's lat-long kernel, envmap/latlong_rows.h; lat-long,
+//    lmax <= envmap::kMaxRowKernelLmax): the separable transform cut down for small lmax,
+//    per-row Fourier sums over four-texel symmetry units in SIMD, then one rotation of the
+//    coefficients into the frame (Ivanic-Ruedenberg band matrices). Runs near the memory
+//    bandwidth (README, "Fast projection at low lmax").
 //  * separable (envmap::LatLongTransform, lat-long only): per-row Fourier sums and one
 //    Legendre evaluation per row, O(W H lmax + H lmax^2). It yields coefficients c_g in the
 //    grid frame g = P d (P the --axes permutation "z,x,y", whose polar axis is the image's
@@ -17,7 +23,7 @@
 //    sec. 5.3), for lmax <= sh::kMaxRotationLmax (its X90 table would need 0.5 GiB at 512
 //    and grows as lmax^3 beyond).
 //
-// The two agree to rounding: tests/unit/bake/projection_method_test.cpp checks 1e-10 of
+// All agree to rounding: tests/unit/bake/projection_method_test.cpp checks 1e-10 of
 // the largest coefficient (max |a - b| / max |b| over every index and channel) at several
 // lmax, sizes (odd widths included) and frames. Both are deterministic (rows dealt to
 // lanes fixed by lmax, envmap/project.h), so results are byte-identical for any --threads.
@@ -30,24 +36,24 @@
 #include <string_view>
 
 #include "core/mat3.h"
+#include "envmap/latlong_rows.h"
 #include "envmap/layout.h"
 #include "envmap/project.h"
 #include "sh/coeffs.h"
 
 namespace shbake::bake {
 
-enum class ProjectionMethod { automatic, per_texel, separable };
+enum class ProjectionMethod { automatic, per_texel, separable, row_kernel };
 
-/// "auto", "per-texel" or "separable", as on the command line and in outputs.
+/// "auto", "per-texel", "separable" or "row-kernel", as on the command line and in outputs.
 std::string_view projection_method_name(ProjectionMethod method) noexcept;
 
-/// Lowest lmax at which `auto` chooses the separable method for a lat-long map. Measured
-/// with `bench_separable --crossover` (README "Separable projection"): against this
-/// version's per-texel kernel the separable method is faster at every lmax, 4 to 13 times
-/// at lmax 0 to 4 on a 2048 x 1024 map (one row's Fourier sums cost 6 multiply-adds per
-/// texel and m, the per-texel kernel evaluates (lmax + 1)^2 basis functions). A faster per-texel kernel for
-/// low lmax would move this up; re-run the crossover table then.
-inline constexpr int kSeparableMinLmax = 0;
+/// Lowest lmax at which `auto` chooses the separable method for a lat-long map: above the
+/// row kernel's range. Measured with `bench_separable --crossover` and `bench_kernel`
+/// (README): the separable method beats per-texel at every lmax (4 to 13 times at lmax 0 to
+/// 4 on 2048 x 1024), and the row kernel beats the separable method by about 10 times where
+/// it applies.
+inline constexpr int kSeparableMinLmax = envmap::kMaxRowKernelLmax + 1;
 
 /// The frame the separable transform computes in, as an --axes spec.
 inline constexpr std::string_view kGridAxes = "z,x,y";
@@ -56,9 +62,10 @@ inline constexpr std::string_view kGridAxes = "z,x,y";
 Mat3 grid_to_frame(const envmap::ProjectOptions& options);
 
 /// The method that integrates `layout` under `options`: `requested` unless automatic;
-/// automatic picks separable for a lat-long layout with lmax >= kSeparableMinLmax whose
-/// frame it can reach (see above), else per-texel. Throws Error(invalid_argument) when
-/// separable is requested for a layout other than lat-long (`file` names the map), and
+/// automatic picks, for a lat-long layout, row-kernel up to envmap::kMaxRowKernelLmax and
+/// separable above when it can reach the frame (see above); per-texel otherwise. Throws
+/// Error(invalid_argument) when separable or row-kernel is requested for a layout other
+/// than lat-long (`file` names the map) or row-kernel above its lmax, and
 /// Error(unsupported) when it is requested above sh::kMaxRotationLmax for a frame that
 /// needs a general rotation.
 ProjectionMethod resolve_projection_method(ProjectionMethod requested,

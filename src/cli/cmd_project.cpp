@@ -68,9 +68,11 @@ Command setup_project(CLI::App& parent) {
   add_choice(*app, "--method", args->pipeline.method,
              {{"auto", bake::ProjectionMethod::automatic},
               {"per-texel", bake::ProjectionMethod::per_texel},
-              {"separable", bake::ProjectionMethod::separable}},
+              {"separable", bake::ProjectionMethod::separable},
+              {"row-kernel", bake::ProjectionMethod::row_kernel}},
              "How to sum the projection: per-texel (any layout), separable (lat-long maps "
-             "only; much faster, most at high lmax), or auto (separable where it applies)");
+             "only; much faster, most at high lmax), row-kernel (lat-long, lmax <= 4, near "
+             "memory bandwidth), or auto (the fastest that applies)");
   add_map_input_options(*app, args->input);
   add_exec_options(*app, args->project.exec);
   add_output_options(*app);

@@ -72,12 +72,15 @@ TEST_CASE("project --method separable agrees with per-texel and records the meth
       CHECK(b["rotations"][0]["method"] == "zxzxz");
     }
   }
-  // auto: separable for a lat-long map from the crossover on, per-texel below it.
+  // auto: separable for a lat-long map from the crossover on, the row kernel below it.
   const int cross = shbake::bake::kSeparableMinLmax;
   CHECK(project({"--lmax", std::to_string(cross)})["projection"]["method"] == "separable");
-  if (cross > 0) {
-    CHECK(project({"--lmax", std::to_string(cross - 1)})["projection"]["method"] == "per-texel");
-  }
+  const json rows = project({"--lmax", std::to_string(cross - 1), "--rotation", "zyz-deg:10,20,30"});
+  CHECK(rows["projection"]["method"] == "row-kernel");
+  CHECK(rows["rotations"][0]["method"] == "ivanic-ruedenberg");
+  const json reference =
+      project({"--lmax", std::to_string(cross - 1), "--rotation", "zyz-deg:10,20,30", "--method", "per-texel"});
+  CHECK(relative_difference(rows, reference) <= kAgreement);
 }
 
 TEST_CASE("project output is byte-identical for any --threads with either method",
@@ -85,6 +88,7 @@ TEST_CASE("project output is byte-identical for any --threads with either method
   // --threads 1 decodes on the calling thread, more overlap decoding with projection.
   for (const std::vector<std::string>& options :
        {std::vector<std::string>{"--lmax", "2", "--method", "per-texel"},
+        {"--lmax", "3", "--method", "row-kernel", "--axes=-x,z,y"},
         {"--lmax", "12", "--method", "separable", "--rotation", "quat:0.9,0.1,0.3,0.2"},
         {"--lmax", "12", "--method", "separable", "--axes=x,-z,y"}}) {
     std::string first;
@@ -112,5 +116,5 @@ TEST_CASE("project --method separable refuses maps that are not lat-long", "[cli
   CHECK_FALSE(std::filesystem::exists(out));
   const t::RunResult bad = t::run_shbake({"project", cube, "-o", out, "--method", "fft"});
   CHECK(bad.exit_code == static_cast<int>(ExitCode::usage));
-  CHECK(bad.err.find("'fft' is not one of auto|per-texel|separable") != std::string::npos);
+  CHECK(bad.err.find("'fft' is not one of auto|per-texel|separable|row-kernel") != std::string::npos);
 }

@@ -154,11 +154,20 @@ TEST_CASE("projection method choice", "[bake][separable]") {
   const auto resolve = [](ProjectionMethod m, const envmap::Layout& l, const envmap::ProjectOptions& o) {
     return resolve_projection_method(m, l, o, "sky.exr");
   };
+  // auto on lat-long: the row kernel up to its lmax (any frame), separable above.
   const int cross = bake::kSeparableMinLmax;
-  if (cross > 0) {
-    CHECK(resolve(ProjectionMethod::automatic, latlong, frame(cross - 1, "x,y,z")) == ProjectionMethod::per_texel);
+  REQUIRE(cross == envmap::kMaxRowKernelLmax + 1);
+  for (int l = 0; l < cross; ++l) {
+    CHECK(resolve(ProjectionMethod::automatic, latlong, frame(l, "x,y,z")) == ProjectionMethod::row_kernel);
+    CHECK(resolve(ProjectionMethod::automatic, latlong, frame(l, "-x,z,y")) == ProjectionMethod::row_kernel);
   }
   CHECK(resolve(ProjectionMethod::automatic, latlong, frame(cross, "x,y,z")) == ProjectionMethod::separable);
+  CHECK(resolve(ProjectionMethod::automatic, cube, frame(2, "x,y,z")) == ProjectionMethod::per_texel);
+  CHECK(resolve(ProjectionMethod::row_kernel, latlong, frame(4, "x,y,z")) == ProjectionMethod::row_kernel);
+  CHECK_THROWS_MATCHES(resolve(ProjectionMethod::row_kernel, latlong, frame(5, "x,y,z")), Error,
+                       Catch::Predicate<Error>([](const Error& e) { return e.kind() == ErrorKind::invalid_argument; }));
+  CHECK_THROWS_MATCHES(resolve(ProjectionMethod::row_kernel, cube, frame(2, "x,y,z")), Error,
+                       Catch::Predicate<Error>([](const Error& e) { return e.kind() == ErrorKind::invalid_argument; }));
   CHECK(resolve(ProjectionMethod::automatic, cube, frame(64, "x,y,z")) == ProjectionMethod::per_texel);
   CHECK(resolve(ProjectionMethod::per_texel, latlong, frame(64, "x,y,z")) == ProjectionMethod::per_texel);
   CHECK(resolve(ProjectionMethod::separable, latlong, frame(1, "x,y,z")) == ProjectionMethod::separable);
