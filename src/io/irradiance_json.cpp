@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "io/irradiance_json.h"
 
+#include <nlohmann/json.hpp>
+
+#include <cmath>
 #include <string>
 
 #include "core/error.h"
@@ -128,6 +131,122 @@ std::string format_irradiance_json(const IrradianceDocument& doc) {
   }
   j["tool"] = tool_json();
   return to_json_text(j);
+}
+
+}  // namespace shbake::io
+
+namespace shbake::io {
+namespace {
+
+[[noreturn]] void bad_irradiance(const std::string& name, const std::string& what) {
+  throw Error(ErrorKind::invalid_input, name + ": reading irradiance: " + what);
+}
+
+std::array<double, 3> three_numbers(const Json& v, const std::string& name, const std::string& field) {
+  if (!v.is_array() || v.size() != 3) bad_irradiance(name, field + " must hold 3 numbers");
+  std::array<double, 3> out{};
+  for (std::size_t k = 0; k < 3; ++k) {
+    if (!v[k].is_number()) bad_irradiance(name, field + " must hold 3 numbers");
+    out[k] = v[k].get<double>();
+  }
+  return out;
+}
+
+double number_field(const Json& obj, const char* key, const std::string& name, const std::string& where) {
+  const auto it = obj.find(key);
+  if (it == obj.end() || !it->is_number()) bad_irradiance(name, where + "." + key + " must be a number");
+  return it->get<double>();
+}
+
+IrradianceDocument parse_irradiance_checked(std::string_view text, const std::string& name) {
+  Json j;
+  try {
+    j = Json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    bad_irradiance(name, std::string("not valid JSON (") + e.what() + ")");
+  }
+  if (!j.is_object()) bad_irradiance(name, "expected a JSON object");
+  const auto format = j.find("format");
+  if (format == j.end() || !format->is_string()) bad_irradiance(name, "missing field 'format'");
+  if (format->get<std::string>() != kIrradianceFormat) {
+    bad_irradiance(name, "format is '" + format->get<std::string>() + "', expected " + kIrradianceFormat +
+                             " (engine target files hold another convention; use the native file)");
+  }
+  const auto version = j.find("schema_version");
+  if (version == j.end() || !version->is_number_integer() || version->get<int>() != kIrradianceSchemaVersion) {
+    bad_irradiance(name, "unsupported schema_version (this tool reads version " +
+                             std::to_string(kIrradianceSchemaVersion) + ")");
+  }
+  const auto kind = j.find("kind");
+  if (kind == j.end() || !kind->is_string() ||
+      (*kind != kKindIrradiance && *kind != kKindIrradianceOverPi)) {
+    bad_irradiance(name, std::string("field 'kind' must be ") + kKindIrradiance + " or " + kKindIrradianceOverPi);
+  }
+  // The fields both files share are checked by the coefficient-file parser itself.
+  Json common;
+  common["format"] = kCoeffFormat;
+  common["schema_version"] = kCoeffSchemaVersion;
+  for (const char* key : {"kind", "lmax", "channels", "coefficients", "convention", "color_space", "source",
+                          "projection", "rotations"}) {
+    if (const auto it = j.find(key); it != j.end()) common[key] = *it;
+  }
+  const CoeffDocument c = parse_coeff_json(common.dump(), name);
+  IrradianceDocument doc;
+  doc.kind = c.kind;
+  doc.channels = c.channels;
+  doc.coeffs = c.coeffs;
+  doc.axes = c.axes;
+  doc.frame_rotation = c.frame_rotation;
+  doc.rotations = c.rotations;
+  doc.color_space = c.color_space;
+  doc.source = c.source;
+  doc.projection = c.projection;
+  if (const auto w = j.find("window"); w != j.end() && w->is_object()) {
+    doc.window.name = w->value("name", std::string("none"));
+    doc.window.applied = w->value("applied", false);
+  }
+  if (const auto lights = j.find("lights"); lights != j.end()) {
+    if (!lights->is_array()) bad_irradiance(name, "field 'lights' must be an array");
+    for (const Json& l : *lights) {
+      if (!l.is_object()) bad_irradiance(name, "field 'lights' must hold objects");
+      LightRecord rec;
+      const auto d = three_numbers(l.value("direction", Json()), name, "lights[].direction");
+      rec.direction = {d[0], d[1], d[2]};
+      const double len = length(rec.direction);
+      // Written to 17 digits as a unit vector; anything else was edited or damaged.
+      if (!(std::fabs(len - 1.0) <= 1e-9)) bad_irradiance(name, "lights[].direction is not a unit vector");
+      rec.solid_angle = number_field(l, "solid_angle", name, "lights[]");
+      rec.angular_radius = number_field(l, "angular_radius", name, "lights[]");
+      rec.radiance = three_numbers(l.value("radiance", Json()), name, "lights[].radiance");
+      rec.irradiance = three_numbers(l.value("irradiance", Json()), name, "lights[].irradiance");
+      const auto texels = l.find("texels");
+      if (texels == l.end() || !texels->is_number_integer()) bad_irradiance(name, "lights[].texels must be an integer");
+      rec.texels = texels->get<std::int64_t>();
+      rec.flux_fraction = number_field(l, "flux_fraction", name, "lights[]");
+      doc.lights.push_back(rec);
+    }
+  }
+  return doc;
+}
+
+}  // namespace
+
+IrradianceDocument parse_irradiance_json(std::string_view text, const std::string& name) {
+  try {
+    return parse_irradiance_checked(text, name);
+  } catch (const nlohmann::json::exception& e) {
+    bad_irradiance(name, std::string("unexpected value (") + e.what() + ")");
+  }
+}
+
+bool is_irradiance_json(std::string_view text) noexcept {
+  try {
+    const Json j = Json::parse(text);
+    const auto f = j.is_object() ? j.find("format") : j.end();
+    return j.is_object() && f != j.end() && f->is_string() && *f == kIrradianceFormat;
+  } catch (...) {
+    return false;
+  }
 }
 
 }  // namespace shbake::io

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/vec3.h"
@@ -90,5 +91,16 @@ struct IrradianceDocument {
 /// Serialises a document, ending in a newline. Throws Error(internal) on non-finite numbers
 /// or inconsistent sizes.
 std::string format_irradiance_json(const IrradianceDocument& doc);
+
+/// Parses a native irradiance file: kind, channels, coefficients, convention (frame),
+/// colour space, source, projection, rotations (checked as parse_coeff_json checks them),
+/// the window's name and `applied`, and every light (all fields). `matrices` are not read:
+/// they are the l <= 2 part of the coefficients. `name` is used in error messages. Throws
+/// Error(invalid_input) naming the file and the offending field, including for engine
+/// target files (format shbake.irradiance-target), which hold another convention.
+IrradianceDocument parse_irradiance_json(std::string_view text, const std::string& name);
+
+/// True if `text` is a JSON object whose "format" is kIrradianceFormat (never throws).
+bool is_irradiance_json(std::string_view text) noexcept;
 
 }  // namespace shbake::io
