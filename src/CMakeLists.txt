@@ -39,12 +39,15 @@ add_library(shbake_core STATIC
   io/files.cpp
   io/image_reader.cpp
   io/info_report.cpp
+  io/verify_report.cpp
   bake/inspect_map.cpp
   bake/layout_choice.cpp
   bake/project_map.cpp
   bake/rotate_coeffs.cpp
   bake/rotation_table.cpp
   bake/irradiance.cpp
+  bake/irradiance_reference.cpp
+  bake/verify.cpp
   targets/frame.cpp
   targets/targets.cpp
 )
@@ -64,6 +67,7 @@ add_executable(shbake
   cli/cmd_rotation_table.cpp
   cli/cmd_info.cpp
   cli/cmd_irradiance.cpp
+  cli/cmd_verify.cpp
 )
 target_link_libraries(shbake PRIVATE shbake_core shbake_warnings shbake_fp CLI11::CLI11)
 shbake_sanitize(shbake)

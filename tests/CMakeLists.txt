@@ -30,6 +30,8 @@ add_executable(shbake_tests
   unit/envmap/probe_test.cpp
   unit/envmap/project_test.cpp
   unit/bake/irradiance_bruteforce_test.cpp
+  unit/bake/irradiance_reference_test.cpp
+  unit/bake/verify_test.cpp
   unit/bake/window_hdri_test.cpp
   unit/bake/sun_test.cpp
   unit/io/coeff_json_test.cpp
@@ -49,6 +51,7 @@ add_executable(shbake_tests
   cli/rotation_table_cli_test.cpp
   cli/irradiance_cli_test.cpp
   cli/shader_cli_test.cpp
+  cli/verify_cli_test.cpp
 )
 target_include_directories(shbake_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(shbake_tests PRIVATE

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,12 @@ struct Diagnostics {
   void note(const std::string& message) const;
 };
 
+/// Thrown by a command when a check the user asked for fails (verify --max-error) after its
+/// output is written: main prints the message and exits with ExitCode::check_failed.
+struct CheckFailed : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 struct Command {
   CLI::App* app = nullptr;
   std::function<void(const Diagnostics&)> run;
@@ -30,5 +37,6 @@ Command setup_rotate(CLI::App& parent);
 Command setup_rotation_table(CLI::App& parent);
 Command setup_info(CLI::App& parent);
 Command setup_irradiance(CLI::App& parent);
+Command setup_verify(CLI::App& parent);
 
 }  // namespace shbake::cli

@@ -18,6 +18,7 @@ enum class ExitCode : int {
   unsupported = 4,    ///< valid input this version cannot handle
   limit = 5,          ///< input exceeds a resource limit (--max-pixels)
   internal = 6,       ///< a bug in shbake (please report it)
+  check_failed = 7,   ///< a check the user asked for failed (verify --max-error)
 };
 
 struct ExitCodeInfo {
@@ -26,7 +27,7 @@ struct ExitCodeInfo {
   std::string_view meaning;
 };
 
-inline constexpr std::array<ExitCodeInfo, 7> kExitCodes{{
+inline constexpr std::array<ExitCodeInfo, 8> kExitCodes{{
     {ExitCode::ok, "ok", "success"},
     {ExitCode::usage, "usage", "invalid command line or option value"},
     {ExitCode::io, "io", "an input could not be read or an output could not be written"},
@@ -35,6 +36,7 @@ inline constexpr std::array<ExitCodeInfo, 7> kExitCodes{{
     {ExitCode::unsupported, "unsupported", "valid input that this version cannot handle"},
     {ExitCode::limit, "limit", "an input exceeds a resource limit such as --max-pixels"},
     {ExitCode::internal, "internal", "an internal error (a bug in shbake)"},
+    {ExitCode::check_failed, "check-failed", "a check the user asked for failed (verify --max-error)"},
 }};
 
 constexpr ExitCode exit_code_for(ErrorKind kind) noexcept {

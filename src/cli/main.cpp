@@ -50,6 +50,7 @@ int run(int argc, char** argv) {
   commands.push_back(setup_rotation_table(app));
   commands.push_back(setup_info(app));
   commands.push_back(setup_irradiance(app));
+  commands.push_back(setup_verify(app));
 
   try {
     app.parse(argc, argv);
@@ -66,6 +67,8 @@ int run(int argc, char** argv) {
       return static_cast<int>(ExitCode::ok);
     } catch (const Error& e) {
       return fail(diag.command, e.what(), exit_code_for(e.kind()));
+    } catch (const CheckFailed& e) {
+      return fail(diag.command, e.what(), ExitCode::check_failed);
     } catch (const std::bad_alloc&) {
       return fail(diag.command, "out of memory", ExitCode::limit);
     } catch (const std::exception& e) {

@@ -1,0 +1,344 @@
+// SPDX-License-Identifier: MIT
+#include "bake/verify.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "core/axes.h"
+#include "core/constants.h"
+#include "core/error.h"
+#include "core/rotation.h"
+#include "io/color.h"
+#include "io/files.h"
+#include "sh/evaluate.h"
+#include "sh/irradiance.h"
+#include "sh/sphere_min.h"
+
+namespace shbake::bake {
+namespace {
+
+constexpr std::size_t kNormalPart = 256;  // normals per part of the parallel comparison
+
+std::optional<io::MinimumRecord> minimum_of(const sh::ShCoeffs& f, const Exec& exec) {
+  if (f.lmax() > sh::kMaxMinimumLmax) return std::nullopt;
+  const std::vector<sh::SphereMinimum> found = sh::sphere_minimum(f, exec);
+  io::MinimumRecord rec;
+  for (std::size_t c = 0; c < 3; ++c) {
+    rec.value[c] = found[c].value;
+    rec.direction[c] = found[c].direction;
+  }
+  return rec;
+}
+
+io::Rgb3 relative_difference(const sh::ShCoeffs& c, const sh::ShCoeffs& p) {
+  io::Rgb3 out{};
+  for (int ch = 0; ch < 3; ++ch) {
+    double diff = 0.0, norm = 0.0;
+    for (int i = 0; i < c.size(); ++i) {
+      const double d = c(i, ch) - p(i, ch);
+      diff += d * d;
+      norm += p(i, ch) * p(i, ch);
+    }
+    out[static_cast<std::size_t>(ch)] = norm > 0.0 ? std::sqrt(diff / norm) : std::sqrt(diff);
+  }
+  return out;
+}
+
+std::string space_hint(const std::string& what, const std::string& option, const std::string& file_value,
+                       const std::string& map_value, const ShFile& file, const MapInput& input) {
+  return file.path + ": checking against " + input.path + ": the file's " + what + " colour space is " +
+         file_value + " but the map reads as " + map_value + "; give " + option + " " + file_value +
+         " to read the map as the file was made";
+}
+
+}  // namespace
+
+Mat3 ShFile::frame() const {
+  const Mat3 a = axes_matrix(Axes::parse(axes));
+  return frame_rotation ? *frame_rotation * a : a;
+}
+
+ShFile read_sh_file(const std::string& path) {
+  const std::string text = io::read_text_file(path);
+  ShFile f;
+  f.path = path;
+  f.sha256 = io::sha256_file(path);
+  std::vector<std::string> channels;
+  if (io::is_irradiance_json(text)) {
+    io::IrradianceDocument doc = io::parse_irradiance_json(text, path);
+    f.format = io::kIrradianceFormat;
+    f.kind = doc.kind;
+    f.coeffs = doc.coeffs;
+    f.axes = doc.axes;
+    f.frame_rotation = doc.frame_rotation;
+    f.color_space = doc.color_space;
+    f.source = doc.source;
+    f.lights = doc.lights;
+    f.window = doc.window.name;
+    channels = doc.channels;
+  } else {
+    io::CoeffDocument doc = io::parse_coeff_json(text, path);
+    if (doc.kind != "radiance") {
+      throw Error(ErrorKind::invalid_input,
+                  path + ": reading SH coefficients: kind is '" + doc.kind + "', expected radiance");
+    }
+    f.format = io::kCoeffFormat;
+    f.kind = doc.kind;
+    f.coeffs = doc.coeffs;
+    f.axes = doc.axes;
+    f.frame_rotation = doc.frame_rotation;
+    f.color_space = doc.color_space;
+    f.source = doc.source;
+    channels = doc.channels;
+  }
+  if (channels != std::vector<std::string>{"R", "G", "B"}) {
+    throw Error(ErrorKind::invalid_input, path + ": reading SH coefficients: channels must be R, G, B to "
+                                                 "compare with a map; the file has " +
+                                                 std::to_string(channels.size()) + " channel(s)");
+  }
+  return f;
+}
+
+FileFunction::FileFunction(const ShFile& file)
+    : basis_(file.coeffs.lmax()), stored_(file.coeffs), irradiance_(file.coeffs), lights_(file.lights) {
+  if (file.radiance()) {
+    radiance_ = file.coeffs;
+    irradiance_ = sh::irradiance_from_radiance(file.coeffs);
+  } else if (file.kind == io::kKindIrradianceOverPi) {
+    for (double& v : irradiance_.data()) v *= kPi;
+  }
+}
+
+std::array<double, 3> FileFunction::stored(Vec3 d, std::span<double> scratch) const noexcept {
+  std::array<double, 3> out{};
+  sh::evaluate(stored_, basis_, d, scratch, out);
+  return out;
+}
+
+std::array<double, 3> FileFunction::irradiance(Vec3 n, std::span<double> scratch) const noexcept {
+  std::array<double, 3> out{};
+  sh::evaluate(irradiance_, basis_, n, scratch, out);
+  for (const io::LightRecord& l : lights_) {
+    const double k = dot(n, l.direction);
+    if (k <= 0.0) continue;
+    for (std::size_t c = 0; c < 3; ++c) out[c] += l.irradiance[c] * k;
+  }
+  return out;
+}
+
+MapPass read_map_in_frame(const MapInput& input, int lmax, const ShFile* file, int max_level,
+                          const Exec& exec, const TexelObserver& observer) {
+  envmap::ProjectOptions options;
+  options.lmax = lmax;
+  options.exec = exec;
+  Mat3 frame = Mat3::identity();
+  if (file) {
+    const io::ColorContext colour(input.color);
+    if (!file->color_space.working.empty() && colour.working_space() != file->color_space.working) {
+      throw Error(ErrorKind::invalid_input, space_hint("working", "--working-colorspace", file->color_space.working,
+                                                       colour.working_space(), *file, input));
+    }
+    options.axes = Axes::parse(file->axes);
+    if (file->frame_rotation) options.rotation = *file->frame_rotation;
+    frame = file->frame();
+  }
+  std::optional<IrradianceReference> reference;
+  std::vector<Vec3> base, framed;
+  std::vector<double> omega;
+  ProjectedMap projected = project_map(
+      input, options, {}, [&](const envmap::Layout& layout, int y0, int rows, std::span<const float> rgb) {
+        const int width = layout.width();
+        if (!reference) {
+          const std::int64_t texels = std::int64_t{width} * std::int64_t{layout.height()};
+          reference.emplace(IrradianceReference::level_for(texels, max_level));
+        }
+        const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(rows);
+        base.resize(n);
+        framed.resize(n);
+        omega.resize(n);
+        parallel_for(exec, static_cast<std::size_t>(rows), [&](std::size_t r) {
+          const std::size_t at = r * static_cast<std::size_t>(width);
+          const auto w = static_cast<std::size_t>(width);
+          layout.row_geometry(y0 + static_cast<int>(r), std::span(base).subspan(at, w),
+                              std::span(omega).subspan(at, w));
+          for (std::size_t i = at; i < at + w; ++i) framed[i] = frame * base[i];
+        });
+        reference->add(framed, omega, rgb, exec);
+        if (observer) observer(width, base, framed, omega, rgb);
+      });
+  if (file && !file->color_space.input.empty() &&
+      projected.document.color_space.input != file->color_space.input) {
+    throw Error(ErrorKind::invalid_input, space_hint("input", "--input-colorspace", file->color_space.input,
+                                                     projected.document.color_space.input, *file, input));
+  }
+  if (!reference) reference.emplace(0);
+  reference->finish();
+  return {std::move(projected), std::move(*reference)};
+}
+
+std::vector<Vec3> fibonacci_sphere(int count) {
+  std::vector<Vec3> dirs;
+  dirs.reserve(static_cast<std::size_t>(std::max(count, 0)));
+  const double golden = kPi * (3.0 - std::sqrt(5.0));
+  for (int k = 0; k < count; ++k) {
+    const double z = 1.0 - (2.0 * k + 1.0) / count;
+    const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
+    const double phi = golden * k;
+    dirs.push_back({r * std::cos(phi), r * std::sin(phi), z});
+  }
+  return dirs;
+}
+
+VerifyResult verify_map(const MapInput& input, const std::string& sh_path, const VerifyOptions& options) {
+  if (options.normals < 1) {
+    throw Error(ErrorKind::invalid_argument, "--normals must be at least 1, not " + std::to_string(options.normals));
+  }
+  const ShFile file = read_sh_file(sh_path);
+  const FileFunction fn(file);
+  const bool radiance = file.radiance();
+
+  // Radiance error: per-row sums, added in row order.
+  struct RowSums {
+    std::array<double, 3> err{}, map{};
+    double omega = 0.0;
+  };
+  std::array<double, 3> err_sum{}, map_sum{};
+  double omega_sum = 0.0;
+  std::vector<RowSums> rows;
+  auto observe = [&](int width, std::span<const Vec3>, std::span<const Vec3> framed,
+                     std::span<const double> omega, std::span<const float> rgb) {
+    const std::size_t w = static_cast<std::size_t>(width);
+    const std::size_t count = framed.size() / w;
+    rows.assign(count, RowSums{});
+    parallel_for(options.exec, count, [&](std::size_t r) {
+      std::vector<double> scratch(static_cast<std::size_t>(fn.scratch_size()));
+      RowSums& s = rows[r];
+      for (std::size_t i = r * w; i < (r + 1) * w; ++i) {
+        if (omega[i] == 0.0) continue;
+        const std::array<double, 3> f = fn.stored(framed[i], scratch);
+        for (std::size_t c = 0; c < 3; ++c) {
+          const double l = static_cast<double>(rgb[3 * i + c]);
+          s.err[c] += (l - f[c]) * (l - f[c]) * omega[i];
+          s.map[c] += l * l * omega[i];
+        }
+        s.omega += omega[i];
+      }
+    });
+    for (const RowSums& s : rows) {
+      for (std::size_t c = 0; c < 3; ++c) {
+        err_sum[c] += s.err[c];
+        map_sum[c] += s.map[c];
+      }
+      omega_sum += s.omega;
+    }
+  };
+  MapPass pass = read_map_in_frame(input, file.coeffs.lmax(), &file, options.max_level, options.exec,
+                                   radiance ? TexelObserver(observe) : TexelObserver());
+
+  VerifyResult out;
+  out.warnings = pass.projected.warnings;
+  out.notes = pass.projected.notes;
+  io::VerifyDocument& doc = out.document;
+  const io::CoeffDocument& projected = pass.projected.document;
+  doc.map = *projected.source;
+  doc.projection = *projected.projection;
+  doc.color_space = projected.color_space;
+  doc.file.path = file.path;
+  doc.file.sha256 = file.sha256;
+  doc.file.format = file.format;
+  doc.file.kind = file.kind;
+  doc.file.lmax = file.coeffs.lmax();
+  doc.file.axes = Axes::parse(file.axes).to_string();
+  doc.file.frame_rotation = file.frame_rotation;
+  doc.file.window = file.window;
+  doc.file.lights = static_cast<int>(file.lights.size());
+  if (file.source) {
+    doc.file.source_matches = file.source->sha256 == doc.map.sha256;
+    if (!*doc.file.source_matches) {
+      out.notes.push_back(file.path + " was made from another file than " + input.path +
+                          " (sha256 differs); comparing anyway");
+    }
+  }
+  if (pass.projected.texels.negative > 0) {
+    out.warnings.push_back(pass.projected.negative_file + ": " + std::to_string(pass.projected.texels.negative) +
+                           " negative texel values (policy " +
+                           std::string(envmap::policy_name(input.texels.negative)) + ")");
+  }
+
+  if (radiance) {
+    io::RadianceErrorRecord r;
+    for (std::size_t c = 0; c < 3; ++c) {
+      r.rms_error[c] = omega_sum > 0.0 ? std::sqrt(err_sum[c] / omega_sum) : 0.0;
+      r.map_rms[c] = omega_sum > 0.0 ? std::sqrt(map_sum[c] / omega_sum) : 0.0;
+      r.rms_relative[c] = r.map_rms[c] > 0.0 ? r.rms_error[c] / r.map_rms[c] : 0.0;
+    }
+    doc.radiance = r;
+  }
+
+  // Irradiance over the Fibonacci sphere.
+  const std::vector<Vec3> normals = fibonacci_sphere(options.normals);
+  std::vector<IrradianceEstimate> ref(normals.size());
+  std::vector<std::array<double, 3>> sh_e(normals.size());
+  parallel_for(options.exec, (normals.size() + kNormalPart - 1) / kNormalPart, [&](std::size_t part) {
+    std::vector<double> scratch(static_cast<std::size_t>(fn.scratch_size()));
+    const std::size_t end = std::min(normals.size(), (part + 1) * kNormalPart);
+    for (std::size_t k = part * kNormalPart; k < end; ++k) {
+      ref[k] = pass.reference.evaluate(normals[k]);
+      sh_e[k] = fn.irradiance(normals[k], scratch);
+    }
+  });
+  io::IrradianceErrorRecord& e = doc.irradiance;
+  e.normals = options.normals;
+  e.relative_floor = kRelativeFloor;
+  for (const IrradianceEstimate& r : ref) {
+    for (std::size_t c = 0; c < 3; ++c) e.peak[c] = std::max(e.peak[c], r.value[c]);
+  }
+  std::array<double, 3> rel_sum{};
+  for (std::size_t k = 0; k < normals.size(); ++k) {
+    for (std::size_t c = 0; c < 3; ++c) {
+      const double floor = kRelativeFloor * e.peak[c];
+      const double denom = std::max(ref[k].value[c], floor);
+      if (ref[k].value[c] < floor) ++e.floored;
+      const double diff = std::fabs(sh_e[k][c] - ref[k].value[c]);
+      const double rel = denom > 0.0 ? diff / denom : diff;
+      rel_sum[c] += rel;
+      if (rel > e.max_relative[c] || k == 0) {
+        e.max_relative[c] = rel;
+        e.worst_direction[c] = normals[k];
+      }
+      if (e.peak[c] > 0.0) e.max_over_peak[c] = std::max(e.max_over_peak[c], diff / e.peak[c]);
+      if (denom > 0.0) e.reference_bound = std::max(e.reference_bound, ref[k].bound[c] / denom);
+    }
+  }
+  for (std::size_t c = 0; c < 3; ++c) e.mean_relative[c] = rel_sum[c] / static_cast<double>(normals.size());
+  e.reference_columns = pass.reference.leaf_columns();
+  e.reference_rows = pass.reference.leaf_rows();
+  e.reference_occupied = pass.reference.occupied_leaves();
+
+  if (fn.radiance()) doc.radiance_minimum = minimum_of(*fn.radiance(), options.exec);
+  doc.irradiance_minimum = minimum_of(fn.irradiance_coeffs(), options.exec);
+  if (file.coeffs.lmax() > sh::kMaxMinimumLmax) {
+    out.notes.push_back("the minimum over the sphere is searched for lmax <= " +
+                        std::to_string(sh::kMaxMinimumLmax) + "; not reported");
+  }
+
+  sh::ShCoeffs p = projected.coeffs;
+  if (!radiance) {
+    p = sh::irradiance_from_radiance(p);
+    if (file.kind == io::kKindIrradianceOverPi) {
+      for (double& v : p.data()) v /= kPi;
+    }
+  }
+  doc.projection_difference = relative_difference(file.coeffs, p);
+
+  const double worst = std::max({e.max_relative[0], e.max_relative[1], e.max_relative[2]});
+  if (e.reference_bound > 0.1 * worst && e.reference_bound > 1e-12) {
+    out.warnings.push_back("the brute-force reference is accurate to " + std::to_string(e.reference_bound) +
+                           " relative, not far below the measured error; raise --reference-level for a "
+                           "sharper figure");
+  }
+  return out;
+}
+
+}  // namespace shbake::bake
