@@ -40,6 +40,8 @@ add_library(shbake_core STATIC
   io/image_reader.cpp
   io/info_report.cpp
   io/verify_report.cpp
+  io/output_set.cpp
+  io/preview_files.cpp
   bake/inspect_map.cpp
   bake/layout_choice.cpp
   bake/project_map.cpp
@@ -48,6 +50,7 @@ add_library(shbake_core STATIC
   bake/irradiance.cpp
   bake/irradiance_reference.cpp
   bake/verify.cpp
+  bake/preview.cpp
   targets/frame.cpp
   targets/targets.cpp
 )
@@ -68,6 +71,7 @@ add_executable(shbake
   cli/cmd_info.cpp
   cli/cmd_irradiance.cpp
   cli/cmd_verify.cpp
+  cli/cmd_preview.cpp
 )
 target_link_libraries(shbake PRIVATE shbake_core shbake_warnings shbake_fp CLI11::CLI11)
 shbake_sanitize(shbake)

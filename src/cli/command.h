@@ -38,5 +38,6 @@ Command setup_rotation_table(CLI::App& parent);
 Command setup_info(CLI::App& parent);
 Command setup_irradiance(CLI::App& parent);
 Command setup_verify(CLI::App& parent);
+Command setup_preview(CLI::App& parent);
 
 }  // namespace shbake::cli

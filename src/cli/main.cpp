@@ -51,6 +51,7 @@ int run(int argc, char** argv) {
   commands.push_back(setup_info(app));
   commands.push_back(setup_irradiance(app));
   commands.push_back(setup_verify(app));
+  commands.push_back(setup_preview(app));
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,339 @@
+// SPDX-License-Identifier: MIT
+#include "bake/preview.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "core/axes.h"
+#include "core/constants.h"
+#include "core/error.h"
+#include "envmap/latlong.h"
+#include "io/coeff_json.h"
+
+namespace shbake::bake {
+namespace {
+
+constexpr const char* kToneCurve =
+    "x * 2^stops, then x / (1 + x) (Reinhard), then the sRGB encoding (IEC 61966-2-1), 8 bits; negative values "
+    "show as 0";
+constexpr const char* kHeatColors =
+    "log10 of the largest channel's relative error from log10_min to log10_max runs black, blue, green, yellow, "
+    "red in equal steps, clamped at both ends";
+constexpr const char* kLatLongView =
+    "lat-long texels in the base frame (formats/conventions.md): centre +Z, top +Y, moving right turns towards -X";
+constexpr const char* kSphereView =
+    "two orthographic views of a white Lambertian sphere, left seen from +Z (+Y up, +X right), right seen from -Z "
+    "(+Y up, -X right); A = 1 on the disks";
+
+// Solid-angle weighted box sums of texels over a lat-long grid and its coarser levels
+// (level k + 1 has ceil(w/2) x ceil(h/2) texels; texel (x, y) is the parent of 2x, 2x+1 and
+// 2y, 2y+1 below it).
+class LatLongPyramid {
+ public:
+  LatLongPyramid(int w, int h) {
+    for (;;) {
+      levels_.push_back({w, h, std::vector<double>(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4)});
+      if (w == 1 && h == 1) break;
+      w = (w + 1) / 2;
+      h = (h + 1) / 2;
+    }
+  }
+  int index_of(Vec3 d) const noexcept {
+    const Level& l = levels_.front();
+    const envmap::LatLongUv uv = envmap::dir_to_latlong(d);
+    const int x = std::clamp(static_cast<int>(uv.u * l.w), 0, l.w - 1);
+    const int y = std::clamp(static_cast<int>(uv.v * l.h), 0, l.h - 1);
+    return y * l.w + x;
+  }
+  void add(int index, double omega, const float* rgb) noexcept {
+    double* s = &levels_.front().sums[static_cast<std::size_t>(index) * 4];
+    for (int c = 0; c < 3; ++c) s[c] += static_cast<double>(rgb[c]) * omega;
+    s[3] += omega;
+  }
+  void build() {
+    for (std::size_t k = 0; k + 1 < levels_.size(); ++k) {
+      const Level& child = levels_[k];
+      Level& parent = levels_[k + 1];
+      for (int y = 0; y < child.h; ++y) {
+        for (int x = 0; x < child.w; ++x) {
+          const double* s = &child.sums[(static_cast<std::size_t>(y) * static_cast<std::size_t>(child.w) +
+                                         static_cast<std::size_t>(x)) * 4];
+          double* p = &parent.sums[(static_cast<std::size_t>(y / 2) * static_cast<std::size_t>(parent.w) +
+                                    static_cast<std::size_t>(x / 2)) * 4];
+          for (int c = 0; c < 4; ++c) p[c] += s[c];
+        }
+      }
+    }
+  }
+  /// Average radiance of texel (x, y), from the finest level that holds a map texel.
+  std::array<double, 3> value(int x, int y) const noexcept {
+    for (const Level& l : levels_) {
+      const double* s = &l.sums[(static_cast<std::size_t>(y) * static_cast<std::size_t>(l.w) +
+                                 static_cast<std::size_t>(x)) * 4];
+      if (s[3] > 0.0) return {s[0] / s[3], s[1] / s[3], s[2] / s[3]};
+      x /= 2;
+      y /= 2;
+    }
+    return {};
+  }
+
+ private:
+  struct Level {
+    int w, h;
+    std::vector<double> sums;  // R, G, B (sum L dOmega), sum dOmega
+  };
+  std::vector<Level> levels_;
+};
+
+double srgb_encode(double t) noexcept {
+  return t <= 0.0031308 ? 12.92 * t : 1.055 * std::pow(t, 1.0 / 2.4) - 0.055;
+}
+
+io::PreviewImage new_image(const std::string& name, const std::string& view, const std::string& quantity,
+                           const std::string& description, int w, int h, bool alpha) {
+  io::PreviewImage im;
+  im.name = name;
+  im.view = view;
+  im.quantity = quantity;
+  im.description = description;
+  im.width = w;
+  im.height = h;
+  im.alpha = alpha;
+  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * (alpha ? 4u : 3u);
+  im.exact.assign(n, 0.0f);
+  im.display.assign(n, 0.0f);
+  return im;
+}
+
+// Finishes the display values of a radiance-like image or a heat map from its exact values.
+void encode(io::PreviewImage& im, double stops) {
+  const std::size_t nch = im.alpha ? 4 : 3;
+  const bool heat = im.quantity == "relative error";
+  im.display_encoding = heat ? kHeatColors : kToneCurve;
+  for (std::size_t p = 0; p < im.exact.size() / nch; ++p) {
+    const float* e = &im.exact[p * nch];
+    float* d = &im.display[p * nch];
+    if (im.alpha && e[3] == 0.0f) continue;
+    if (heat) {
+      const auto rgb = heat_color(std::max({e[0], e[1], e[2]}));
+      for (std::size_t c = 0; c < 3; ++c) d[c] = static_cast<float>(rgb[c]);
+    } else {
+      for (std::size_t c = 0; c < 3; ++c) d[c] = static_cast<float>(tone_map(e[c], stops));
+    }
+    if (im.alpha) d[3] = e[3];
+  }
+}
+
+void check_size(const std::string& option, int value, int lo, int hi, bool even) {
+  if (value < lo || value > hi || (even && value % 2 != 0)) {
+    throw Error(ErrorKind::invalid_argument, option + " must be " + (even ? "an even number " : "") + "from " +
+                                                 std::to_string(lo) + " to " + std::to_string(hi) + ", not " +
+                                                 std::to_string(value));
+  }
+}
+
+}  // namespace
+
+double tone_map(double x, double stops) noexcept {
+  const double v = std::max(0.0, x * std::exp2(stops));
+  return std::clamp(srgb_encode(v / (1.0 + v)), 0.0, 1.0);
+}
+
+std::array<double, 3> heat_color(double relative_error) noexcept {
+  static constexpr std::array<std::array<double, 3>, 5> kStops{{{0, 0, 0}, {0, 0, 1}, {0, 1, 0}, {1, 1, 0}, {1, 0, 0}}};
+  const double l = relative_error > 0.0 ? std::log10(relative_error) : kErrorLog10Min;
+  const double s = std::clamp((l - kErrorLog10Min) / (kErrorLog10Max - kErrorLog10Min), 0.0, 1.0) * 4.0;
+  const auto i = static_cast<std::size_t>(std::min(3.0, std::floor(s)));
+  const double f = s - static_cast<double>(i);
+  std::array<double, 3> out{};
+  for (std::size_t c = 0; c < 3; ++c) out[c] = kStops[i][c] + f * (kStops[i + 1][c] - kStops[i][c]);
+  return out;
+}
+
+PreviewResult make_preview(const MapInput& input, const std::optional<std::string>& sh_path,
+                           const PreviewOptions& options) {
+  check_size("--width", options.width, 8, 16384, true);
+  check_size("--sphere-size", options.sphere_size, 8, 8192, false);
+  const int w = options.width, h = options.width / 2, s = options.sphere_size;
+  const Exec& exec = options.exec;
+
+  std::optional<ShFile> file;
+  if (sh_path) file = read_sh_file(*sh_path);
+  const int lmax = file ? file->coeffs.lmax() : options.lmax;
+
+  LatLongPyramid pyramid(w, h);
+  double grey_sum = 0.0, omega_sum = 0.0;
+  std::vector<int> index;
+  auto observe = [&](int, std::span<const Vec3> base, std::span<const Vec3>, std::span<const double> omega,
+                     std::span<const float> rgb) {
+    index.resize(base.size());
+    constexpr std::size_t kPart = 4096;
+    parallel_for(exec, (base.size() + kPart - 1) / kPart, [&](std::size_t part) {
+      const std::size_t end = std::min(base.size(), (part + 1) * kPart);
+      for (std::size_t i = part * kPart; i < end; ++i) index[i] = pyramid.index_of(base[i]);
+    });
+    for (std::size_t i = 0; i < base.size(); ++i) {
+      if (omega[i] == 0.0) continue;
+      pyramid.add(index[i], omega[i], &rgb[3 * i]);
+      grey_sum += (static_cast<double>(rgb[3 * i]) + rgb[3 * i + 1] + rgb[3 * i + 2]) / 3.0 * omega[i];
+      omega_sum += omega[i];
+    }
+  };
+  MapPass pass = read_map_in_frame(input, lmax, file ? &*file : nullptr, options.max_level, exec, observe);
+  pyramid.build();
+
+  PreviewResult out;
+  out.warnings = pass.projected.warnings;
+  out.notes = pass.projected.notes;
+  if (!file) {
+    ShFile own;
+    own.path = "";
+    own.kind = "radiance";
+    own.format = io::kCoeffFormat;
+    own.coeffs = pass.projected.document.coeffs;
+    own.color_space = pass.projected.document.color_space;
+    file = own;
+  }
+  const FileFunction fn(*file);
+  const Mat3 frame = file->frame();
+
+  io::PreviewDocument& doc = out.document;
+  doc.map = *pass.projected.document.source;
+  doc.color_space = pass.projected.document.color_space;
+  doc.projected = !sh_path;
+  doc.sh_path = file->path;
+  doc.sh_sha256 = file->sha256;
+  doc.sh_format = file->format;
+  doc.sh_kind = file->kind;
+  doc.lmax = lmax;
+  doc.axes = Axes::parse(file->axes).to_string();
+  doc.frame_rotation = file->frame_rotation;
+  doc.map_mean = omega_sum > 0.0 ? grey_sum / omega_sum : 0.0;
+  doc.middle_grey = kMiddleGrey;
+  if (options.exposure) {
+    doc.exposure_stops = *options.exposure;
+    doc.exposure_source = "--exposure";
+  } else {
+    doc.exposure_source = "auto";
+    if (doc.map_mean > 0.0) {
+      doc.exposure_stops = std::log2(kMiddleGrey / doc.map_mean);
+    } else {
+      out.notes.push_back("the map's mean is not positive; exposure 0 stops");
+    }
+  }
+  doc.tone_curve = kToneCurve;
+  doc.error_log10_min = kErrorLog10Min;
+  doc.error_log10_max = kErrorLog10Max;
+  doc.relative_floor = kRelativeFloor;
+  doc.error_colors = kHeatColors;
+  doc.width = w;
+  doc.height = h;
+  doc.sphere_size = s;
+  doc.latlong_view = kLatLongView;
+  doc.sphere_view = kSphereView;
+  doc.reference_columns = pass.reference.leaf_columns();
+  doc.reference_rows = pass.reference.leaf_rows();
+
+  const std::string size = std::to_string(w) + "x" + std::to_string(h);
+  io::PreviewImage map_im = new_image("latlong_map", "latlong", "radiance",
+                                      "the map's radiance, solid-angle weighted box average into " + size, w, h, false);
+  io::PreviewImage rec_im = new_image("latlong_reconstruction", "latlong", "radiance",
+                                      "SH radiance reconstruction f(d), lmax " + std::to_string(lmax), w, h, false);
+  io::PreviewImage irr_im = new_image("latlong_irradiance", "latlong", "irradiance / pi",
+                                      "SH irradiance E(n) / pi (white Lambertian radiance)", w, h, false);
+  io::PreviewImage ref_im = new_image("latlong_irradiance_reference", "latlong", "irradiance / pi",
+                                      "brute-force irradiance E_ref(n) / pi of the map's texels", w, h, false);
+  io::PreviewImage err_im = new_image("latlong_irradiance_error", "latlong", "relative error",
+                                      "|E - E_ref| / max(E_ref, floor * peak), per channel", w, h, false);
+
+  // Lat-long images, a row at a time.
+  std::vector<IrradianceEstimate> ll_ref(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+  std::vector<std::array<double, 3>> ll_sh(ll_ref.size());
+  parallel_for(exec, static_cast<std::size_t>(h), [&](std::size_t yr) {
+    const int y = static_cast<int>(yr);
+    std::vector<double> scratch(static_cast<std::size_t>(fn.scratch_size()));
+    for (int x = 0; x < w; ++x) {
+      const std::size_t p = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
+      const Vec3 d = frame * envmap::latlong_to_dir((x + 0.5) / w, (y + 0.5) / h);
+      const auto m = pyramid.value(x, y);
+      const auto f = fn.stored(d, scratch);
+      ll_sh[p] = fn.irradiance(d, scratch);
+      ll_ref[p] = pass.reference.evaluate(d);
+      for (std::size_t c = 0; c < 3; ++c) {
+        map_im.exact[3 * p + c] = static_cast<float>(m[c]);
+        rec_im.exact[3 * p + c] = static_cast<float>(f[c]);
+        irr_im.exact[3 * p + c] = static_cast<float>(ll_sh[p][c] / kPi);
+        ref_im.exact[3 * p + c] = static_cast<float>(ll_ref[p].value[c] / kPi);
+      }
+    }
+  });
+  std::array<double, 3> peak{};
+  for (const IrradianceEstimate& r : ll_ref) {
+    for (std::size_t c = 0; c < 3; ++c) peak[c] = std::max(peak[c], r.value[c]);
+  }
+  double bound = 0.0;
+  auto relative = [&](const std::array<double, 3>& e, const IrradianceEstimate& r, float* dst) {
+    for (std::size_t c = 0; c < 3; ++c) {
+      const double denom = std::max(r.value[c], kRelativeFloor * peak[c]);
+      const double diff = std::fabs(e[c] - r.value[c]);
+      dst[c] = static_cast<float>(denom > 0.0 ? diff / denom : diff);
+      if (denom > 0.0) bound = std::max(bound, r.bound[c] / denom);
+    }
+  };
+  for (std::size_t p = 0; p < ll_ref.size(); ++p) relative(ll_sh[p], ll_ref[p], &err_im.exact[3 * p]);
+
+  // Spheres: normals of the two views.
+  io::PreviewImage sph_irr = new_image("spheres_irradiance", "spheres", "irradiance / pi",
+                                       "white Lambertian sphere lit by the SH irradiance, E(n) / pi", 2 * s, s, true);
+  io::PreviewImage sph_ref = new_image("spheres_irradiance_reference", "spheres", "irradiance / pi",
+                                       "white Lambertian sphere lit by the map (brute force), E_ref(n) / pi", 2 * s, s,
+                                       true);
+  io::PreviewImage sph_err = new_image("spheres_irradiance_error", "spheres", "relative error",
+                                       "|E - E_ref| / max(E_ref, floor * peak) at the spheres' normals", 2 * s, s, true);
+  std::vector<IrradianceEstimate> sp_ref(static_cast<std::size_t>(2 * s) * static_cast<std::size_t>(s));
+  std::vector<std::array<double, 3>> sp_sh(sp_ref.size());
+  std::vector<char> inside(sp_ref.size(), 0);
+  parallel_for(exec, static_cast<std::size_t>(s), [&](std::size_t jr) {
+    const int j = static_cast<int>(jr);
+    std::vector<double> scratch(static_cast<std::size_t>(fn.scratch_size()));
+    for (int i = 0; i < 2 * s; ++i) {
+      const bool back = i >= s;
+      const int ii = back ? i - s : i;
+      const double u = (2.0 * ii + 1.0 - s) / s, v = (s - 2.0 * j - 1.0) / s;
+      const double r2 = u * u + v * v;
+      if (r2 > 1.0) continue;
+      const double nz = std::sqrt(1.0 - r2);
+      const Vec3 n = back ? Vec3{-u, v, -nz} : Vec3{u, v, nz};
+      const std::size_t p = static_cast<std::size_t>(j) * static_cast<std::size_t>(2 * s) + static_cast<std::size_t>(i);
+      const Vec3 d = frame * n;
+      inside[p] = 1;
+      sp_sh[p] = fn.irradiance(d, scratch);
+      sp_ref[p] = pass.reference.evaluate(d);
+    }
+  });
+  for (std::size_t p = 0; p < sp_ref.size(); ++p) {
+    if (!inside[p]) continue;
+    for (std::size_t c = 0; c < 3; ++c) {
+      sph_irr.exact[4 * p + c] = static_cast<float>(sp_sh[p][c] / kPi);
+      sph_ref.exact[4 * p + c] = static_cast<float>(sp_ref[p].value[c] / kPi);
+    }
+    relative(sp_sh[p], sp_ref[p], &sph_err.exact[4 * p]);
+    sph_irr.exact[4 * p + 3] = sph_ref.exact[4 * p + 3] = sph_err.exact[4 * p + 3] = 1.0f;
+  }
+  doc.reference_bound = bound;
+
+  doc.images.push_back(std::move(map_im));
+  if (fn.radiance()) {
+    doc.images.push_back(std::move(rec_im));
+  } else {
+    out.notes.push_back(file->path + " holds irradiance: no radiance reconstruction image");
+  }
+  for (io::PreviewImage* im : {&irr_im, &ref_im, &err_im, &sph_irr, &sph_ref, &sph_err}) {
+    doc.images.push_back(std::move(*im));
+  }
+  for (io::PreviewImage& im : doc.images) encode(im, doc.exposure_stops);
+  return out;
+}
+
+}  // namespace shbake::bake

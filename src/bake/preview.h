@@ -1,0 +1,82 @@
+// SPDX-License-Identifier: MIT
+// The images of `shbake preview`: the map, its SH reconstruction, SH and brute-force
+// irradiance and the irradiance error, as lat-long images and as lit spheres.
+//
+// Views (all in the base frame, formats/conventions.md "Frame"; a file's own frame is
+// applied to every direction before its SH is evaluated, as in bake/verify.h):
+//  * latlong: W x W/2 texels in the lat-long convention of conventions.md, so the map's
+//    image has the layout of a lat-long input. The map's image is the solid-angle weighted
+//    box average of the map's texels whose centre direction falls in each texel (exact,
+//    streaming, any layout); a preview texel holding no map texel (a map coarser than the
+//    preview) takes the average of the smallest block of 2^k x 2^k preview texels around
+//    it that holds one. Every other image is evaluated at the preview texel centres.
+//  * spheres: 2S x S, two orthographic views of a unit sphere, each S x S: on the left seen
+//    from +Z (camera on the +Z axis looking along -Z, +Y up, +X to the right: pixel
+//    (u, v) in [-1, 1]^2, right and up, has normal (u, v, sqrt(1 - u^2 - v^2))), on the
+//    right seen from -Z (+Y up, -X to the right: normal (-u, v, -sqrt(1 - u^2 - v^2))),
+//    together every normal once. The disks' A is 1, the rest is 0 in every channel. A
+//    white Lambertian sphere shows E(n) / pi, its radiance for albedo 1 (no shadowing).
+//
+// Images (NAME: what each pixel holds, in the working colour space):
+//  latlong_map                  map radiance
+//  latlong_reconstruction       f(d), the SH radiance (radiance files and projections)
+//  latlong_irradiance           E(n) / pi of the SH (with an irradiance file's lights)
+//  latlong_irradiance_reference E_ref(n) / pi, brute force (bake/irradiance_reference.h)
+//  latlong_irradiance_error     |E - E_ref| / max(E_ref, kRelativeFloor * peak) per channel,
+//                               peak = max of E_ref over the lat-long texels
+//  spheres_irradiance, spheres_irradiance_reference, spheres_irradiance_error: the same
+//                               quantities at the spheres' normals
+//
+// Display (PNG): radiance-like images x 2^exposure, then the Reinhard curve x / (1 + x),
+// then the sRGB encoding (IEC 61966-2-1), rounded to 8 bits; negative values show as 0.
+// The exposure is --exposure, else "auto": the map's solid-angle weighted mean of
+// (R + G + B) / 3 maps to kMiddleGrey. Error images are heat maps of the largest channel:
+// log10 of it from kErrorLog10Min to kErrorLog10Max runs black, blue, green, yellow, red
+// (one decade each at the default range), clamped at both ends. EXR files hold the exact
+// values, no exposure, no curve.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bake/project_map.h"
+#include "bake/verify.h"
+#include "core/parallel.h"
+#include "io/preview_files.h"
+
+namespace shbake::bake {
+
+inline constexpr double kMiddleGrey = 0.18;
+inline constexpr double kErrorLog10Min = -4.0;
+inline constexpr double kErrorLog10Max = 0.0;
+
+struct PreviewOptions {
+  int width = 512;        ///< lat-long images are width x width / 2; even, 8 .. 16384
+  int sphere_size = 256;  ///< spheres images are 2 sphere_size x sphere_size; 8 .. 8192
+  int lmax = 2;           ///< without an SH file: degree of the map's own projection
+  std::optional<double> exposure;  ///< stops; unset: auto
+  int max_level = 7;      ///< finest brute-force cell grid (bake/irradiance_reference.h)
+  Exec exec;
+};
+
+struct PreviewResult {
+  io::PreviewDocument document;
+  std::vector<std::string> warnings;
+  std::vector<std::string> notes;
+};
+
+/// Reads the map (as project does) and, if sh_path is set, the SH file (read_sh_file; its
+/// frame and colour spaces as verify checks them), and renders every image. Throws
+/// Error(invalid_argument) for sizes outside the ranges above, and the errors of
+/// read_sh_file and read_map_in_frame.
+PreviewResult make_preview(const MapInput& input, const std::optional<std::string>& sh_path,
+                           const PreviewOptions& options);
+
+/// The display transfer of radiance-like images: sRGB(reinhard(x * 2^stops)), in [0, 1].
+double tone_map(double x, double stops) noexcept;
+
+/// The heat-map colour of a relative error (R, G, B in [0, 1]).
+std::array<double, 3> heat_color(double relative_error) noexcept;
+
+}  // namespace shbake::bake

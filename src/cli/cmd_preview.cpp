@@ -1,0 +1,94 @@
+// SPDX-License-Identifier: MIT
+// shbake preview: PNG and EXR images of a map, its SH and the irradiance error.
+#include <memory>
+#include <optional>
+
+#include "bake/preview.h"
+#include "cli/command.h"
+#include "cli/map_options.h"
+#include "core/error.h"
+#include "io/preview_files.h"
+
+namespace shbake::cli {
+namespace {
+
+struct PreviewArgs {
+  bake::MapInput input;
+  std::optional<std::string> sh_file;
+  bake::PreviewOptions options;
+  bool lmax_given = false;
+  std::string output;
+};
+
+void run_preview(const PreviewArgs& args, const Diagnostics& diag) {
+  if (args.sh_file && args.lmax_given) {
+    throw Error(ErrorKind::invalid_argument,
+                "--lmax applies when the map is projected; " + *args.sh_file + " has its own lmax");
+  }
+  const bake::PreviewResult result = bake::make_preview(args.input, args.sh_file, args.options);
+  for (const auto& n : result.notes) diag.note(n);
+  for (const auto& w : result.warnings) diag.warn(w);
+  io::write_preview(args.output, result.document);
+}
+
+}  // namespace
+
+Command setup_preview(CLI::App& parent) {
+  auto args = std::make_shared<PreviewArgs>();
+  CLI::App* app = parent.add_subcommand(
+      "preview", "PNG and EXR images of a map, its SH reconstruction, the irradiance and its error");
+  app->add_option_function<std::vector<std::string>>(
+         "INPUT",
+         [args](const std::vector<std::string>& files) {
+           if (files.empty() || files.size() > 7 || files.size() == 3 || files.size() == 4 || files.size() == 5) {
+             throw CLI::ValidationError("INPUT", "give the map (one image, or six face images), then optionally "
+                                                 "a coefficient or irradiance JSON");
+           }
+           std::vector<std::string> map = files;
+           args->sh_file.reset();
+           if (files.size() == 2 || files.size() == 7) {
+             args->sh_file = map.back();
+             map.pop_back();
+           }
+           args->input.path = map.front();
+           args->input.face_paths.clear();
+           if (map.size() == 6) args->input.face_paths = map;
+         },
+         "The environment map (or six face images, or a name holding {face}), then optionally the "
+         "coefficient (kind radiance) or irradiance JSON; without it the map is projected")
+      ->required()
+      ->expected(1, 7)
+      ->type_name("MAP... [FILE]");
+  app->add_option("-o,--output", args->output, "Folder for the images and preview.json (created if missing)")
+      ->required()
+      ->type_name("DIR");
+  app->add_option_function<int>(
+         "--lmax",
+         [args](int v) {
+           args->options.lmax = v;
+           args->lmax_given = true;
+         },
+         "Without a coefficient file: the degree of the map's own projection")
+      ->check(CLI::Range(0, sh::kMaxLmax))
+      ->default_str("2");
+  app->add_option("--width", args->options.width, "Width of the lat-long images (height is half of it)")
+      ->check(CLI::Range(8, 16384))
+      ->default_str(std::to_string(args->options.width));
+  app->add_option("--sphere-size", args->options.sphere_size,
+                  "Size of each sphere view; the sphere images are twice as wide")
+      ->check(CLI::Range(8, 8192))
+      ->default_str(std::to_string(args->options.sphere_size));
+  app->add_option_function<double>(
+         "--exposure", [args](double v) { args->options.exposure = v; },
+         "Exposure of the PNG images in stops (default: the map's mean maps to 0.18)")
+      ->type_name("STOPS");
+  app->add_option("--reference-level", args->options.max_level,
+                  "Finest cell grid of the brute-force irradiance, 2^(k+1) x 2^k cells")
+      ->check(CLI::Range(0, bake::kMaxReferenceLevel))
+      ->default_str(std::to_string(args->options.max_level));
+  add_map_input_options(*app, args->input);
+  add_exec_options(*app, args->options.exec);
+  return {app, [args](const Diagnostics& diag) { run_preview(*args, diag); }};
+}
+
+}  // namespace shbake::cli

@@ -1,0 +1,134 @@
+// SPDX-License-Identifier: MIT
+#include "io/preview_files.h"
+
+#include <cstdio>
+#include <filesystem>
+
+#include "core/error.h"
+#include "core/version.h"
+#include "io/json_text.h"
+#include "io/output_set.h"
+#include "io/records.h"
+
+namespace shbake::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string shortest(double v) { return Json(v).dump(); }
+
+bool radiance_like(const PreviewImage& im) { return im.quantity != "relative error"; }
+
+std::vector<std::pair<std::string, std::string>> metadata(const PreviewDocument& doc, const PreviewImage& im,
+                                                          bool png) {
+  std::vector<std::pair<std::string, std::string>> m;
+  m.emplace_back("ImageDescription", im.description);
+  m.emplace_back("Software", std::string(kToolName) + " " + kToolVersion);
+  m.emplace_back("shbake:quantity", im.quantity);
+  m.emplace_back("shbake:view", im.view);
+  if (radiance_like(im)) m.emplace_back("shbake:exposure_stops", shortest(doc.exposure_stops));
+  m.emplace_back("shbake:display", png ? im.display_encoding : "none: exact linear values");
+  if (radiance_like(im)) m.emplace_back("shbake:working_colorspace", doc.color_space.working);
+  return m;
+}
+
+}  // namespace
+
+std::string format_preview_json(const PreviewDocument& doc) {
+  Json j;
+  j["format"] = kPreviewFormat;
+  j["schema_version"] = kPreviewSchemaVersion;
+  j["map"] = source_json(doc.map);
+  j["color_space"] = color_space_json(doc.color_space);
+  Json sh;
+  sh["projected"] = doc.projected;
+  if (!doc.projected) {
+    sh["path"] = portable_path(doc.sh_path);
+    sh["sha256"] = doc.sh_sha256;
+    sh["format"] = doc.sh_format;
+  }
+  sh["kind"] = doc.sh_kind;
+  sh["lmax"] = doc.lmax;
+  sh["convention"] = convention_json(doc.axes, doc.frame_rotation);
+  j["sh"] = std::move(sh);
+  Json exposure;
+  exposure["stops"] = finite_number(doc.exposure_stops, "exposure");
+  exposure["source"] = doc.exposure_source;
+  exposure["map_mean"] = finite_number(doc.map_mean, "map mean");
+  exposure["middle_grey"] = finite_number(doc.middle_grey, "middle grey");
+  exposure["tone_curve"] = doc.tone_curve;
+  j["exposure"] = std::move(exposure);
+  Json heat;
+  heat["quantity"] = "max over R, G, B of |E - E_ref| / max(E_ref, relative_floor * peak)";
+  heat["relative_floor"] = finite_number(doc.relative_floor, "relative floor");
+  heat["log10_min"] = finite_number(doc.error_log10_min, "heat map range");
+  heat["log10_max"] = finite_number(doc.error_log10_max, "heat map range");
+  heat["colors"] = doc.error_colors;
+  j["error_scale"] = std::move(heat);
+  Json views;
+  views["latlong"] = doc.latlong_view;
+  views["latlong_size"] = Json::array({doc.width, doc.height});
+  views["spheres"] = doc.sphere_view;
+  views["sphere_size"] = doc.sphere_size;
+  j["views"] = std::move(views);
+  Json ref;
+  ref["columns"] = doc.reference_columns;
+  ref["rows"] = doc.reference_rows;
+  ref["bound_relative"] = finite_number(doc.reference_bound, "reference bound");
+  j["reference"] = std::move(ref);
+  Json images = Json::array();
+  for (const PreviewImage& im : doc.images) {
+    Json i;
+    i["name"] = im.name;
+    i["png"] = im.name + ".png";
+    i["exr"] = im.name + ".exr";
+    i["view"] = im.view;
+    i["quantity"] = im.quantity;
+    i["description"] = im.description;
+    i["width"] = im.width;
+    i["height"] = im.height;
+    i["channels"] = im.alpha ? Json::array({"R", "G", "B", "A"}) : Json::array({"R", "G", "B"});
+    i["display"] = im.display_encoding;
+    images.push_back(std::move(i));
+  }
+  j["images"] = std::move(images);
+  j["tool"] = tool_json();
+  return to_json_text(j);
+}
+
+void write_preview(const std::string& dir, const PreviewDocument& doc) {
+  const fs::path folder(dir);
+  std::error_code ec;
+  const bool existed = fs::exists(folder, ec);
+  if (existed && !fs::is_directory(folder, ec)) {
+    throw Error(ErrorKind::io, dir + ": cannot write output: not a folder");
+  }
+  if (!existed && !fs::create_directories(folder, ec)) {
+    throw Error(ErrorKind::io, dir + ": cannot write output: creating the folder: " + ec.message());
+  }
+  try {
+    OutputSet set;
+    for (const PreviewImage& im : doc.images) {
+      ImageData data;
+      data.width = im.width;
+      data.height = im.height;
+      data.channels = im.alpha ? std::vector<std::string>{"R", "G", "B", "A"} : std::vector<std::string>{"R", "G", "B"};
+      data.encoding = ImageEncoding::exr_float;
+      data.pixels = im.exact;
+      data.metadata = metadata(doc, im, false);
+      set.add_image((folder / (im.name + ".exr")).string(), data);
+      data.encoding = ImageEncoding::png8;
+      data.pixels = im.display;
+      data.metadata = metadata(doc, im, true);
+      data.color_space = "sRGB";
+      set.add_image((folder / (im.name + ".png")).string(), data);
+    }
+    set.add_text((folder / kPreviewIndexName).string(), format_preview_json(doc));
+    set.commit();
+  } catch (...) {
+    if (!existed) fs::remove(folder, ec);  // only if still empty
+    throw;
+  }
+}
+
+}  // namespace shbake::io
