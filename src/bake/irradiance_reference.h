@@ -26,9 +26,10 @@
 //    middle of that interval, with half its width times A as the bound. Otherwise (mixed
 //    signs) it contributes F k(mu) with the bound A max(k(hi) - k(mu), k(mu) - k(lo)).
 // So the value differs from the texel sum by at most `bound` (plus rounding of double
-// sums); only leaves crossing the great circle n . d = 0 contribute to the bound, about
-// 4 pi h^2 / 8 of the map's mean radiance for cells of angular size h. The cost per normal
-// is the number of cells met on the way down, O(2^leaf_level), not O(texels).
+// sums); only finest cells crossing the great circle n . d = 0 contribute to it. Measured:
+// 1.3e-4 of E at level 8 on the 1024 x 512 studio sample (four texels a cell), 2.4e-5
+// actual (tests/unit/bake/irradiance_reference_test.cpp). The cost per normal is the number
+// of cells met on the way down, O(2^leaf_level), not O(texels).
 //
 // Determinism: texels are added to cells in the order given (the map's row order); cell
 // indices are computed on fixed parts in parallel, the sums on the calling thread; each
@@ -45,8 +46,9 @@
 
 namespace shbake::bake {
 
-/// Finest level accepted: 2^(k+1) x 2^k leaves, 176 bytes each (k = 10: 370 MB).
-inline constexpr int kMaxReferenceLevel = 10;
+/// Finest level accepted: 2^(k+1) x 2^k leaves. Memory is 235 bytes per leaf once built
+/// (every level), 410 while building: k = 8 takes 31 MB (60 MB peak), k = 9 four times that.
+inline constexpr int kMaxReferenceLevel = 9;
 
 struct IrradianceEstimate {
   std::array<double, 3> value{};  ///< E_c(n), channels R, G, B

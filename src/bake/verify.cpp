@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "core/axes.h"
@@ -334,9 +335,12 @@ VerifyResult verify_map(const MapInput& input, const std::string& sh_path, const
 
   const double worst = std::max({e.max_relative[0], e.max_relative[1], e.max_relative[2]});
   if (e.reference_bound > 0.1 * worst && e.reference_bound > 1e-12) {
-    out.warnings.push_back("the brute-force reference is accurate to " + std::to_string(e.reference_bound) +
-                           " relative, not far below the measured error; raise --reference-level for a "
-                           "sharper figure");
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "the brute-force reference is only known to %.2g relative, not far below the measured error "
+                  "%.2g; raise --reference-level for a sharper figure",
+                  e.reference_bound, worst);
+    out.warnings.push_back(buf);
   }
   return out;
 }

@@ -219,7 +219,7 @@ TEST_CASE("preview of a band-limited map: reconstruction equals the map, irradia
   }
 }
 
-TEST_CASE("preview without a coefficient file projects the map; irradiance files have no reconstruction",
+TEST_CASE("preview without a coefficient file projects the map, and irradiance files have no reconstruction",
           "[cli][preview]") {
   t::TempDir dir;
   const std::string map = t::source_dir() + "/data/sample/studio.exr";
