@@ -12,6 +12,8 @@ namespace shbake::bake {
 namespace {
 
 constexpr std::size_t kAddPart = 4096;  // texels per part of the parallel cell-index pass
+constexpr std::size_t kNormalPart = 256;  // normals per part of the parallel evaluation
+constexpr int kOrderRows = 64;            // the grid whose serpentine order sorts normals
 
 double clamped(double x) noexcept { return x > 0.0 ? x : 0.0; }
 
@@ -22,7 +24,8 @@ IrradianceReference::IrradianceReference(int leaf_level) : leaf_level_(leaf_leve
     throw Error(ErrorKind::invalid_argument, "brute-force irradiance: cell level " + std::to_string(leaf_level) +
                                                  " is outside 0.." + std::to_string(kMaxReferenceLevel));
   }
-  leaves_.resize(static_cast<std::size_t>(leaf_columns()) * static_cast<std::size_t>(leaf_rows()));
+  levels_.resize(static_cast<std::size_t>(leaf_level + 1));
+  levels_.back().resize(static_cast<std::size_t>(leaf_columns()) * static_cast<std::size_t>(leaf_rows()));
 }
 
 int IrradianceReference::level_for(std::int64_t texels, int max_level) noexcept {
@@ -49,73 +52,60 @@ void IrradianceReference::add(std::span<const Vec3> dirs, std::span<const double
     const std::size_t end = std::min(n, (part + 1) * kAddPart);
     for (std::size_t i = part * kAddPart; i < end; ++i) scratch_cells_[i] = cell_of(dirs[i]);
   });
+  std::vector<Node>& leaves = levels_.back();
   for (std::size_t i = 0; i < n; ++i) {
     const double w = omega[i];
     if (w == 0.0) continue;
-    Cell& cell = leaves_[static_cast<std::size_t>(scratch_cells_[i])];
+    Node& cell = leaves[static_cast<std::size_t>(scratch_cells_[i])];
     const Vec3 d = dirs[i];
-    for (int a = 0; a < 3; ++a) {
-      const auto ua = static_cast<std::size_t>(a);
-      cell.box_lo[ua] = std::min(cell.box_lo[ua], d[a]);
-      cell.box_hi[ua] = std::max(cell.box_hi[ua], d[a]);
-    }
+    cell.a = {std::min(cell.a.x, d.x), std::min(cell.a.y, d.y), std::min(cell.a.z, d.z)};
+    cell.b = {std::max(cell.b.x, d.x), std::max(cell.b.y, d.y), std::max(cell.b.z, d.z)};
     for (std::size_t c = 0; c < 3; ++c) {
       const double f = static_cast<double>(rgb[3 * i + c]) * w;
       cell.flux[c] += f;
       cell.abs_flux[c] += std::fabs(f);
       cell.moment[c] = cell.moment[c] + f * d;
     }
-    ++cell.texels;
+    cell.occupied = true;
     ++texels_;
   }
 }
 
 void IrradianceReference::finish() {
   if (finished_) return;
-  // Leaves, then each coarser level from the one below: boxes are unions, sums are sums.
-  std::vector<Cell> cells = std::move(leaves_);
-  leaves_.clear();
-  levels_.assign(static_cast<std::size_t>(leaf_level_ + 1), {});
+  // From the leaves up: a parent's box is the union of its children's, its sums are sums.
+  // Each level's boxes become centre and half extent once its parents are built.
   for (int k = leaf_level_; k >= 0; --k) {
-    const int rows = 1 << k, cols = 2 << k;
-    if (k < leaf_level_) {
-      std::vector<Cell> parents(static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols));
-      const int child_cols = cols * 2;
+    std::vector<Node>& cells = levels_[static_cast<std::size_t>(k)];
+    if (k > 0) {
+      std::vector<Node>& parents = levels_[static_cast<std::size_t>(k - 1)];
+      const int rows = 1 << (k - 1), cols = 2 << (k - 1);
+      parents.assign(static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols), Node{});
       for (int r = 0; r < rows; ++r) {
         for (int c = 0; c < cols; ++c) {
-          Cell& p = parents[static_cast<std::size_t>(r * cols + c)];
+          Node& p = parents[static_cast<std::size_t>(r * cols + c)];
           for (int dr = 0; dr < 2; ++dr) {
             for (int dc = 0; dc < 2; ++dc) {
-              const Cell& ch = cells[static_cast<std::size_t>((2 * r + dr) * child_cols + 2 * c + dc)];
-              if (ch.texels == 0) continue;
+              const Node& ch = cells[static_cast<std::size_t>((2 * r + dr) * 2 * cols + 2 * c + dc)];
+              if (!ch.occupied) continue;
+              p.a = {std::min(p.a.x, ch.a.x), std::min(p.a.y, ch.a.y), std::min(p.a.z, ch.a.z)};
+              p.b = {std::max(p.b.x, ch.b.x), std::max(p.b.y, ch.b.y), std::max(p.b.z, ch.b.z)};
               for (std::size_t a = 0; a < 3; ++a) {
-                p.box_lo[a] = std::min(p.box_lo[a], ch.box_lo[a]);
-                p.box_hi[a] = std::max(p.box_hi[a], ch.box_hi[a]);
                 p.flux[a] += ch.flux[a];
                 p.abs_flux[a] += ch.abs_flux[a];
                 p.moment[a] = p.moment[a] + ch.moment[a];
               }
-              p.texels += ch.texels;
+              p.occupied = true;
             }
           }
         }
       }
-      cells = std::move(parents);
     }
-    std::vector<Node>& nodes = levels_[static_cast<std::size_t>(k)];
-    nodes.resize(cells.size());
-    for (std::size_t i = 0; i < cells.size(); ++i) {
-      const Cell& c = cells[i];
-      Node& node = nodes[i];
-      node.occupied = c.texels > 0;
+    for (Node& node : cells) {
       if (!node.occupied) continue;
-      node.centre = {0.5 * (c.box_lo[0] + c.box_hi[0]), 0.5 * (c.box_lo[1] + c.box_hi[1]),
-                     0.5 * (c.box_lo[2] + c.box_hi[2])};
-      node.half = {0.5 * (c.box_hi[0] - c.box_lo[0]), 0.5 * (c.box_hi[1] - c.box_lo[1]),
-                   0.5 * (c.box_hi[2] - c.box_lo[2])};
-      node.flux = c.flux;
-      node.abs_flux = c.abs_flux;
-      node.moment = c.moment;
+      const Vec3 lo = node.a, hi = node.b;
+      node.a = 0.5 * (lo + hi);
+      node.b = 0.5 * (hi - lo);
     }
   }
   scratch_cells_ = {};
@@ -123,9 +113,6 @@ void IrradianceReference::finish() {
 }
 
 std::int64_t IrradianceReference::occupied_leaves() const noexcept {
-  if (!finished_) {
-    return std::count_if(leaves_.begin(), leaves_.end(), [](const Cell& c) { return c.texels > 0; });
-  }
   const auto& leaves = levels_.back();
   return std::count_if(leaves.begin(), leaves.end(), [](const Node& c) { return c.occupied; });
 }
@@ -134,8 +121,8 @@ void IrradianceReference::visit(int level, int row, int col, Vec3 n, IrradianceE
   const int cols = 2 << level;
   const Node& node = levels_[static_cast<std::size_t>(level)][static_cast<std::size_t>(row * cols + col)];
   if (!node.occupied) return;
-  const double s = dot(n, node.centre);
-  const double r = std::fabs(n.x) * node.half.x + std::fabs(n.y) * node.half.y + std::fabs(n.z) * node.half.z;
+  const double s = dot(n, node.a);  // box centre and half extent
+  const double r = std::fabs(n.x) * node.b.x + std::fabs(n.y) * node.b.y + std::fabs(n.z) * node.b.z;
   const double lo = s - r, hi = s + r;
   if (hi <= 0.0) return;
   if (lo >= 0.0) {
@@ -175,6 +162,26 @@ IrradianceEstimate IrradianceReference::evaluate(Vec3 n) const noexcept {
   visit(0, 0, 0, n, out);
   visit(0, 0, 1, n, out);
   return out;
+}
+
+void IrradianceReference::evaluate(std::span<const Vec3> normals, std::span<IrradianceEstimate> out,
+                                   const Exec& exec) const {
+  // Serpentine order over a kOrderRows x 2 kOrderRows lat-long grid: consecutive normals
+  // are neighbours on the sphere.
+  std::vector<std::pair<int, std::size_t>> order(normals.size());
+  for (std::size_t i = 0; i < normals.size(); ++i) {
+    const Vec3 n = normals[i];
+    const double theta = std::atan2(std::hypot(n.x, n.y), n.z), phi = std::atan2(n.y, n.x);
+    const int r = std::clamp(static_cast<int>(theta / kPi * kOrderRows), 0, kOrderRows - 1);
+    int c = std::clamp(static_cast<int>((phi + kPi) / kTwoPi * 2 * kOrderRows), 0, 2 * kOrderRows - 1);
+    if (r % 2 == 1) c = 2 * kOrderRows - 1 - c;
+    order[i] = {r * 2 * kOrderRows + c, i};
+  }
+  std::sort(order.begin(), order.end());
+  parallel_for(exec, (order.size() + kNormalPart - 1) / kNormalPart, [&](std::size_t part) {
+    const std::size_t end = std::min(order.size(), (part + 1) * kNormalPart);
+    for (std::size_t k = part * kNormalPart; k < end; ++k) out[order[k].second] = evaluate(normals[order[k].second]);
+  });
 }
 
 }  // namespace shbake::bake

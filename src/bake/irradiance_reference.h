@@ -46,8 +46,8 @@
 
 namespace shbake::bake {
 
-/// Finest level accepted: 2^(k+1) x 2^k leaves. Memory is 235 bytes per leaf once built
-/// (every level), 410 while building: k = 8 takes 31 MB (60 MB peak), k = 9 four times that.
+/// Finest level accepted: 2^(k+1) x 2^k leaves. Memory is 235 bytes per leaf (176 per cell
+/// of every level): k = 8 takes 31 MB, k = 9 123 MB.
 inline constexpr int kMaxReferenceLevel = 9;
 
 struct IrradianceEstimate {
@@ -79,6 +79,12 @@ class IrradianceReference {
   /// The irradiance at unit normal n and its error bound. Precondition: finished.
   IrradianceEstimate evaluate(Vec3 n) const noexcept;
 
+  /// evaluate() for every normal (out[i] for normals[i]), spread over exec's threads.
+  /// Normals are visited in an order that keeps neighbours together, so that the cells
+  /// near one normal's horizon are still in cache for the next; each value is the same as
+  /// evaluate() gives. Precondition: out.size() == normals.size(); finished.
+  void evaluate(std::span<const Vec3> normals, std::span<IrradianceEstimate> out, const Exec& exec) const;
+
   int leaf_level() const noexcept { return leaf_level_; }
   int leaf_columns() const noexcept { return 2 << leaf_level_; }
   int leaf_rows() const noexcept { return 1 << leaf_level_; }
@@ -87,21 +93,14 @@ class IrradianceReference {
   std::int64_t occupied_leaves() const noexcept;
 
  private:
-  struct Cell {
-    std::array<double, 3> box_lo{1e300, 1e300, 1e300};
-    std::array<double, 3> box_hi{-1e300, -1e300, -1e300};
+  // One cell. While texels are added, `a` and `b` hold the lower and upper corners of the
+  // box of directions; finish() turns them into its centre and half extent.
+  struct Node {
+    Vec3 a{1e300, 1e300, 1e300};
+    Vec3 b{-1e300, -1e300, -1e300};
     std::array<double, 3> flux{};
     std::array<double, 3> abs_flux{};
     std::array<Vec3, 3> moment{};  ///< per channel: sum L dOmega d
-    std::int64_t texels = 0;
-  };
-  // Evaluation form of a cell: box centre and half extent.
-  struct Node {
-    Vec3 centre;
-    Vec3 half;
-    std::array<double, 3> flux{};
-    std::array<double, 3> abs_flux{};
-    std::array<Vec3, 3> moment{};
     bool occupied = false;
   };
 
@@ -109,7 +108,6 @@ class IrradianceReference {
   void visit(int level, int row, int col, Vec3 n, IrradianceEstimate& out) const noexcept;
 
   int leaf_level_;
-  std::vector<Cell> leaves_;
   std::vector<std::vector<Node>> levels_;  // levels_[k]: 2^k rows of 2^(k+1) cells
   std::vector<int> scratch_cells_;
   std::int64_t texels_ = 0;

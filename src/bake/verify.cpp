@@ -281,13 +281,11 @@ VerifyResult verify_map(const MapInput& input, const std::string& sh_path, const
   const std::vector<Vec3> normals = fibonacci_sphere(options.normals);
   std::vector<IrradianceEstimate> ref(normals.size());
   std::vector<std::array<double, 3>> sh_e(normals.size());
+  pass.reference.evaluate(normals, ref, options.exec);
   parallel_for(options.exec, (normals.size() + kNormalPart - 1) / kNormalPart, [&](std::size_t part) {
     std::vector<double> scratch(static_cast<std::size_t>(fn.scratch_size()));
     const std::size_t end = std::min(normals.size(), (part + 1) * kNormalPart);
-    for (std::size_t k = part * kNormalPart; k < end; ++k) {
-      ref[k] = pass.reference.evaluate(normals[k]);
-      sh_e[k] = fn.irradiance(normals[k], scratch);
-    }
+    for (std::size_t k = part * kNormalPart; k < end; ++k) sh_e[k] = fn.irradiance(normals[k], scratch);
   });
   io::IrradianceErrorRecord& e = doc.irradiance;
   e.normals = options.normals;

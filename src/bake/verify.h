@@ -127,7 +127,7 @@ std::vector<Vec3> fibonacci_sphere(int count);
 
 struct VerifyOptions {
   int normals = 16384;  ///< Fibonacci normals of the irradiance comparison
-  int max_level = 8;    ///< finest brute-force cell grid: 2^(k+1) x 2^k (512 x 256)
+  int max_level = 9;    ///< finest brute-force cell grid: 2^(k+1) x 2^k (1024 x 512)
   Exec exec;
 };
 
