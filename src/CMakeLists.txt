@@ -52,6 +52,9 @@ add_library(shbake_core STATIC
   io/run_report.cpp
   io/image_reader.cpp
   io/info_report.cpp
+  io/verify_report.cpp
+  io/image_encode.cpp
+  io/preview_files.cpp
   bake/inspect_map.cpp
   bake/layout_choice.cpp
   io/merl_file.cpp
@@ -62,6 +65,9 @@ add_library(shbake_core STATIC
   bake/rotate_coeffs.cpp
   bake/rotation_table.cpp
   bake/irradiance.cpp
+  bake/irradiance_reference.cpp
+  bake/verify.cpp
+  bake/preview.cpp
   targets/frame.cpp
   targets/targets.cpp
 )
@@ -86,6 +92,8 @@ add_executable(shbake
   cli/completion.cpp
   cli/output_options.cpp
   cli/run_command.cpp
+  cli/cmd_verify.cpp
+  cli/cmd_preview.cpp
 )
 target_link_libraries(shbake PRIVATE shbake_core shbake_warnings shbake_fp CLI11::CLI11)
 shbake_sanitize(shbake)

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,12 @@ struct Diagnostics {
   void info(const std::string& message) const;
 };
 
+/// Thrown by a command when a check the user asked for fails (verify --max-error) after its
+/// output is written: main prints the message and exits with ExitCode::check_failed.
+struct CheckFailed : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 struct Command {
   CLI::App* app = nullptr;
   std::function<void(const Diagnostics&)> run;
@@ -39,5 +46,7 @@ Command setup_info(CLI::App& parent);
 Command setup_irradiance(CLI::App& parent);
 Command setup_brdf(CLI::App& parent);
 Command setup_completion(CLI::App& parent);
+Command setup_verify(CLI::App& parent);
+Command setup_preview(CLI::App& parent);
 
 }  // namespace shbake::cli

@@ -61,6 +61,8 @@ std::optional<Failure> attempt(F&& f) {
     return std::nullopt;
   } catch (const Error& e) {
     return Failure{exit_code_for(e.kind()), e.what()};
+  } catch (const CheckFailed& e) {
+    return Failure{ExitCode::check_failed, e.what()};
   } catch (const std::bad_alloc&) {
     return Failure{ExitCode::limit, "out of memory"};
   } catch (const std::exception& e) {

@@ -240,4 +240,21 @@ std::vector<WriteOutcome> write_files_atomically(std::span<const OutputFile> fil
   return outcomes;
 }
 
+bool create_output_folder(const std::string& dir) {
+  std::error_code ec;
+  if (fs::exists(dir, ec)) {
+    if (!fs::is_directory(dir, ec)) throw Error(ErrorKind::io, dir + ": cannot write output: not a folder");
+    return false;
+  }
+  if (!fs::create_directories(dir, ec) && ec) {
+    throw Error(ErrorKind::io, dir + ": cannot write output: creating the folder: " + ec.message());
+  }
+  return true;
+}
+
+void remove_empty_folder(const std::string& dir) noexcept {
+  std::error_code ec;
+  if (fs::is_directory(dir, ec) && fs::is_empty(dir, ec)) fs::remove(dir, ec);
+}
+
 }  // namespace shbake::io

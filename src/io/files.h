@@ -63,6 +63,14 @@ enum class WriteOutcome {
 WriteOutcome write_file_atomically(const std::string& path, std::string_view bytes,
                                    const WriteOptions& options);
 
+/// Makes `dir` (and its parents) a folder for outputs: true if it had to be created, false
+/// if it was one already. Throws Error(io) if it is something else or cannot be created.
+bool create_output_folder(const std::string& dir);
+
+/// Removes `dir` if it is an empty folder (undoing create_output_folder after a failure);
+/// never throws.
+void remove_empty_folder(const std::string& dir) noexcept;
+
 /// One file of a group written together.
 struct OutputFile {
   std::string path;   ///< a file path ("-" is refused: a group cannot share stdout)

@@ -179,6 +179,33 @@ TEST_CASE("irradiance and brdf depfiles: every output, -o first, and what they r
   CHECK(fs::last_write_time(dir.file("lam.json")) == json_time);
 }
 
+TEST_CASE("verify and preview depfiles: the report or every image, and both inputs",
+          "[cli][depfile]") {
+  t::TempDir dir;
+  const std::string d = plain_dir(dir);
+  REQUIRE(t::run_shbake({"project", sample_map(), "-o", dir.file("l.json")}).exit_code == 0);
+  t::RunResult r = t::run_shbake({"verify", sample_map(), dir.file("l.json"), "--normals", "500",
+                                  "-o", dir.file("v.txt"), "--depfile", dir.file("v.d")});
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK(t::read_bytes(dir.file("v.d")) == d + "/v.txt: \\\n  " + sample_map() + " \\\n  " + d +
+                                              "/l.json\n" + sample_map() + ":\n" + d + "/l.json:\n");
+  r = t::run_shbake({"preview", sample_map(), dir.file("l.json"), "-o", dir.file("p"), "--width", "64",
+                     "--sphere-size", "17", "--depfile", dir.file("p.d"), "--report", dir.file("p.json")});
+  REQUIRE(r.exit_code == 0);
+  const std::string dep = t::read_bytes(dir.file("p.d"));
+  const std::string first = dep.substr(0, dep.find(' '));
+  CHECK(first == d + "/p/preview.json");  // the index is the build target Ninja sees first
+  const Json rep = Json::parse(t::read_bytes(dir.file("p.json")));
+  const std::string targets = " " + dep.substr(0, dep.find(':')) + " ";
+  std::size_t files = 0;
+  for (const auto& e : fs::directory_iterator(dir.file("p"))) {
+    ++files;
+    CHECK(targets.find(" " + e.path().string() + " ") != std::string::npos);  // every file is a target
+  }
+  CHECK(rep["outputs"].size() == files);
+}
+
 TEST_CASE("depfiles refuse unrepresentable paths before doing any work", "[cli][depfile]") {
   t::TempDir dir;
   SECTION("an output named a=b.json") {
