@@ -53,6 +53,11 @@ add_library(shbake_core STATIC
   bake/inspect_map.cpp
   bake/layout_choice.cpp
   io/merl_file.cpp
+  io/manifest_json.cpp
+  io/bake_record.cpp
+  io/bake_plan.cpp
+  bake/manifest_plan.cpp
+  bake/manifest_bake.cpp
   bake/brdf_texture.cpp
   bake/project_map.cpp
   bake/rotate_coeffs.cpp
@@ -79,6 +84,8 @@ add_executable(shbake
   cli/cmd_info.cpp
   cli/cmd_irradiance.cpp
   cli/cmd_completion.cpp
+  cli/cmd_bake.cpp
+  cli/progress.cpp
   cli/completion.cpp
   cli/output_options.cpp
   cli/run_command.cpp

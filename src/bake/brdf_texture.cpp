@@ -55,9 +55,10 @@ brdf::Material make_material(const MaterialSpec& s) {
   throw Error(ErrorKind::internal, "make_material: unknown model");
 }
 
-BrdfTextureResult bake_brdf_texture(const brdf::Material& material, const BrdfTextureJob& job) {
-  const bool iso = job.form == io::TextureForm::isotropic;
-  if (iso) {
+namespace {
+
+void check_job(const BrdfTextureJob& job) {
+  if (job.form == io::TextureForm::isotropic) {
     require(job.resolution >= 2 && job.resolution <= 65536,
             "isotropic table size " + std::to_string(job.resolution) +
                 " is out of range (expected 2..65536)");
@@ -72,7 +73,32 @@ BrdfTextureResult bake_brdf_texture(const brdf::Material& material, const BrdfTe
     require(*job.lmax >= 0 && *job.lmax <= kMaxTextureLmax,
             "lmax " + std::to_string(*job.lmax) + " is out of range (expected 0..64)");
   }
+}
 
+}  // namespace
+
+brdf::DegreeChoice choose_texture_lmax(const brdf::Material& material, const BrdfTextureJob& job) {
+  check_job(job);
+  require(job.max_error_angle > 0.0 && job.max_error_angle <= 90.0,
+          "max error angle " + std::to_string(job.max_error_angle) +
+              " is out of range (expected (0, 90] degrees)");
+  const std::vector<Vec3> all = job.form == io::TextureForm::isotropic
+                                    ? brdf::isotropic_directions(job.resolution)
+                                    : brdf::paraboloid_radial_directions(job.resolution);
+  std::vector<Vec3> samples;
+  const double min_z = std::cos(job.max_error_angle * kPi / 180.0) - 1e-12;
+  for (const Vec3 d : all) {
+    if (d.z >= min_z) samples.push_back(d);
+  }
+  require(!samples.empty(), "no texel lies within --max-error-angle " +
+                                std::to_string(job.max_error_angle) + " of the normal");
+  const brdf::DegreeOptions d{job.max_error, job.max_lmax, job.quadrature, job.exec};
+  return brdf::choose_lmax(material, samples, d);
+}
+
+BrdfTextureResult bake_brdf_texture(const brdf::Material& material, const BrdfTextureJob& job) {
+  check_job(job);
+  const bool iso = job.form == io::TextureForm::isotropic;
   BrdfTextureResult result;
   io::DegreeRecord degree;
   degree.max_lmax = job.max_lmax;
@@ -80,20 +106,7 @@ BrdfTextureResult bake_brdf_texture(const brdf::Material& material, const BrdfTe
     result.lmax = *job.lmax;
     degree.source = "lmax";
   } else {
-    require(job.max_error_angle > 0.0 && job.max_error_angle <= 90.0,
-            "max error angle " + std::to_string(job.max_error_angle) +
-                " is out of range (expected (0, 90] degrees)");
-    const std::vector<Vec3> all = iso ? brdf::isotropic_directions(job.resolution)
-                                      : brdf::paraboloid_radial_directions(job.resolution);
-    std::vector<Vec3> samples;
-    const double min_z = std::cos(job.max_error_angle * kPi / 180.0) - 1e-12;
-    for (const Vec3 d : all) {
-      if (d.z >= min_z) samples.push_back(d);
-    }
-    require(!samples.empty(), "no texel lies within --max-error-angle " +
-                                  std::to_string(job.max_error_angle) + " of the normal");
-    brdf::DegreeOptions d{job.max_error, job.max_lmax, job.quadrature, job.exec};
-    result.choice = brdf::choose_lmax(material, samples, d);
+    result.choice = job.choice ? *job.choice : choose_texture_lmax(material, job);
     result.lmax = result.choice->lmax;
     degree.source = "max-error";
     degree.max_error = job.max_error;

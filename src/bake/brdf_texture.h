@@ -50,6 +50,9 @@ struct BrdfTextureJob {
   std::string output;          ///< the .exr
   std::string sidecar;         ///< the .json
   Exec exec;
+  /// A degree choice already made for this material and job by choose_texture_lmax (scene
+  /// plans make it first to size the lighting); bake_brdf_texture then skips the search.
+  std::optional<brdf::DegreeChoice> choice;
 };
 
 struct BrdfTextureResult {
@@ -60,6 +63,11 @@ struct BrdfTextureResult {
   double max_error_estimate = 0.0;
   io::BrdfTextureFiles files;                ///< to be written to job.output and job.sidecar
 };
+
+/// The degree choice bake_brdf_texture makes for `job` without job.lmax: the smallest lmax
+/// meeting job.max_error at the worst texel within job.max_error_angle of the normal.
+/// Throws as bake_brdf_texture.
+brdf::DegreeChoice choose_texture_lmax(const brdf::Material& material, const BrdfTextureJob& job);
 
 /// Throws Error(invalid_argument) for a resolution or lmax out of range (lmax 0..64,
 /// max_lmax 0..64) or a max_error_angle that leaves no texel, Error(limit) if no lmax <= max_lmax meets max_error, and whatever

@@ -174,6 +174,18 @@ IrradianceBake irradiance_from_map(const MapInput& input, const IrradianceOption
   return out;
 }
 
+IrradianceBake irradiance_from_projection(const ProjectedMap& map, const IrradianceOptions& options) {
+  if (map.document.coeffs.lmax() < options.lmax) {
+    throw Error(ErrorKind::internal, "irradiance_from_projection: the projection has lmax " +
+                                         std::to_string(map.document.coeffs.lmax()) + " < " +
+                                         std::to_string(options.lmax));
+  }
+  IrradianceBake out;
+  fill_from_map(map, out);
+  out.radiance = finish_irradiance(truncate(map.document.coeffs, options.lmax), options, out.document);
+  return out;
+}
+
 IrradianceBake irradiance_from_coeff_file(const std::string& path, const IrradianceOptions& options) {
   if (options.sun) {
     throw Error(ErrorKind::invalid_argument,

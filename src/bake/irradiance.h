@@ -45,6 +45,12 @@ struct IrradianceBake {
 /// becomes a light of the document.
 IrradianceBake irradiance_from_map(const MapInput& input, const IrradianceOptions& options);
 
+/// The irradiance of a map already projected (at any lmax >= options.lmax; higher degrees
+/// are dropped), with the records of its document: what irradiance_from_map gives without
+/// reading the map again. Scene bakes project each environment once and derive this from
+/// it. options.sun and options.axes are not used (the projection fixed the frame).
+IrradianceBake irradiance_from_projection(const ProjectedMap& map, const IrradianceOptions& options);
+
 /// irradiance_from_map with options.sun set (exposed for tests).
 IrradianceBake irradiance_with_sun(const MapInput& input, const IrradianceOptions& options,
                                    const envmap::ProjectOptions& project);

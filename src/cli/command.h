@@ -39,5 +39,6 @@ Command setup_info(CLI::App& parent);
 Command setup_irradiance(CLI::App& parent);
 Command setup_brdf(CLI::App& parent);
 Command setup_completion(CLI::App& parent);
+Command setup_bake(CLI::App& parent);
 
 }  // namespace shbake::cli

@@ -33,6 +33,7 @@ int run(int argc, char** argv) {
   commands.push_back(setup_info(app));
   commands.push_back(setup_irradiance(app));
   commands.push_back(setup_brdf(app));
+  commands.push_back(setup_bake(app));
   commands.push_back(setup_completion(app));
 
   try {

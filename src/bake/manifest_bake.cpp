@@ -1,0 +1,342 @@
+// SPDX-License-Identifier: MIT
+#include "bake/manifest_bake.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <new>
+#include <optional>
+#include <system_error>
+
+#include "bake/irradiance.h"
+#include "core/error.h"
+#include "core/sha256.h"
+#include "core/version.h"
+#include "io/bake_record.h"
+#include "io/coeff_json.h"
+#include "io/image_reader.h"
+#include "io/rotation_table_io.h"
+
+namespace shbake::bake {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string sha256_of(std::string_view bytes) {
+  Sha256 h;
+  h.update(bytes);
+  return h.hex_digest();
+}
+
+// The records an item's outputs would get, without the output hashes.
+struct Expected {
+  std::vector<io::RecordInput> inputs;
+  std::string options_sha256;
+};
+
+Expected expected_record(const Plan& plan, const PlanItem& item, BakeSink* sink) {
+  const std::vector<std::string> files = item_inputs(plan, item);
+  const std::vector<std::string> names = item_manifest_inputs(plan, item);
+  Expected e;
+  for (std::size_t k = 0; k < files.size(); ++k) {
+    if (sink != nullptr) sink->input(files[k]);
+    e.inputs.push_back({names[k], io::sha256_file(files[k])});
+  }
+  e.options_sha256 = sha256_of(item.options);
+  return e;
+}
+
+// Refuses an output (or record) path that is a link or not a regular file.
+void check_output_path(const std::string& path) {
+  std::error_code ec;
+  const fs::file_status st = fs::symlink_status(path, ec);
+  if (ec || st.type() == fs::file_type::not_found) return;
+  if (st.type() == fs::file_type::symlink) {
+    throw Error(ErrorKind::invalid_input,
+                path + ": is a symbolic link; shbake bake does not write through links");
+  }
+  if (st.type() != fs::file_type::regular) {
+    throw Error(ErrorKind::invalid_input, path + ": exists and is not a regular file");
+  }
+}
+
+std::optional<std::string> read_if_regular(const std::string& path) {
+  std::error_code ec;
+  if (fs::symlink_status(path, ec).type() != fs::file_type::regular) return std::nullopt;
+  try {
+    return io::read_text_file(path);
+  } catch (const Error&) {
+    return std::nullopt;
+  }
+}
+
+// Checks every output against its record; on success `kept` holds their bytes.
+ItemCheck check_outputs(const PlanItem& item, const Expected& e, std::vector<std::string>* kept) {
+  for (const PlannedOutput& out : item.outputs) {
+    const std::optional<std::string> record_text = read_if_regular(io::record_path(out.path));
+    if (!record_text) return {false, out.file + ": no record"};
+    const std::optional<io::BakeRecord> r = io::parse_bake_record(*record_text);
+    if (!r) return {false, out.file + ": record unreadable"};
+    if (r->tool_version != kToolVersion) return {false, out.file + ": made by shbake " + r->tool_version};
+    if (r->options_sha256 != e.options_sha256) return {false, out.file + ": options changed"};
+    if (r->inputs != e.inputs) return {false, out.file + ": inputs changed"};
+    const std::optional<std::string> bytes = read_if_regular(out.path);
+    if (!bytes) return {false, out.file + ": missing"};
+    if (sha256_of(*bytes) != r->output_sha256) return {false, out.file + ": changed since it was written"};
+    if (kept != nullptr) kept->push_back(*bytes);
+  }
+  return {true, "up to date"};
+}
+
+void write_records(const PlanItem& item, const Expected& e, std::span<const io::OutputFile> files) {
+  for (std::size_t k = 0; k < files.size(); ++k) {
+    io::BakeRecord r;
+    r.output = item.outputs[k].file;
+    r.output_sha256 = sha256_of(files[k].bytes);
+    r.inputs = e.inputs;
+    r.options = item.options;
+    r.options_sha256 = e.options_sha256;
+    r.tool_version = kToolVersion;
+    const std::string path = io::record_path(files[k].path);
+    check_output_path(path);
+    io::write_file_atomically(path, io::format_bake_record(r), io::WriteOptions{.keep_identical = true});
+  }
+}
+
+std::string portable(const std::string& manifest_path) { return io::portable_path(manifest_path); }
+
+std::vector<io::OutputFile> bake_environment(const Plan& plan, const PlanItem& item,
+                                             const BakeOptions& options, BakeSink& sink) {
+  const PlannedEnvironment& env = plan.environments[item.index];
+  envmap::ProjectOptions po;
+  po.lmax = env.lmax;
+  po.exec = options.exec;
+  ProjectedMap map = project_map(env.input, po, env.rotations,
+                                 [&](const envmap::Layout& layout, int y0, int rows, std::span<const float>) {
+                                   sink.item_progress(static_cast<double>(y0 + rows) / layout.height());
+                                 });
+  for (const auto& n : map.notes) sink.note(n);
+  for (const auto& w : map.warnings) sink.warn(w);
+  if (map.texels.negative > 0) {
+    sink.warn(map.negative_file + ": " + std::to_string(map.texels.negative) +
+              " negative texel values (policy " + std::string(envmap::policy_name(env.input.texels.negative)) + ")");
+  }
+  // Sources as the manifest names them: the files do not depend on the folder shbake ran in.
+  if (map.document.source) {
+    io::SourceRecord& s = *map.document.source;
+    s.path = portable(env.manifest_paths.front());
+    for (std::size_t k = 0; k < s.faces.size() && k < env.manifest_paths.size(); ++k) {
+      s.faces[k].path = portable(env.manifest_paths[k]);
+    }
+  }
+  std::vector<io::OutputFile> files;
+  const auto add = [&](std::string bytes) {
+    files.push_back({item.outputs[files.size()].path, std::move(bytes)});
+  };
+  add(io::format_coeff_json(map.document));
+  IrradianceOptions irr;
+  irr.lmax = 2;
+  irr.exec = options.exec;
+  const IrradianceBake e = irradiance_from_projection(map, irr);
+  add(output_text(e, irr, TargetRequest{}));
+  for (const targets::Target t : env.targets) {
+    TargetRequest request;
+    request.target = t;
+    add(output_text(e, irr, request));
+  }
+  return files;
+}
+
+std::vector<io::OutputFile> bake_material(const Plan& plan, const PlanItem& item, const BakeOptions& options,
+                                          BakeSink& sink) {
+  const PlannedMaterial& pm = plan.materials[item.index];
+  const brdf::Material material = make_material(pm.spec);
+  BrdfTextureJob job = pm.job;
+  job.exec = options.exec;
+  sink.item_progress(0.0);
+  BrdfTextureResult r = bake_brdf_texture(material, job);
+  if (r.unconverged > 0) {
+    sink.warn(item.name + ": " + std::to_string(r.unconverged) + " texels did not reach the quadrature tolerance");
+  }
+  return {{job.output, std::move(r.files.exr)}, {job.sidecar, std::move(r.files.sidecar)}};
+}
+
+std::vector<io::OutputFile> bake_table(const Plan& plan, const PlanItem& item, const BakeOptions& options) {
+  const PlannedTable& t = plan.tables[item.index];
+  const io::RotationTableDocument doc = t.kind == TableKind::x90
+                                            ? build_x90_table(t.lmax)
+                                            : build_frames_table(t.lmax, t.grid, options.exec);
+  const io::EncodedTable encoded = io::encode_rotation_table(doc, t.precision, item.outputs[1].file);
+  return {{item.outputs[0].path, encoded.json}, {item.outputs[1].path, encoded.sidecar}};
+}
+
+std::optional<std::pair<ErrorKind, std::string>> bake_item(const Plan& plan, const PlanItem& item,
+                                                           const BakeOptions& options, BakeSink& sink,
+                                                           bool& skipped) {
+  try {
+    const Expected e = expected_record(plan, item, &sink);
+    if (!options.force) {
+      std::vector<std::string> kept;
+      if (check_outputs(item, e, &kept).up_to_date) {
+        for (std::size_t k = 0; k < kept.size(); ++k) sink.kept(item.outputs[k].path, kept[k]);
+        skipped = true;
+        return std::nullopt;
+      }
+    }
+    for (const PlannedOutput& out : item.outputs) check_output_path(out.path);
+    std::vector<io::OutputFile> files;
+    switch (item.kind) {
+      case ItemKind::environment: files = bake_environment(plan, item, options, sink); break;
+      case ItemKind::material: files = bake_material(plan, item, options, sink); break;
+      case ItemKind::rotation_table: files = bake_table(plan, item, options); break;
+    }
+    sink.write(files);
+    write_records(item, e, files);
+    return std::nullopt;
+  } catch (const Error& err) {
+    return std::make_pair(err.kind(), std::string(err.what()));
+  } catch (const std::bad_alloc&) {
+    return std::make_pair(ErrorKind::limit, std::string("out of memory"));
+  }
+}
+
+void check_folder(const fs::path& p) {
+  std::error_code ec;
+  const fs::file_status st = fs::symlink_status(p, ec);
+  if (st.type() == fs::file_type::not_found) {
+    if (!fs::create_directory(p, ec) && ec) {
+      throw Error(ErrorKind::io, p.string() + ": cannot create the output folder: " + ec.message());
+    }
+    return;
+  }
+  if (st.type() == fs::file_type::symlink) {
+    throw Error(ErrorKind::invalid_input,
+                p.string() + ": is a symbolic link; the output folder must be a real folder inside the "
+                             "manifest's folder");
+  }
+  if (st.type() != fs::file_type::directory) {
+    throw Error(ErrorKind::invalid_input, p.string() + ": exists and is not a folder");
+  }
+}
+
+}  // namespace
+
+void measure_plan(Plan& plan) {
+  for (PlanItem& item : plan.items) {
+    if (item.kind != ItemKind::environment) continue;
+    const PlannedEnvironment& env = plan.environments[item.index];
+    std::int64_t texels = 0;
+    try {
+      for (const std::string& f : input_files(env.input)) {
+        const io::ImageReader reader(f, env.input.read);
+        texels += std::int64_t{reader.header().width} * reader.header().height;
+      }
+    } catch (const Error&) {
+      texels = 0;
+    }
+    item.texels = texels;
+    item.cost = static_cast<double>(texels) * (env.lmax + 1.0) * (env.lmax + 1.0);
+  }
+}
+
+void prepare_output_folder(const Plan& plan) {
+  fs::path cur = fs::path(plan.manifest).parent_path();
+  for (const fs::path& part : fs::path(plan.output_relative)) {
+    if (part == "." || part.empty()) continue;
+    if (part == "..") {
+      throw Error(ErrorKind::invalid_input, plan.output_folder + ": leaves the manifest's folder");
+    }
+    cur /= part;
+    check_folder(cur);
+  }
+  check_folder(fs::path(plan.output_folder) / io::kRecordFolder);
+}
+
+ItemCheck check_item(const Plan& plan, const PlanItem& item) {
+  try {
+    return check_outputs(item, expected_record(plan, item, nullptr), nullptr);
+  } catch (const Error& err) {
+    return {false, err.what()};
+  }
+}
+
+io::PlanRecord describe_plan(const Plan& plan) {
+  io::PlanRecord r;
+  r.manifest = plan.manifest;
+  r.output_folder = plan.output_folder;
+  r.quality = plan.quality;
+  for (const PlanItem& item : plan.items) {
+    io::PlanItemRecord i;
+    i.name = item.name;
+    i.inputs = item_inputs(plan, item);
+    i.texels = item.texels;
+    i.cost = item.cost;
+    switch (item.kind) {
+      case ItemKind::environment: {
+        const PlannedEnvironment& env = plan.environments[item.index];
+        i.kind = "environment";
+        i.lmax = env.lmax;
+        i.lmax_reason = env.lmax_reason;
+        i.lit = env.materials;
+        break;
+      }
+      case ItemKind::material: {
+        const PlannedMaterial& m = plan.materials[item.index];
+        i.kind = "material";
+        i.lmax = m.lmax;
+        i.lmax_reason = m.lmax_reason;
+        i.lit = m.lit_by;
+        i.texels = std::int64_t{m.job.resolution} *
+                   (m.job.form == io::TextureForm::paraboloid ? m.job.resolution : 1);
+        break;
+      }
+      case ItemKind::rotation_table: {
+        const PlannedTable& t = plan.tables[item.index];
+        i.kind = "rotation-table";
+        i.lmax = t.lmax;
+        i.lmax_reason = "the highest degree of the glossy materials";
+        break;
+      }
+    }
+    r.lmax = std::max(r.lmax, i.lmax);
+    const ItemCheck check = check_item(plan, item);
+    i.up_to_date = check.up_to_date;
+    i.state = check.reason;
+    for (const PlannedOutput& o : item.outputs) i.outputs.push_back({o.path, o.why});
+    r.items.push_back(std::move(i));
+  }
+  r.notes = plan.notes;
+  return r;
+}
+
+BakeSummary run_plan(const Plan& plan, const BakeOptions& options, BakeSink& sink) {
+  prepare_output_folder(plan);
+  BakeSummary summary;
+  for (std::size_t k = 0; k < plan.items.size(); ++k) {
+    const PlanItem& item = plan.items[k];
+    if (summary.failed > 0 && !options.keep_going) {
+      ++summary.not_run;
+      sink.item_finished(item, {item.name, io::ItemStatus::skipped,
+                                "not run: an earlier item failed (--no-keep-going)"});
+      continue;
+    }
+    sink.item_started(item, k, plan.items.size());
+    bool skipped = false;
+    const auto failure = bake_item(plan, item, options, sink, skipped);
+    if (failure) {
+      if (summary.failed++ == 0) {
+        summary.first_failure_kind = failure->first;
+        summary.first_failure = item.name + ": " + failure->second;
+      }
+      sink.item_finished(item, {item.name, io::ItemStatus::failed, failure->second});
+    } else if (skipped) {
+      ++summary.skipped;
+      sink.item_finished(item, {item.name, io::ItemStatus::skipped, "up to date"});
+    } else {
+      ++summary.ok;
+      sink.item_finished(item, {item.name, io::ItemStatus::ok, ""});
+    }
+  }
+  return summary;
+}
+
+}  // namespace shbake::bake

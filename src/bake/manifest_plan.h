@@ -1,0 +1,134 @@
+// SPDX-License-Identifier: MIT
+// The plan of a scene bake (`shbake bake`): from a parsed manifest (io/manifest_json.h) to
+// the list of work items and the files each writes, with the reason for each and the SH
+// degree chosen. No JSON and no image I/O here (measured materials read their MERL file,
+// through bake::make_material, because their degree comes from the table).
+//
+// What is planned, and nothing else:
+//  * every environment is projected once, at lmax = the highest of 2 (diffuse lighting and
+//    engine targets), its own `lmax` and the degree of every glossy material it lights;
+//    it writes NAME.radiance.json (coefficients at that lmax), NAME.irradiance.json
+//    (irradiance, lmax 2) and one export per engine target (NAME.TARGET.json, Filament
+//    NAME.filament.txt);
+//  * every glossy material (any model but lambert) that some environment lights gets a BRDF
+//    texture, NAME.brdf.exr with NAME.brdf.json, at its own degree: `lmax` if given, else the
+//    smallest lmax whose out-of-band energy is at most `max_error` at the worst texel within
+//    `max_error_angle` of the normal (bake::choose_texture_lmax). Lambert materials need only
+//    the irradiance (their shading is albedo x E / pi): no texture, no extra degree;
+//  * each requested rotation table (rotation-KIND.json + .bin), once, at the highest degree
+//    of the glossy materials (what rotating lighting into their local frames needs), only if
+//    there is one: diffuse lighting needs no rotation.
+// Defaults follow `shbake brdf` (max_error 0.01, max_error_angle 90, max_lmax 32,
+// paraboloid 64 x 64, float). GGX lobes at grazing views keep much energy out of band at
+// any degree, so GGX materials need a max_error_angle below 90: for alpha 0.1 and
+// max_error 0.01, views within 60 deg need lmax 29 on an 8 x 8 texture and more than 32 on
+// a 64 x 64 one (whose texels come closer to 60 deg); within 45 deg and max_error 0.05,
+// lmax 16.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bake/brdf_texture.h"
+#include "bake/project_map.h"
+#include "bake/rotation_table.h"
+#include "core/parallel.h"
+#include "core/rotation.h"
+#include "io/manifest_json.h"
+#include "io/rotation_table_io.h"
+#include "targets/targets.h"
+
+namespace shbake::bake {
+
+enum class ItemKind { environment, material, rotation_table };
+
+struct PlannedOutput {
+  std::string path;  ///< output folder / file
+  std::string file;  ///< the file name in the output folder
+  std::string why;   ///< why the scene needs it
+};
+
+struct PlannedEnvironment {
+  MapInput input;                      ///< paths joined to the manifest's folder
+  std::vector<std::string> manifest_paths;  ///< as the manifest writes them
+  std::vector<RotationSpec> rotations;
+  int lmax = 2;
+  std::string lmax_reason;
+  std::vector<targets::Target> targets;
+  std::vector<std::string> materials;  ///< every material it lights (names)
+};
+
+struct PlannedMaterial {
+  MaterialSpec spec;
+  std::string description;             ///< e.g. "ggx alpha 0.1 f0 0.04"
+  std::optional<std::string> merl_manifest_path;  ///< as the manifest writes it
+  BrdfTextureJob job;                  ///< with lmax or the choice made, and the output paths
+  int lmax = 0;
+  std::string lmax_reason;
+  std::vector<std::string> lit_by;     ///< environments lighting it
+};
+
+struct PlannedTable {
+  TableKind kind = TableKind::x90;
+  int lmax = 0;
+  GridOptions grid;
+  io::TablePrecision precision = io::TablePrecision::float32;
+};
+
+/// One unit of work: it either succeeds and writes all its outputs, or fails and writes none.
+struct PlanItem {
+  ItemKind kind = ItemKind::environment;
+  std::string name;                    ///< "environment studio", "material floor", ...
+  std::size_t index = 0;               ///< into Plan::environments / materials / tables
+  std::vector<PlannedOutput> outputs;
+  /// Canonical text of every option that shapes the outputs, one "key = value" per line
+  /// (hashed into the up-to-date records; threads and progress are not in it).
+  std::string options;
+  /// Estimated work in basis-function evaluations: texels x (lmax + 1)^2 for a projection
+  /// (texels filled in by the caller, who can read image headers; 0 until then); texels x
+  /// (lmax + 1)^2 x kQuadraturePointsEstimate for a BRDF texture; table entries for tables.
+  double cost = 0;
+  std::int64_t texels = 0;             ///< environments: of the map (0 if not read)
+};
+
+/// A rough number of lobe quadrature points per BRDF texel, for cost estimates only (the
+/// adaptive quadrature uses from a few hundred to several thousand).
+inline constexpr double kQuadraturePointsEstimate = 1000.0;
+
+struct Plan {
+  std::string manifest;                ///< the manifest's path, as given
+  std::string output_folder;           ///< joined to the manifest's folder
+  std::string output_relative;         ///< as the manifest writes it, normalised
+  std::string quality;
+  std::vector<PlannedEnvironment> environments;   ///< in manifest order
+  std::vector<PlannedMaterial> materials;          ///< those that need a texture
+  std::vector<PlannedTable> tables;
+  std::vector<PlanItem> items;         ///< environments, then materials, then tables
+  std::vector<std::string> notes;      ///< what was left out and why
+};
+
+struct PlanContext {
+  std::string manifest_path;           ///< as given; its folder anchors relative paths
+  std::string ocio_env;                ///< $OCIO, read by the CLI
+  Exec exec;                           ///< for the degree choices and the bake
+};
+
+/// The qualities this version knows ("reference": every stage at full accuracy).
+std::vector<std::string> known_qualities();
+
+/// Builds the plan. Throws Error(invalid_input) naming the manifest and the field for
+/// unknown names (layout, model, target, material), duplicate names, parameters that do
+/// not apply to a model, an unknown quality; Error(limit) when a material's degree choice
+/// fails (no lmax <= max_lmax meets max_error: the message names the material); others as
+/// bake::make_material and bake::choose_texture_lmax.
+Plan make_plan(const io::ManifestDocument& doc, const PlanContext& context);
+
+/// Every input file an item reads (map files, OCIO config, MERL file), as paths to open.
+std::vector<std::string> item_inputs(const Plan& plan, const PlanItem& item);
+
+/// The same files as the manifest names them (for the records: independent of the folder
+/// shbake runs in).
+std::vector<std::string> item_manifest_inputs(const Plan& plan, const PlanItem& item);
+
+}  // namespace shbake::bake

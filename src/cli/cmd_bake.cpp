@@ -1,0 +1,158 @@
+// SPDX-License-Identifier: MIT
+// shbake bake: a scene manifest -> exactly the assets the scene needs, skipping those that
+// are up to date (bake/manifest_plan.h, bake/manifest_bake.h).
+#include <cstdlib>
+#include <iostream>
+#include <memory>
+
+#include "bake/manifest_bake.h"
+#include "bake/manifest_plan.h"
+#include "cli/command.h"
+#include "cli/map_options.h"
+#include "cli/output_options.h"
+#include "cli/progress.h"
+#include "core/error.h"
+#include "io/bake_plan.h"
+#include "io/files.h"
+#include "io/manifest_json.h"
+
+namespace shbake::cli {
+namespace {
+
+struct BakeArgs {
+  std::string manifest;
+  bool dry_run = false;
+  bool json = false;
+  bool force = false;
+  bool keep_going = true;
+  ProgressMode progress = ProgressMode::automatic;
+  Exec exec;
+};
+
+const char* status_word(io::ItemStatus s) {
+  switch (s) {
+    case io::ItemStatus::ok: return "done";
+    case io::ItemStatus::failed: return "failed";
+    case io::ItemStatus::skipped: return "skipped";
+  }
+  return "";
+}
+
+class CliSink final : public bake::BakeSink {
+ public:
+  CliSink(const Diagnostics& diag, Progress& progress) : diag_(diag), progress_(progress) {}
+
+  void input(const std::string& path) override { record_input(diag_, path); }
+  void write(std::span<const io::OutputFile> files) override {
+    progress_.clear();
+    write_outputs(diag_, files);
+  }
+  void kept(const std::string& path, std::string_view bytes) override {
+    if (diag_.log != nullptr) {
+      diag_.log->before_write(path);
+      diag_.log->add_output(path, bytes, io::WriteOutcome::unchanged);
+    }
+    progress_.clear();
+    diag_.info(path + ": up to date, not rebuilt");
+  }
+  void item_started(const bake::PlanItem& item, std::size_t position, std::size_t count) override {
+    progress_.start_item(item.name, position, count, item.cost);
+  }
+  void item_progress(double fraction) override { progress_.update(fraction); }
+  void item_finished(const bake::PlanItem&, const io::ItemRecord& record) override {
+    progress_.finish_item(record.status == io::ItemStatus::skipped && record.message == "up to date"
+                              ? "up to date"
+                              : status_word(record.status));
+    if (diag_.log != nullptr) diag_.log->add_item(record);
+    if (record.status == io::ItemStatus::failed) {
+      progress_.clear();
+      std::cerr << "shbake " << diag_.command << ": error: " << record.name << ": " << record.message << '\n';
+    }
+  }
+  void warn(const std::string& message) override {
+    progress_.clear();
+    diag_.warn(message);
+  }
+  void note(const std::string& message) override {
+    progress_.clear();
+    diag_.note(message);
+  }
+
+ private:
+  const Diagnostics& diag_;
+  Progress& progress_;
+};
+
+void run_bake(const CLI::App& app, const BakeArgs& args, const Diagnostics& diag) {
+  if (args.json && !args.dry_run) {
+    throw Error(ErrorKind::invalid_argument, "--json prints the plan: it needs --dry-run");
+  }
+  if (args.dry_run && app.count("--depfile") > 0) {
+    throw Error(ErrorKind::invalid_argument, "--dry-run writes nothing: it has no depfile");
+  }
+  if (args.dry_run && diag.log != nullptr && diag.log->report_path() == "-") {
+    throw Error(ErrorKind::invalid_argument, "--dry-run prints the plan on standard output; give --report a file");
+  }
+  record_input(diag, args.manifest);
+  const io::ManifestDocument doc = io::parse_manifest(io::read_text_file(args.manifest), args.manifest);
+  bake::PlanContext context;
+  context.manifest_path = args.manifest;
+  if (const char* ocio = std::getenv("OCIO")) context.ocio_env = ocio;
+  context.exec = args.exec;
+  bake::Plan plan = bake::make_plan(doc, context);
+  bake::measure_plan(plan);
+  int lmax = 0;
+  for (const auto& e : plan.environments) lmax = std::max(lmax, e.lmax);
+  for (const auto& m : plan.materials) lmax = std::max(lmax, m.lmax);
+  record_lmax(diag, lmax);
+  for (const std::string& n : plan.notes) diag.note(n);
+
+  if (args.dry_run) {
+    const io::PlanRecord record = bake::describe_plan(plan);
+    std::cout << (args.json ? io::format_plan_json(record) : io::format_plan_text(record)) << std::flush;
+    return;
+  }
+
+  double total = 0;
+  for (const bake::PlanItem& item : plan.items) total += std::max(item.cost, 1.0);
+  Progress progress(args.progress, diag.quiet, diag.command, total);
+  CliSink sink(diag, progress);
+  bake::BakeOptions options;
+  options.force = args.force;
+  options.keep_going = args.keep_going;
+  options.exec = args.exec;
+  const bake::BakeSummary summary = bake::run_plan(plan, options, sink);
+  progress.clear();
+  diag.info(std::to_string(summary.ok) + " item(s) baked, " + std::to_string(summary.skipped) +
+            " up to date, " + std::to_string(summary.failed) + " failed");
+  if (summary.failed > 0) {
+    throw Error(summary.first_failure_kind,
+                std::to_string(summary.failed) + " of " + std::to_string(plan.items.size()) +
+                    " items failed (first: " + summary.first_failure + ")");
+  }
+}
+
+}  // namespace
+
+Command setup_bake(CLI::App& parent) {
+  auto args = std::make_shared<BakeArgs>();
+  CLI::App* app = parent.add_subcommand(
+      "bake", "Bake what a scene manifest needs (radiance, irradiance, engine targets, BRDF "
+              "textures, rotation tables), skipping outputs that are up to date");
+  app->add_option("MANIFEST", args->manifest, "Scene manifest (formats/manifest.schema.json)")
+      ->required()
+      ->type_name("FILE");
+  app->add_flag("--dry-run", args->dry_run,
+                "Print the plan (outputs, why each is needed, lmax, estimated cost, up to date or "
+                "not) on stdout and write nothing");
+  app->add_flag("--json", args->json, "With --dry-run: print the plan as JSON (formats/bake-plan.schema.json)");
+  app->add_flag("--force", args->force, "Bake every item even when its outputs are up to date");
+  app->add_flag("--keep-going,!--no-keep-going", args->keep_going,
+                "After an item fails, still bake the others (default; the exit code is non-zero)");
+  add_progress_option(*app, args->progress);
+  add_exec_options(*app, args->exec);
+  add_output_options(*app);
+  return {app, [args, app](const Diagnostics& diag) { run_bake(*app, *args, diag); }};
+}
+
+}  // namespace shbake::cli

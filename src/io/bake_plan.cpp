@@ -1,0 +1,70 @@
+// SPDX-License-Identifier: MIT
+#include "io/bake_plan.h"
+
+#include <cstdio>
+
+#include "io/json_text.h"
+#include "io/records.h"
+
+namespace shbake::io {
+namespace {
+
+std::string cost_text(double cost) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2g", cost);
+  return buf;
+}
+
+}  // namespace
+
+std::string format_plan_json(const PlanRecord& plan) {
+  Json j;
+  j["format"] = kBakePlanFormat;
+  j["schema_version"] = kBakePlanSchemaVersion;
+  j["tool"] = tool_json();
+  j["manifest"] = plan.manifest;
+  j["output_folder"] = plan.output_folder;
+  j["quality"] = plan.quality;
+  j["lmax"] = plan.lmax;
+  j["items"] = Json::array();
+  for (const PlanItemRecord& item : plan.items) {
+    Json i;
+    i["name"] = item.name;
+    i["kind"] = item.kind;
+    i["lmax"] = item.lmax;
+    i["lmax_reason"] = item.lmax_reason;
+    i["inputs"] = item.inputs;
+    i[item.kind == "material" ? "lit_by" : "materials"] = item.lit;
+    if (item.kind == "rotation-table") i.erase("materials");
+    i["texels"] = item.texels;
+    i["cost"] = finite_number(item.cost, "cost");
+    i["up_to_date"] = item.up_to_date;
+    i["state"] = item.state;
+    i["outputs"] = Json::array();
+    for (const PlanOutputRecord& o : item.outputs) {
+      Json e;
+      e["path"] = o.path;
+      e["why"] = o.why;
+      i["outputs"].push_back(e);
+    }
+    j["items"].push_back(i);
+  }
+  j["notes"] = plan.notes;
+  return to_json_text(j);
+}
+
+std::string format_plan_text(const PlanRecord& plan) {
+  std::string s = "plan for " + plan.manifest + " (quality " + plan.quality + ", output folder " +
+                  plan.output_folder + ", highest lmax " + std::to_string(plan.lmax) + ")\n";
+  for (const PlanItemRecord& item : plan.items) {
+    s += item.name + ": lmax " + std::to_string(item.lmax) + " (" + item.lmax_reason + ")";
+    if (item.kind == "environment" && item.texels > 0) s += ", " + std::to_string(item.texels) + " texels";
+    s += ", cost ~" + cost_text(item.cost) + " basis evaluations, " +
+         (item.up_to_date ? std::string("up to date") : "to bake: " + item.state) + "\n";
+    for (const PlanOutputRecord& o : item.outputs) s += "  " + o.path + "  " + o.why + "\n";
+  }
+  for (const std::string& n : plan.notes) s += "note: " + n + "\n";
+  return s;
+}
+
+}  // namespace shbake::io

@@ -1,0 +1,48 @@
+// SPDX-License-Identifier: MIT
+// What `shbake bake --dry-run` prints: the plan of a scene bake as text, or with --json as
+// JSON (formats/bake-plan.schema.json): every item with its outputs and why each is needed,
+// the lmax chosen for each environment and material and why, the estimated cost and
+// whether the item is already up to date.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace shbake::io {
+
+inline constexpr const char* kBakePlanFormat = "shbake.bake-plan";
+inline constexpr int kBakePlanSchemaVersion = 1;
+
+struct PlanOutputRecord {
+  std::string path;
+  std::string why;
+};
+
+struct PlanItemRecord {
+  std::string name;                 ///< "environment studio", "material floor", ...
+  std::string kind;                 ///< environment | material | rotation-table
+  int lmax = 0;
+  std::string lmax_reason;
+  std::vector<std::string> inputs;  ///< files it reads
+  std::vector<std::string> lit;     ///< environments: materials it lights; materials: lit by
+  std::int64_t texels = 0;          ///< environments: of the map; else of the texture/grid
+  double cost = 0;                  ///< estimated basis-function evaluations
+  bool up_to_date = false;
+  std::string state;                ///< "up to date" or why not
+  std::vector<PlanOutputRecord> outputs;
+};
+
+struct PlanRecord {
+  std::string manifest;
+  std::string output_folder;
+  std::string quality;
+  int lmax = 0;                     ///< the highest degree of the plan
+  std::vector<PlanItemRecord> items;
+  std::vector<std::string> notes;
+};
+
+std::string format_plan_json(const PlanRecord& plan);
+std::string format_plan_text(const PlanRecord& plan);
+
+}  // namespace shbake::io

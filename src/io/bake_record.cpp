@@ -1,0 +1,57 @@
+// SPDX-License-Identifier: MIT
+#include "io/bake_record.h"
+
+#include <filesystem>
+
+#include "io/json_text.h"
+#include "io/records.h"
+
+namespace shbake::io {
+
+std::string format_bake_record(const BakeRecord& r) {
+  Json j;
+  j["format"] = kBakeRecordFormat;
+  j["schema_version"] = kBakeRecordSchemaVersion;
+  j["tool"] = tool_json();
+  j["tool"]["version"] = r.tool_version;
+  j["output"] = r.output;
+  j["output_sha256"] = r.output_sha256;
+  j["inputs"] = Json::array();
+  for (const RecordInput& in : r.inputs) {
+    Json e;
+    e["path"] = in.path;
+    e["sha256"] = in.sha256;
+    j["inputs"].push_back(e);
+  }
+  j["options_sha256"] = r.options_sha256;
+  j["options"] = r.options;
+  return to_json_text(j);
+}
+
+std::optional<BakeRecord> parse_bake_record(std::string_view text) {
+  try {
+    const Json j = Json::parse(text);
+    if (j.at("format") != kBakeRecordFormat || j.at("schema_version") != kBakeRecordSchemaVersion) {
+      return std::nullopt;
+    }
+    BakeRecord r;
+    r.tool_version = j.at("tool").at("version").get<std::string>();
+    r.output = j.at("output").get<std::string>();
+    r.output_sha256 = j.at("output_sha256").get<std::string>();
+    for (const Json& e : j.at("inputs")) {
+      r.inputs.push_back({e.at("path").get<std::string>(), e.at("sha256").get<std::string>()});
+    }
+    r.options_sha256 = j.at("options_sha256").get<std::string>();
+    r.options = j.at("options").get<std::string>();
+    return r;
+  } catch (const nlohmann::json::exception&) {
+    return std::nullopt;
+  }
+}
+
+std::string record_path(const std::string& output_path) {
+  const std::filesystem::path p(output_path);
+  return (p.parent_path() / kRecordFolder / (p.filename().string() + ".record.json")).string();
+}
+
+}  // namespace shbake::io

@@ -1,0 +1,276 @@
+// SPDX-License-Identifier: MIT
+#include "io/manifest_json.h"
+
+#include <filesystem>
+#include <limits>
+#include <set>
+
+#include "core/error.h"
+#include "io/json_text.h"
+
+namespace shbake::io {
+namespace {
+
+// Reads the fields of one JSON object, remembering which keys were used so that unknown
+// ones (most often typos) are refused rather than ignored.
+class Fields {
+ public:
+  Fields(const Json& object, std::string where, const std::string& file)
+      : object_(object), where_(std::move(where)), file_(file) {
+    if (!object_.is_object()) fail(where_, "expected a JSON object");
+  }
+
+  [[noreturn]] void fail(const std::string& at, const std::string& what) const {
+    throw Error(ErrorKind::invalid_input, file_ + ": reading the manifest: " + at + ": " + what);
+  }
+
+  std::string at(const std::string& key) const { return where_.empty() ? key : where_ + "." + key; }
+
+  const Json* find(const std::string& key) {
+    used_.insert(key);
+    const auto it = object_.find(key);
+    return it == object_.end() ? nullptr : &*it;
+  }
+
+  std::optional<std::string> string(const std::string& key) {
+    const Json* v = find(key);
+    if (v == nullptr) return std::nullopt;
+    if (!v->is_string() || v->get<std::string>().empty()) fail(at(key), "expected a non-empty string");
+    return v->get<std::string>();
+  }
+
+  std::string required_string(const std::string& key) {
+    std::optional<std::string> s = string(key);
+    if (!s) fail(at(key), "missing (required)");
+    return *s;
+  }
+
+  std::optional<double> number(const std::string& key) {
+    const Json* v = find(key);
+    if (v == nullptr) return std::nullopt;
+    if (!v->is_number()) fail(at(key), "expected a number");
+    return v->get<double>();
+  }
+
+  std::optional<std::int64_t> integer(const std::string& key, std::int64_t lo, std::int64_t hi) {
+    const Json* v = find(key);
+    if (v == nullptr) return std::nullopt;
+    if (!v->is_number_integer()) fail(at(key), "expected an integer");
+    const std::int64_t n = v->get<std::int64_t>();
+    if (n < lo || n > hi) {
+      fail(at(key), std::to_string(n) + " is out of range (expected " + std::to_string(lo) + ".." +
+                        std::to_string(hi) + ")");
+    }
+    return n;
+  }
+
+  std::optional<int> small_integer(const std::string& key, int lo, int hi) {
+    const std::optional<std::int64_t> n = integer(key, lo, hi);
+    if (!n) return std::nullopt;
+    return static_cast<int>(*n);
+  }
+
+  std::optional<std::vector<std::string>> strings(const std::string& key) {
+    const Json* v = find(key);
+    if (v == nullptr) return std::nullopt;
+    if (!v->is_array()) fail(at(key), "expected an array of strings");
+    std::vector<std::string> out;
+    for (std::size_t k = 0; k < v->size(); ++k) {
+      const Json& e = (*v)[k];
+      if (!e.is_string() || e.get<std::string>().empty()) {
+        fail(at(key) + "[" + std::to_string(k) + "]", "expected a non-empty string");
+      }
+      out.push_back(e.get<std::string>());
+    }
+    return out;
+  }
+
+  // Refuses keys that were never asked for. Call after reading every field.
+  void finish() const {
+    for (auto it = object_.begin(); it != object_.end(); ++it) {
+      if (used_.count(it.key()) == 0) fail(at(it.key()), "unknown field");
+    }
+  }
+
+ private:
+  const Json& object_;
+  std::string where_;
+  const std::string& file_;
+  std::set<std::string> used_;
+};
+
+void check_relative(const Fields& f, const std::string& at, const std::string& path) {
+  if (std::filesystem::path(path).is_absolute()) {
+    f.fail(at, "'" + path + "' is an absolute path; manifest paths are relative to the manifest's folder");
+  }
+}
+
+void read_settings(Fields& f, ManifestMapSettings& s) {
+  s.layout = f.string("layout");
+  s.cube_convention = f.string("cube_convention");
+  s.color_space = f.string("color_space");
+  s.nonfinite = f.string("nonfinite");
+  s.negative = f.string("negative");
+  s.max_pixels = f.integer("max_pixels", 1, std::numeric_limits<std::int64_t>::max());
+  s.targets = f.strings("targets");
+  s.materials = f.strings("materials");
+}
+
+void read_degree(Fields& f, ManifestDegree& d) {
+  d.max_error = f.number("max_error");
+  d.max_error_angle = f.number("max_error_angle");
+  d.max_lmax = f.small_integer("max_lmax", 0, 64);
+}
+
+std::string item_name(Fields& f) {
+  const std::string name = f.required_string("name");
+  if (!valid_item_name(name)) {
+    f.fail(f.at("name"), "'" + name + "' is not a plain name ([A-Za-z0-9][A-Za-z0-9._-]*, at most "
+                         "100 characters): it names files in the output folder");
+  }
+  return name;
+}
+
+ManifestMaterial read_material(const Json& j, const std::string& where, const std::string& file) {
+  Fields f(j, where, file);
+  ManifestMaterial m;
+  m.name = item_name(f);
+  m.model = f.required_string("model");
+  m.albedo = f.number("albedo");
+  m.exponent = f.number("exponent");
+  m.alpha = f.number("alpha");
+  m.roughness = f.number("roughness");
+  m.f0 = f.number("f0");
+  m.sigma = f.number("sigma");
+  m.merl = f.string("merl");
+  if (m.merl) check_relative(f, f.at("merl"), *m.merl);
+  m.merl_lookup = f.string("merl_lookup");
+  m.lmax = f.small_integer("lmax", 0, 64);
+  read_degree(f, m.degree);
+  f.finish();
+  return m;
+}
+
+ManifestEnvironment read_environment(const Json& j, const std::string& where, const std::string& file) {
+  Fields f(j, where, file);
+  ManifestEnvironment e;
+  e.name = item_name(f);
+  const Json* path = f.find("path");
+  if (path == nullptr) f.fail(f.at("path"), "missing (required)");
+  if (path->is_string()) {
+    e.paths = {path->get<std::string>()};
+  } else if (path->is_array() && path->size() == 6) {
+    e.paths = *f.strings("path");
+  } else {
+    f.fail(f.at("path"), "expected a file name, or an array of six face files (+X, -X, +Y, -Y, +Z, -Z)");
+  }
+  for (const std::string& p : e.paths) {
+    if (p.empty()) f.fail(f.at("path"), "expected a non-empty file name");
+    check_relative(f, f.at("path"), p);
+  }
+  if (auto r = f.strings("rotation")) e.rotation = *r;
+  e.subimage = f.small_integer("subimage", 0, std::numeric_limits<int>::max());
+  e.layer = f.string("layer");
+  e.lmax = f.small_integer("lmax", 0, 64);
+  read_settings(f, e.settings);
+  f.finish();
+  return e;
+}
+
+ManifestRotationTable read_table(const Json& j, const std::string& where, const std::string& file) {
+  Fields f(j, where, file);
+  ManifestRotationTable t;
+  t.kind = f.required_string("kind");
+  t.precision = f.string("precision");
+  t.grid = f.string("grid");
+  t.resolution = f.small_integer("resolution", 1, 4096);
+  t.storage = f.string("storage");
+  f.finish();
+  return t;
+}
+
+}  // namespace
+
+bool valid_item_name(std::string_view name) noexcept {
+  if (name.empty() || name.size() > 100) return false;
+  for (std::size_t k = 0; k < name.size(); ++k) {
+    const char c = name[k];
+    const bool alnum = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9');
+    if (!alnum && (k == 0 || (c != '.' && c != '_' && c != '-'))) return false;
+  }
+  return true;
+}
+
+ManifestDocument parse_manifest(std::string_view text, const std::string& name) {
+  Json j;
+  try {
+    j = Json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw Error(ErrorKind::invalid_input,
+                name + ": reading the manifest: not valid JSON (" + e.what() + ")");
+  }
+  Fields f(j, "", name);
+  const std::optional<std::string> format = f.string("format");
+  if (format != std::string(kManifestFormat)) {
+    f.fail("format", std::string("expected \"") + kManifestFormat + "\"");
+  }
+  const Json* version = f.find("schema_version");
+  if (version == nullptr || !version->is_number_integer() ||
+      version->get<std::int64_t>() != kManifestSchemaVersion) {
+    f.fail("schema_version", "expected 1 (this tool reads manifest schema version 1)");
+  }
+  ManifestDocument doc;
+  doc.output = f.required_string("output");
+  check_relative(f, "output", doc.output);
+  for (const auto& part : std::filesystem::path(doc.output)) {
+    if (part == "..") {
+      f.fail("output", "'" + doc.output + "' leaves the manifest's folder ('..'); the output "
+                       "folder must lie inside it");
+    }
+  }
+  if (auto q = f.string("quality")) doc.quality = *q;
+  doc.working_color_space = f.string("working_color_space");
+  doc.ocio_config = f.string("ocio_config");
+  if (doc.ocio_config) check_relative(f, "ocio_config", *doc.ocio_config);
+  if (const Json* d = f.find("defaults")) {
+    Fields df(*d, "defaults", name);
+    read_settings(df, doc.defaults);
+    df.finish();
+  }
+  if (const Json* d = f.find("degree")) {
+    Fields df(*d, "degree", name);
+    read_degree(df, doc.degree);
+    df.finish();
+  }
+  if (const Json* b = f.find("brdf_texture")) {
+    Fields bf(*b, "brdf_texture", name);
+    doc.brdf_texture.form = bf.string("form");
+    doc.brdf_texture.resolution = bf.small_integer("resolution", 1, 65536);
+    doc.brdf_texture.pixel_type = bf.string("pixel_type");
+    bf.finish();
+  }
+  if (const Json* t = f.find("rotation_tables")) {
+    if (!t->is_array()) f.fail("rotation_tables", "expected an array");
+    for (std::size_t k = 0; k < t->size(); ++k) {
+      doc.rotation_tables.push_back(read_table((*t)[k], "rotation_tables[" + std::to_string(k) + "]", name));
+    }
+  }
+  if (const Json* m = f.find("materials")) {
+    if (!m->is_array()) f.fail("materials", "expected an array");
+    for (std::size_t k = 0; k < m->size(); ++k) {
+      doc.materials.push_back(read_material((*m)[k], "materials[" + std::to_string(k) + "]", name));
+    }
+  }
+  const Json* envs = f.find("environments");
+  if (envs == nullptr || !envs->is_array() || envs->empty()) {
+    f.fail("environments", "expected a non-empty array");
+  }
+  for (std::size_t k = 0; k < envs->size(); ++k) {
+    doc.environments.push_back(
+        read_environment((*envs)[k], "environments[" + std::to_string(k) + "]", name));
+  }
+  f.finish();
+  return doc;
+}
+
+}  // namespace shbake::io

@@ -1,0 +1,484 @@
+// SPDX-License-Identifier: MIT
+// `shbake bake` end to end: plans (--dry-run), what a bake writes (checked against the
+// single-purpose commands, which compute the same things on their own), up-to-date skips,
+// failures that do not stop the other items, path safety, depfiles, progress and two
+// concurrent bakes. Every JSON file is validated against its schema.
+#include <catch2/catch.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <set>
+
+#include "cli/exit_codes.h"
+#include "support/maps.h"
+#include "support/run.h"
+#include "support/schema.h"
+#include "support/temp_dir.h"
+
+namespace t = shbake::test;
+namespace fs = std::filesystem;
+using Json = nlohmann::json;
+using shbake::cli::ExitCode;
+
+namespace {
+
+int code(ExitCode c) { return static_cast<int>(c); }
+
+std::string sample_map() { return t::source_dir() + "/data/sample/studio.exr"; }
+
+// A smooth synthetic sky: brighter towards +Y, tinted, strictly positive.
+void write_sky(const std::string& path, double gain) {
+  t::write_image(path, 32, 16, t::render_latlong(32, 16, [gain](shbake::Vec3 d) {
+                   return t::Rgb{gain * (1.5 + d.y), gain * (1.0 + 0.5 * d.x), gain * (0.8 + 0.3 * d.z)};
+                 }));
+}
+
+Json base_manifest() {
+  return Json{{"format", "shbake.manifest"}, {"schema_version", 1}, {"output", "out"}};
+}
+
+void write_manifest(const std::string& path, const Json& m) {
+  const std::string text = m.dump(2);
+  SHBAKE_CHECK_SCHEMA(text, "manifest.schema.json");
+  t::write_bytes(path, text);
+}
+
+Json dry_run_json(const std::string& manifest) {
+  const t::RunResult r = t::run_shbake({"bake", manifest, "--dry-run", "--json"});
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  SHBAKE_CHECK_SCHEMA(r.out, "bake-plan.schema.json");
+  return Json::parse(r.out);
+}
+
+std::vector<std::string> output_files(const Json& item) {
+  std::vector<std::string> files;
+  for (const Json& o : item["outputs"]) files.push_back(fs::path(o["path"].get<std::string>()).filename().string());
+  return files;
+}
+
+std::set<std::string> folder_entries(const fs::path& p) {
+  std::set<std::string> out;
+  for (const auto& e : fs::directory_iterator(p)) out.insert(e.path().filename().string());
+  return out;
+}
+
+// The material of the acceptance case: GGX alpha 0.1. At the default max_error_angle (90:
+// every texel, the rim included) no lmax <= 32 keeps a grazing GGX lobe within 1 %; within
+// 60 degrees it takes lmax 29 and a minute of a Debug build. The tests bound 5 % of the
+// energy for views within 45 degrees on a 4 x 4 texture (lmax 16, under a second).
+Json ggx_material() {
+  return Json{{"name", "floor"}, {"model", "ggx"}, {"alpha", 0.1}, {"max_error", 0.05}, {"max_error_angle", 45}};
+}
+const std::vector<std::string> kGgxBrdfArgs{"brdf", "--model", "ggx", "--alpha", "0.1", "--resolution", "4",
+                                            "--max-error", "0.05", "--max-error-angle", "45"};
+
+std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+// Coefficient arrays of an SH file, flattened.
+std::vector<double> coefficient_values(const Json& doc) {
+  std::vector<double> v;
+  for (const Json& row : doc["coefficients"]) {
+    for (const Json& x : row) v.push_back(x.get<double>());
+  }
+  return v;
+}
+
+}  // namespace
+
+TEST_CASE("bake --dry-run of a diffuse-only scene plans lmax 2 and no BRDF texture", "[cli][bake]") {
+  t::TempDir dir;
+  fs::copy_file(sample_map(), dir.file("studio.exr"));
+  Json m = base_manifest();
+  m["materials"] = Json::array({Json{{"name", "wall"}, {"model", "lambert"}, {"albedo", 0.7}}});
+  m["environments"] = Json::array({Json{{"name", "studio"}, {"path", "studio.exr"}, {"targets", {"unity", "filament"}}}});
+  m["rotation_tables"] = Json::array({Json{{"kind", "x90"}}});
+  write_manifest(dir.file("scene.json"), m);
+  const Json plan = dry_run_json(dir.file("scene.json"));
+  CHECK(plan["lmax"] == 2);
+  REQUIRE(plan["items"].size() == 1);  // no BRDF texture, no rotation table
+  const Json& env = plan["items"][0];
+  CHECK(env["kind"] == "environment");
+  CHECK(env["lmax"] == 2);
+  CHECK(env["materials"] == Json::array({"wall"}));
+  int width = 0, height = 0;
+  t::read_image_rgb(sample_map(), width, height);  // read by OpenImageIO directly
+  CHECK(env["texels"] == width * height);
+  CHECK(env["cost"] == 9.0 * width * height);  // texels x (lmax + 1)^2
+  CHECK(env["up_to_date"] == false);
+  CHECK(output_files(env) == std::vector<std::string>{"studio.radiance.json", "studio.irradiance.json",
+                                                      "studio.unity.json", "studio.filament.txt"});
+  CHECK_THAT(plan["notes"][0].get<std::string>(), Catch::Contains("rotation table x90") && Catch::Contains("not written"));
+  // Nothing written: not even the output folder.
+  CHECK(folder_entries(dir.path()) == std::set<std::string>{"scene.json", "studio.exr"});
+
+  // The text plan says the same.
+  const t::RunResult text = t::run_shbake({"bake", dir.file("scene.json"), "--dry-run"});
+  REQUIRE(text.exit_code == 0);
+  CHECK_THAT(text.out, Catch::Contains("environment studio: lmax 2") && Catch::Contains("studio.unity.json"));
+  CHECK_THAT(text.out, !Catch::Contains(".brdf.exr"));
+}
+
+TEST_CASE("bake --dry-run with a GGX alpha 0.1 material plans the lmax that material needs",
+          "[cli][bake]") {
+  t::TempDir dir;
+  fs::copy_file(sample_map(), dir.file("studio.exr"));
+  Json m = base_manifest();
+  m["brdf_texture"] = Json{{"resolution", 4}};
+  m["materials"] = Json::array({ggx_material(), Json{{"name", "wall"}, {"model", "lambert"}}});
+  m["environments"] = Json::array({Json{{"name", "studio"}, {"path", "studio.exr"}},
+                                   Json{{"name", "plain"}, {"path", "studio.exr"}, {"materials", {"wall"}}}});
+  m["rotation_tables"] = Json::array({Json{{"kind", "x90"}}});
+  write_manifest(dir.file("scene.json"), m);
+  const Json plan = dry_run_json(dir.file("scene.json"));
+  REQUIRE(plan["items"].size() == 4);
+  const Json& studio = plan["items"][0];
+  const Json& plain = plan["items"][1];
+  const Json& floor = plan["items"][2];
+  const Json& table = plan["items"][3];
+  CHECK(floor["name"] == "material floor");
+  CHECK(floor["lit_by"] == Json::array({"studio"}));
+  const int lmax = floor["lmax"];
+  CHECK(lmax > 2);
+  CHECK(studio["lmax"] == lmax);    // lights the GGX material
+  CHECK(plain["lmax"] == 2);        // lights only the lambert one
+  CHECK(table["lmax"] == lmax);
+  CHECK(output_files(floor) == std::vector<std::string>{"floor.brdf.exr", "floor.brdf.json"});
+  CHECK(output_files(table) == std::vector<std::string>{"rotation-x90.json", "rotation-x90.bin"});
+
+  // Independent of the plan: `shbake brdf` with the same settings records the out-of-band
+  // energy at every degree; lmax is the first whose worst texel is within the bound.
+  const t::RunResult brdf = t::run_shbake(with(kGgxBrdfArgs, {"-o", dir.file("ggx.exr")}));
+  INFO(brdf.err);
+  REQUIRE(brdf.exit_code == 0);
+  const Json sidecar = Json::parse(t::read_bytes(dir.file("ggx.json")));
+  const Json& worst = sidecar["degree"]["worst_out_of_band_by_lmax"];
+  REQUIRE(worst.size() > static_cast<std::size_t>(lmax));
+  CHECK(worst[lmax].get<double>() <= 0.05);
+  CHECK(worst[lmax - 1].get<double>() > 0.05);
+}
+
+TEST_CASE("bake --dry-run: a GGX material at the default max_error_angle fails with advice", "[cli][bake]") {
+  t::TempDir dir;
+  fs::copy_file(sample_map(), dir.file("studio.exr"));
+  Json m = base_manifest();
+  m["brdf_texture"] = Json{{"resolution", 8}};
+  m["degree"] = Json{{"max_lmax", 8}};
+  m["materials"] = Json::array({Json{{"name", "floor"}, {"model", "ggx"}, {"alpha", 0.1}}});
+  m["environments"] = Json::array({Json{{"name", "studio"}, {"path", "studio.exr"}}});
+  write_manifest(dir.file("scene.json"), m);
+  const t::RunResult r = t::run_shbake({"bake", dir.file("scene.json"), "--dry-run"});
+  CHECK(r.exit_code == code(ExitCode::limit));
+  CHECK_THAT(r.err, Catch::Contains("floor") && Catch::Contains("max_error_angle"));
+}
+
+namespace {
+
+// A scene with two environments: the sample map (1024 x 512) lights a lambert material,
+// a small synthetic sky (32 x 16) a GGX one, so that the degree-16 projection stays cheap.
+// One engine target for both, and an x90 table.
+void write_scene(const t::TempDir& dir) {
+  fs::create_directories(dir.path() / "maps");
+  fs::copy_file(sample_map(), dir.file("maps/studio.exr"));
+  write_sky(dir.file("maps/sky.exr"), 1.0);
+  Json m = base_manifest();
+  m["brdf_texture"] = Json{{"resolution", 4}};
+  m["materials"] = Json::array({ggx_material(), Json{{"name", "wall"}, {"model", "lambert"}}});
+  m["defaults"] = Json{{"targets", {"three"}}};
+  m["environments"] = Json::array({Json{{"name", "studio"}, {"path", "maps/studio.exr"}, {"materials", {"wall"}}},
+                                   Json{{"name", "sky"}, {"path", "maps/sky.exr"}}});
+  m["rotation_tables"] = Json::array({Json{{"kind", "x90"}}});
+  write_manifest(dir.file("scene.json"), m);
+}
+
+const std::vector<std::string> kSceneOutputs{
+    "studio.radiance.json", "studio.irradiance.json", "studio.three.json", "sky.radiance.json",
+    "sky.irradiance.json",  "sky.three.json",         "floor.brdf.exr",    "floor.brdf.json",
+    "rotation-x90.json",    "rotation-x90.bin"};
+
+Json bake_report(const std::vector<std::string>& extra, const t::TempDir& dir, int expected_exit = 0) {
+  std::vector<std::string> args{"bake", dir.file("scene.json"), "--report", dir.file("report.json")};
+  args.insert(args.end(), extra.begin(), extra.end());
+  const t::RunResult r = t::run_shbake(args);
+  INFO(r.err);
+  CHECK(r.exit_code == expected_exit);
+  const std::string text = t::read_bytes(dir.file("report.json"));
+  SHBAKE_CHECK_SCHEMA(text, "report.schema.json");
+  return Json::parse(text);
+}
+
+std::vector<std::string> statuses(const Json& report) {
+  std::vector<std::string> s;
+  for (const Json& i : report["items"]) s.push_back(i["name"].get<std::string>() + " " + i["status"].get<std::string>());
+  return s;
+}
+
+void age(const fs::path& folder) {
+  for (const auto& e : fs::recursive_directory_iterator(folder)) {
+    if (e.is_regular_file()) fs::last_write_time(e.path(), fs::file_time_type::clock::now() - std::chrono::hours(1));
+  }
+}
+
+std::map<std::string, fs::file_time_type> mtimes(const fs::path& folder) {
+  std::map<std::string, fs::file_time_type> out;
+  for (const auto& e : fs::directory_iterator(folder)) {
+    if (e.is_regular_file()) out[e.path().filename().string()] = fs::last_write_time(e.path());
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("bake writes what the single-purpose commands write, valid against their schemas",
+          "[cli][bake]") {
+  t::TempDir dir;
+  write_scene(dir);
+  const Json report = bake_report({}, dir);
+  CHECK(statuses(report) == std::vector<std::string>{"environment studio ok", "environment sky ok",
+                                                     "material floor ok", "rotation table x90 ok"});
+  std::set<std::string> expected(kSceneOutputs.begin(), kSceneOutputs.end());
+  expected.insert(".shbake");
+  CHECK(folder_entries(dir.path() / "out") == expected);
+  const auto out = [&](const std::string& f) { return t::read_bytes(dir.file("out/" + f)); };
+  SHBAKE_CHECK_SCHEMA(out("studio.radiance.json"), "sh-coefficients.schema.json");
+  SHBAKE_CHECK_SCHEMA(out("sky.irradiance.json"), "irradiance.schema.json");
+  SHBAKE_CHECK_SCHEMA(out("studio.three.json"), "irradiance-targets.schema.json");
+  SHBAKE_CHECK_SCHEMA(out("floor.brdf.json"), "brdf-sh-texture.schema.json");
+  SHBAKE_CHECK_SCHEMA(out("rotation-x90.json"), "sh-rotation-table.schema.json");
+  for (const std::string& f : kSceneOutputs) {
+    const std::string record = t::read_bytes(dir.file("out/.shbake/" + f + ".record.json"));
+    SHBAKE_CHECK_SCHEMA(record, "bake-record.schema.json");
+  }
+  const Json floor = Json::parse(out("floor.brdf.json"));
+  const int lmax = floor["lmax"];
+  CHECK(report["lmax"] == lmax);
+
+  // Radiance: the same numbers `shbake project` computes at that lmax, byte for byte.
+  REQUIRE(t::run_shbake({"project", dir.file("maps/sky.exr"), "--lmax", std::to_string(lmax), "-o",
+                         dir.file("p.json")}).exit_code == 0);
+  const Json radiance = Json::parse(out("sky.radiance.json"));
+  CHECK(radiance["lmax"] == lmax);
+  CHECK(coefficient_values(radiance) == coefficient_values(Json::parse(t::read_bytes(dir.file("p.json")))));
+  CHECK(radiance["source"]["path"] == "maps/sky.exr");  // as the manifest names it
+  CHECK(Json::parse(out("studio.radiance.json"))["lmax"] == 2);
+  // Irradiance from that projection equals `shbake irradiance` of the coefficient file; the
+  // direct lmax-2 projection of the map sums in another order (Projector lanes depend on
+  // lmax), so it agrees to rounding: 1e-12 of the largest coefficient.
+  REQUIRE(t::run_shbake({"irradiance", dir.file("p.json"), "-o", dir.file("e.json")}).exit_code == 0);
+  CHECK(coefficient_values(Json::parse(out("sky.irradiance.json"))) ==
+        coefficient_values(Json::parse(t::read_bytes(dir.file("e.json")))));
+  REQUIRE(t::run_shbake({"irradiance", dir.file("maps/sky.exr"), "-o", dir.file("s.json")}).exit_code == 0);
+  const std::vector<double> a = coefficient_values(Json::parse(out("sky.irradiance.json")));
+  const std::vector<double> b = coefficient_values(Json::parse(t::read_bytes(dir.file("s.json"))));
+  REQUIRE(a.size() == b.size());
+  constexpr double kRoundingTolerance = 1e-12;  // relative; sums of 512 texels in double
+  for (std::size_t k = 0; k < a.size(); ++k) CHECK(std::abs(a[k] - b[k]) <= kRoundingTolerance * std::abs(b[0]));
+  // At lmax 2 the bake projects exactly as `shbake irradiance` does: the same numbers.
+  REQUIRE(t::run_shbake({"irradiance", dir.file("maps/studio.exr"), "-o", dir.file("studio.json")}).exit_code == 0);
+  CHECK(coefficient_values(Json::parse(out("studio.irradiance.json"))) ==
+        coefficient_values(Json::parse(t::read_bytes(dir.file("studio.json")))));
+  // The engine export and the BRDF texture: byte for byte what the commands write.
+  REQUIRE(t::run_shbake({"irradiance", dir.file("p.json"), "--target", "three", "-o", dir.file("three.json")}).exit_code == 0);
+  CHECK(Json::parse(out("sky.three.json"))["coefficients"] ==
+        Json::parse(t::read_bytes(dir.file("three.json")))["coefficients"]);
+  REQUIRE(t::run_shbake(with(kGgxBrdfArgs, {"-o", dir.file("floor.brdf.exr")})).exit_code == 0);
+  CHECK(t::read_bytes(dir.file("floor.brdf.exr")) == out("floor.brdf.exr"));
+  REQUIRE(t::run_shbake({"rotation-table", "--kind", "x90", "--lmax", std::to_string(lmax), "-o",
+                         dir.file("rotation-x90.json")}).exit_code == 0);
+  CHECK(t::read_bytes(dir.file("rotation-x90.bin")) == out("rotation-x90.bin"));
+}
+
+TEST_CASE("bake skips what is up to date, rebuilds what changed, --force keeps identical bytes",
+          "[cli][bake]") {
+  t::TempDir dir;
+  write_scene(dir);
+  bake_report({}, dir);
+  age(dir.path() / "out");
+  const auto before = mtimes(dir.path() / "out");
+
+  SECTION("a second run skips every item and touches nothing") {
+    const Json r = bake_report({}, dir);
+    CHECK(statuses(r) == std::vector<std::string>{"environment studio skipped", "environment sky skipped",
+                                                  "material floor skipped", "rotation table x90 skipped"});
+    CHECK(r["outputs"].size() == kSceneOutputs.size());
+    for (const Json& o : r["outputs"]) CHECK(o["rewritten"] == false);
+    CHECK(mtimes(dir.path() / "out") == before);
+    CHECK(dry_run_json(dir.file("scene.json"))["items"][0]["up_to_date"] == true);
+  }
+  SECTION("--force bakes again but rewrites no identical file") {
+    const Json r = bake_report({"--force"}, dir);
+    CHECK(statuses(r)[0] == "environment studio ok");
+    CHECK(mtimes(dir.path() / "out") == before);
+  }
+  SECTION("new content in one map rebuilds only that environment's outputs") {
+    write_sky(dir.file("maps/sky.exr"), 2.0);
+    const Json plan = dry_run_json(dir.file("scene.json"));
+    CHECK(plan["items"][1]["up_to_date"] == false);
+    CHECK_THAT(plan["items"][1]["state"].get<std::string>(), Catch::Contains("inputs changed"));
+    const Json r = bake_report({}, dir);
+    CHECK(statuses(r) == std::vector<std::string>{"environment studio skipped", "environment sky ok",
+                                                  "material floor skipped", "rotation table x90 skipped"});
+    const auto after = mtimes(dir.path() / "out");
+    for (const std::string& f : kSceneOutputs) {
+      INFO(f);
+      CHECK((after.at(f) != before.at(f)) == (f.rfind("sky.", 0) == 0));
+    }
+  }
+  SECTION("a changed option rebuilds the items it shapes; a damaged output is rebuilt") {
+    Json m = Json::parse(t::read_bytes(dir.file("scene.json")));
+    m["environments"][1]["targets"] = Json::array({"three", "unity"});
+    write_manifest(dir.file("scene.json"), m);
+    t::write_bytes(dir.file("out/floor.brdf.json"), "{}");
+    const Json r = bake_report({}, dir);
+    CHECK(statuses(r) == std::vector<std::string>{"environment studio skipped", "environment sky ok",
+                                                  "material floor ok", "rotation table x90 skipped"});
+    const auto after = mtimes(dir.path() / "out");
+    CHECK(after.at("sky.radiance.json") == before.at("sky.radiance.json"));  // same bytes: kept
+    CHECK(after.at("sky.three.json") == before.at("sky.three.json"));  // same bytes: kept
+    CHECK(after.count("sky.unity.json") == 1);
+    SHBAKE_CHECK_SCHEMA(t::read_bytes(dir.file("out/floor.brdf.json")), "brdf-sh-texture.schema.json");
+  }
+}
+
+TEST_CASE("a failing item does not stop the others; the exit code and the report say it failed",
+          "[cli][bake]") {
+  t::TempDir dir;
+  write_scene(dir);
+  fs::remove(dir.file("maps/studio.exr"));
+  SECTION("--keep-going (the default)") {
+    const Json r = bake_report({}, dir, code(ExitCode::io));
+    CHECK(statuses(r) == std::vector<std::string>{"environment studio failed", "environment sky ok",
+                                                  "material floor ok", "rotation table x90 ok"});
+    CHECK_THAT(r["items"][0]["message"].get<std::string>(), Catch::Contains("maps/studio.exr"));
+    CHECK(r["status"] == "failed");
+    CHECK_THAT(r["error"]["message"].get<std::string>(), Catch::Contains("1 of 4 items failed"));
+    CHECK(fs::exists(dir.file("out/sky.radiance.json")));
+    CHECK(!fs::exists(dir.file("out/studio.radiance.json")));
+  }
+  SECTION("--no-keep-going stops at the first failure") {
+    const Json r = bake_report({"--no-keep-going"}, dir, code(ExitCode::io));
+    CHECK(statuses(r) == std::vector<std::string>{"environment studio failed", "environment sky skipped",
+                                                  "material floor skipped", "rotation table x90 skipped"});
+    CHECK_THAT(r["items"][1]["message"].get<std::string>(), Catch::Contains("not run"));
+    CHECK(!fs::exists(dir.file("out/sky.radiance.json")));
+  }
+}
+
+TEST_CASE("bake refuses manifests whose paths leave their folders, and links", "[cli][bake]") {
+  t::TempDir dir;
+  fs::copy_file(sample_map(), dir.file("studio.exr"));
+  const auto attempt = [&](const Json& m) {
+    t::write_bytes(dir.file("scene.json"), m.dump());
+    return t::run_shbake({"bake", dir.file("scene.json")});
+  };
+  Json m = base_manifest();
+  m["environments"] = Json::array({Json{{"name", "studio"}, {"path", "studio.exr"}}});
+  SECTION("an output folder with ..") {
+    m["output"] = "out/../../elsewhere";
+    const t::RunResult r = attempt(m);
+    CHECK(r.exit_code == code(ExitCode::invalid_input));
+    CHECK_THAT(r.err, Catch::Contains("scene.json: reading the manifest: output") && Catch::Contains(".."));
+  }
+  SECTION("an absolute path") {
+    m["environments"][0]["path"] = dir.file("studio.exr");
+    const t::RunResult r = attempt(m);
+    CHECK(r.exit_code == code(ExitCode::invalid_input));
+    CHECK_THAT(r.err, Catch::Contains("environments[0].path") && Catch::Contains("absolute"));
+  }
+  SECTION("a name that is not a plain file name") {
+    m["environments"][0]["name"] = "../studio";
+    CHECK_THAT(attempt(m).err, Catch::Contains("environments[0].name"));
+  }
+  SECTION("an output folder that is a link") {
+    fs::create_directory(dir.file("real"));
+    fs::create_directory_symlink(dir.file("real"), dir.file("out"));
+    const t::RunResult r = attempt(m);
+    CHECK(r.exit_code == code(ExitCode::invalid_input));
+    CHECK_THAT(r.err, Catch::Contains("symbolic link"));
+    CHECK(fs::is_empty(dir.file("real")));
+  }
+  SECTION("an output file that is a link") {
+    fs::create_directory(dir.file("out"));
+    t::write_bytes(dir.file("victim.json"), "keep");
+    fs::create_symlink(dir.file("victim.json"), dir.file("out/studio.radiance.json"));
+    const t::RunResult r = attempt(m);
+    CHECK(r.exit_code == code(ExitCode::invalid_input));
+    CHECK_THAT(r.err, Catch::Contains("studio.radiance.json") && Catch::Contains("symbolic link"));
+    CHECK(t::read_bytes(dir.file("victim.json")) == "keep");
+  }
+  SECTION("an unknown field, model or target") {
+    m["environments"][0]["targts"] = Json::array({"three"});
+    CHECK_THAT(attempt(m).err, Catch::Contains("environments[0].targts: unknown field"));
+    m["environments"][0].erase("targts");
+    m["environments"][0]["targets"] = Json::array({"quake"});
+    CHECK_THAT(attempt(m).err, Catch::Contains("'quake' is not one of three, unity"));
+    m["environments"][0].erase("targets");
+    m["quality"] = "draft";
+    CHECK_THAT(attempt(m).err, Catch::Contains("quality") && Catch::Contains("reference"));
+  }
+}
+
+TEST_CASE("bake --depfile names every output, kept or written, and every file read", "[cli][bake][depfile]") {
+  t::TempDir dir;
+  write_scene(dir);
+  const std::string d = dir.path().string();
+  for (int run = 0; run < 2; ++run) {  // the second run keeps every output: the same depfile
+    const t::RunResult r = t::run_shbake({"bake", dir.file("scene.json"), "--depfile", dir.file("scene.d")});
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    const std::string text = t::read_bytes(dir.file("scene.d"));
+    const std::string targets = text.substr(0, text.find(": \\\n"));
+    for (const std::string& f : kSceneOutputs) CHECK_THAT(targets, Catch::Contains(d + "/out/" + f));
+    const std::string prerequisites = text.substr(text.find(": \\\n"));
+    CHECK(prerequisites.find(d + "/scene.json") < prerequisites.find(d + "/maps/studio.exr"));
+    CHECK_THAT(prerequisites, Catch::Contains(d + "/maps/sky.exr\n"));
+  }
+}
+
+TEST_CASE("bake --progress always prints each item with an ETA; never and -q print none", "[cli][bake]") {
+  t::TempDir dir;
+  write_scene(dir);
+  t::RunResult r = t::run_shbake({"bake", dir.file("scene.json"), "--progress", "always"});
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.err, Catch::Contains("[1/4] environment studio") && Catch::Contains("ETA") &&
+                        Catch::Contains("[4/4] rotation table x90: done"));
+  r = t::run_shbake({"bake", dir.file("scene.json"), "--progress", "always"});
+  CHECK_THAT(r.err, Catch::Contains("[2/4] environment sky: up to date"));
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"bake", dir.file("scene.json"), "--progress", "never"},
+        std::vector<std::string>{"bake", dir.file("scene.json")},  // auto: stderr is a pipe here
+        std::vector<std::string>{"-q", "bake", dir.file("scene.json"), "--progress", "always"}}) {
+    r = t::run_shbake(args);
+    CHECK(r.exit_code == 0);
+    CHECK_THAT(r.err, !Catch::Contains("ETA"));
+  }
+}
+
+TEST_CASE("two bakes of one scene at once leave only complete, valid files", "[cli][bake][concurrency]") {
+  t::TempDir dir;
+  write_scene(dir);
+  const std::string cmd = "'" + t::shbake_exe() + "' -q bake '" + dir.file("scene.json") + "' --force";
+  for (int round = 0; round < 2; ++round) {
+    const t::RunResult r = t::run_program("/bin/sh", {"-c", cmd + " & a=$!; " + cmd + " & b=$!; wait $a && wait $b"});
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    std::set<std::string> expected(kSceneOutputs.begin(), kSceneOutputs.end());
+    expected.insert(".shbake");
+    CHECK(folder_entries(dir.path() / "out") == expected);  // no temporary file left behind
+    CHECK(folder_entries(dir.path() / "out/.shbake").size() == kSceneOutputs.size());
+    SHBAKE_CHECK_SCHEMA(t::read_bytes(dir.file("out/studio.radiance.json")), "sh-coefficients.schema.json");
+    SHBAKE_CHECK_SCHEMA(t::read_bytes(dir.file("out/floor.brdf.json")), "brdf-sh-texture.schema.json");
+    for (const std::string& f : kSceneOutputs) {
+      SHBAKE_CHECK_SCHEMA(t::read_bytes(dir.file("out/.shbake/" + f + ".record.json")), "bake-record.schema.json");
+    }
+  }
+  // Both wrote the same bytes, so the records match the files: the next run skips all.
+  const Json r = bake_report({}, dir);
+  for (const Json& item : r["items"]) CHECK(item["status"] == "skipped");
+}
