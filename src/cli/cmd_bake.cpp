@@ -147,8 +147,12 @@ Command setup_bake(CLI::App& parent) {
                 "not) on stdout and write nothing");
   app->add_flag("--json", args->json, "With --dry-run: print the plan as JSON (formats/bake-plan.schema.json)");
   app->add_flag("--force", args->force, "Bake every item even when its outputs are up to date");
-  app->add_flag("--keep-going,!--no-keep-going", args->keep_going,
-                "After an item fails, still bake the others (default; the exit code is non-zero)");
+  CLI::Option* keep = app->add_flag("--keep-going", args->keep_going,
+                                    "After an item fails, still bake the others (the default; the exit "
+                                    "code is non-zero)");
+  app->add_flag_callback("--no-keep-going", [args] { args->keep_going = false; },
+                         "Stop at the first item that fails (the others are reported as not run)")
+      ->excludes(keep);
   add_progress_option(*app, args->progress);
   add_exec_options(*app, args->exec);
   add_output_options(*app);
