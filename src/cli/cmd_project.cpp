@@ -6,6 +6,7 @@
 #include "cli/command.h"
 #include "cli/map_options.h"
 #include "cli/output_options.h"
+#include "cli/progress.h"
 #include "core/axes.h"
 #include "core/rotation.h"
 #include "io/coeff_json.h"
@@ -20,6 +21,7 @@ struct ProjectArgs {
   std::string axes = "x,y,z";
   std::vector<std::string> rotations;
   std::string output;
+  ProgressMode progress = ProgressMode::automatic;
 };
 
 void run_project(const ProjectArgs& args, const Diagnostics& diag) {
@@ -29,7 +31,15 @@ void run_project(const ProjectArgs& args, const Diagnostics& diag) {
   for (const auto& r : args.rotations) rotations.push_back(parse_rotation(r));
   record_map_inputs(diag, args.input);
   record_lmax(diag, options.lmax);
-  bake::ProjectedMap result = bake::project_map(args.input, options, rotations);
+  Progress progress(args.progress, diag.quiet, diag.command, 1.0);
+  progress.start_item(args.input.path, 0, 1, 1.0);
+  bake::ProjectedMap result =
+      bake::project_map(args.input, options, rotations,
+                        [&](const envmap::Layout& layout, int y0, int rows, std::span<const float>) {
+                          progress.update(static_cast<double>(y0 + rows) / layout.height());
+                        });
+  progress.finish_item("done");
+  progress.clear();
   for (const auto& n : result.notes) diag.note(n);
   for (const auto& w : result.warnings) diag.warn(w);
   if (result.texels.negative > 0) {
@@ -64,6 +74,7 @@ Command setup_project(CLI::App& parent) {
                       "zyz-deg:A,B,C, matrix:M00,...,M22 or axes:SPEC (repeatable; applied in order)");
   add_map_input_options(*app, args->input);
   add_exec_options(*app, args->project.exec);
+  add_progress_option(*app, args->progress);
   add_output_options(*app);
   return {app, [args](const Diagnostics& diag) { run_project(*args, diag); }};
 }

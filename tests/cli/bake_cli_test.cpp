@@ -17,6 +17,7 @@
 #include "support/run.h"
 #include "support/schema.h"
 #include "support/temp_dir.h"
+#include "support/tools.h"
 
 namespace t = shbake::test;
 namespace fs = std::filesystem;
@@ -481,4 +482,29 @@ TEST_CASE("two bakes of one scene at once leave only complete, valid files", "[c
   // Both wrote the same bytes, so the records match the files: the next run skips all.
   const Json r = bake_report({}, dir);
   for (const Json& item : r["items"]) CHECK(item["status"] == "skipped");
+}
+
+TEST_CASE("bake and project --progress auto on a terminal rewrites one status line in place, for bake and project",
+          "[cli][bake]") {
+  // util-linux script(1) runs the command on a pseudo-terminal: stderr is a terminal.
+  const auto script = t::find_tool("script", "bsdutils");
+  if (!script) return;
+  t::TempDir dir;
+  write_scene(dir);
+  const auto on_terminal = [&](const std::string& command) {
+    const t::RunResult r = t::run_program(*script, {"-qec", command, "/dev/null"});
+    INFO(r.out << r.err);
+    REQUIRE(r.exit_code == 0);
+    return r.out;  // script copies the terminal's output to its stdout
+  };
+  const std::string exe = "'" + t::shbake_exe() + "'";
+  std::string out = on_terminal(exe + " bake '" + dir.file("scene.json") + "'");
+  CHECK_THAT(out, Catch::Contains("\rshbake bake: [1/4] environment studio") && Catch::Contains("ETA") &&
+                      Catch::Contains("\033[K"));
+  CHECK_THAT(out, Catch::Contains("\r\033[K"));  // cleared at the end
+  out = on_terminal(exe + " project '" + dir.file("maps/studio.exr") + "' -o '" + dir.file("p.json") + "'");
+  CHECK_THAT(out, Catch::Contains("100% done"));
+  out = on_terminal(exe + " project '" + dir.file("maps/studio.exr") + "' -o '" + dir.file("p.json") +
+                    "' --progress never");
+  CHECK_THAT(out, !Catch::Contains("done"));
 }
