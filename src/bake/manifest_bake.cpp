@@ -87,7 +87,8 @@ ItemCheck check_outputs(const PlanItem& item, const Expected& e, std::vector<std
   return {true, "up to date"};
 }
 
-void write_records(const PlanItem& item, const Expected& e, std::span<const io::OutputFile> files) {
+void write_records(const PlanItem& item, const Expected& e, std::span<const io::OutputFile> files,
+                   const std::optional<brdf::DegreeChoice>& choice) {
   for (std::size_t k = 0; k < files.size(); ++k) {
     io::BakeRecord r;
     r.output = item.outputs[k].file;
@@ -96,6 +97,11 @@ void write_records(const PlanItem& item, const Expected& e, std::span<const io::
     r.options = item.options;
     r.options_sha256 = e.options_sha256;
     r.tool_version = kToolVersion;
+    if (k == 0 && choice) {
+      r.degree_choice = io::DegreeChoiceRecord{
+          choice->lmax, choice->out_of_band, {choice->worst_wo.x, choice->worst_wo.y, choice->worst_wo.z},
+          choice->worst_by_lmax};
+    }
     const std::string path = io::record_path(files[k].path);
     check_output_path(path);
     io::write_file_atomically(path, io::format_bake_record(r), io::WriteOptions{.keep_identical = true});
@@ -190,7 +196,11 @@ std::optional<std::pair<ErrorKind, std::string>> bake_item(const Plan& plan, con
       case ItemKind::rotation_table: files = bake_table(plan, item, options); break;
     }
     sink.write(files);
-    write_records(item, e, files);
+    std::optional<brdf::DegreeChoice> choice;
+    if (item.kind == ItemKind::material && !plan.materials[item.index].job.lmax) {
+      choice = plan.materials[item.index].job.choice;
+    }
+    write_records(item, e, files, choice);
     return std::nullopt;
   } catch (const Error& err) {
     return std::make_pair(err.kind(), std::string(err.what()));
@@ -257,6 +267,34 @@ ItemCheck check_item(const Plan& plan, const PlanItem& item) {
   } catch (const Error& err) {
     return {false, err.what()};
   }
+}
+
+std::optional<brdf::DegreeChoice> recorded_degree_choice(const std::string& texture_path,
+                                                         const std::string& options,
+                                                         const std::vector<std::string>& input_files,
+                                                         const std::vector<std::string>& input_names) {
+  const std::optional<std::string> text = read_if_regular(io::record_path(texture_path));
+  if (!text) return std::nullopt;
+  const std::optional<io::BakeRecord> r = io::parse_bake_record(*text);
+  if (!r || !r->degree_choice || r->tool_version != kToolVersion || r->options_sha256 != sha256_of(options)) {
+    return std::nullopt;
+  }
+  std::vector<io::RecordInput> inputs;
+  try {
+    for (std::size_t k = 0; k < input_files.size(); ++k) {
+      inputs.push_back({input_names[k], io::sha256_file(input_files[k])});
+    }
+  } catch (const Error&) {
+    return std::nullopt;
+  }
+  if (inputs != r->inputs) return std::nullopt;
+  const io::DegreeChoiceRecord& d = *r->degree_choice;
+  brdf::DegreeChoice c;
+  c.lmax = d.lmax;
+  c.out_of_band = d.out_of_band;
+  c.worst_wo = Vec3{d.worst_wo[0], d.worst_wo[1], d.worst_wo[2]};
+  c.worst_by_lmax = d.worst_by_lmax;
+  return c;
 }
 
 io::PlanRecord describe_plan(const Plan& plan) {

@@ -84,6 +84,14 @@ struct ItemCheck {
 /// that cannot be read makes the item not up to date (the bake then reports the error).
 ItemCheck check_item(const Plan& plan, const PlanItem& item);
 
+/// A PlanContext::cached_choice that reads the texture's record: the choice recorded with
+/// the same options text, input hashes and tool version, else nullopt. Inputs that cannot
+/// be read give nullopt (the search, then the bake, report the error).
+std::optional<brdf::DegreeChoice> recorded_degree_choice(const std::string& texture_path,
+                                                         const std::string& options,
+                                                         const std::vector<std::string>& input_files,
+                                                         const std::vector<std::string>& input_names);
+
 /// The plan as --dry-run shows it, each item checked with check_item.
 io::PlanRecord describe_plan(const Plan& plan);
 

@@ -155,6 +155,28 @@ std::string target_file(const std::string& env, const targets::TargetInfo& info)
   return env + "." + std::string(info.name) + (info.text_output ? ".txt" : ".json");
 }
 
+std::string material_options(const PlannedMaterial& pm, const std::string& quality) {
+  Lines l;
+  l.add("item", "material");
+  l.add("material", pm.description);
+  l.add("merl_lookup", pm.spec.model == brdf::ModelKind::measured
+                           ? (pm.spec.merl_lookup == brdf::MerlLookup::linear ? "linear" : "reference")
+                           : "");
+  l.add("form", pm.job.form == io::TextureForm::paraboloid ? "paraboloid" : "isotropic");
+  l.add("resolution", std::to_string(pm.job.resolution));
+  l.add("pixel_type", pm.job.pixel_type == io::PixelType::float32 ? "float" : "half");
+  if (pm.job.lmax) {
+    l.add("lmax", std::to_string(*pm.job.lmax));
+  } else {
+    l.add("degree", "max_error " + number_text(pm.job.max_error) + ", max_error_angle " +
+                        number_text(pm.job.max_error_angle) + ", max_lmax " + std::to_string(pm.job.max_lmax));
+  }
+  l.add("quadrature", "tolerance " + number_text(pm.job.quadrature.tolerance) + ", max_level " +
+                          std::to_string(pm.job.quadrature.max_level));
+  l.add("quality", quality);
+  return l.text;
+}
+
 }  // namespace
 
 std::vector<std::string> known_qualities() { return {"reference"}; }
@@ -347,13 +369,23 @@ Plan make_plan(const io::ManifestDocument& doc, const PlanContext& context) {
         p.fail(at, err.what(), err.kind());
       }
     }();
+    if (m.lmax) job.lmax = *m.lmax;
+    pm.options = material_options(pm, plan.quality);
     if (m.lmax) {
-      job.lmax = *m.lmax;
       pm.lmax = *m.lmax;
       pm.lmax_reason = "lmax " + std::to_string(*m.lmax) + " given by the manifest";
     } else {
       try {
-        job.choice = choose_texture_lmax(material, job);
+        if (context.cached_choice) {
+          std::vector<std::string> files, names;
+          if (pm.spec.model == brdf::ModelKind::measured) {
+            files.push_back(pm.spec.merl_path);
+            names.push_back(*m.merl);
+          }
+          job.choice = context.cached_choice(job.output, pm.options, files, names);
+          pm.choice_reused = job.choice.has_value();
+        }
+        if (!job.choice) job.choice = choose_texture_lmax(material, job);
       } catch (const Error& err) {
         p.fail(at + " (" + m.name + ")",
                std::string("choosing lmax: ") + err.what() +
@@ -368,7 +400,8 @@ Plan make_plan(const io::ManifestDocument& doc, const PlanContext& context) {
       pm.lmax_reason = "out-of-band energy " + number_text(job.choice->out_of_band) + " <= max_error " +
                        number_text(job.max_error) + " at the worst texel (theta_o " +
                        number_text(std::round(theta * 10.0) / 10.0) + " deg) within " +
-                       number_text(job.max_error_angle) + " deg of the normal";
+                       number_text(job.max_error_angle) + " deg of the normal" +
+                       (pm.choice_reused ? " (choice kept in the texture's record)" : "");
     }
     pm.lit_by = lit_by[k];
     planned_material[k] = plan.materials.size();
@@ -425,25 +458,7 @@ Plan make_plan(const io::ManifestDocument& doc, const PlanContext& context) {
     item.kind = ItemKind::material;
     item.name = "material " + name;
     item.index = k;
-    Lines l;
-    l.add("item", "material");
-    l.add("material", pm.description);
-    l.add("merl_lookup", pm.spec.model == brdf::ModelKind::measured
-                             ? (pm.spec.merl_lookup == brdf::MerlLookup::linear ? "linear" : "reference")
-                             : "");
-    l.add("form", pm.job.form == io::TextureForm::paraboloid ? "paraboloid" : "isotropic");
-    l.add("resolution", std::to_string(pm.job.resolution));
-    l.add("pixel_type", pm.job.pixel_type == io::PixelType::float32 ? "float" : "half");
-    if (pm.job.lmax) {
-      l.add("lmax", std::to_string(*pm.job.lmax));
-    } else {
-      l.add("degree", "max_error " + number_text(pm.job.max_error) + ", max_error_angle " +
-                          number_text(pm.job.max_error_angle) + ", max_lmax " + std::to_string(pm.job.max_lmax));
-    }
-    l.add("quadrature", "tolerance " + number_text(pm.job.quadrature.tolerance) + ", max_level " +
-                            std::to_string(pm.job.quadrature.max_level));
-    l.add("quality", plan.quality);
-    item.options = l.text;
+    item.options = pm.options;
     const double texels = static_cast<double>(pm.job.resolution) *
                           (pm.job.form == io::TextureForm::paraboloid ? pm.job.resolution : 1);
     item.cost = texels * (pm.lmax + 1.0) * (pm.lmax + 1.0) * kQuadraturePointsEstimate;

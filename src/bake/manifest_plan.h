@@ -26,6 +26,7 @@
 // lmax 16.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -67,6 +68,8 @@ struct PlannedMaterial {
   int lmax = 0;
   std::string lmax_reason;
   std::vector<std::string> lit_by;     ///< environments lighting it
+  std::string options;                 ///< the item's canonical options text
+  bool choice_reused = false;          ///< the degree choice came from the texture's record
 };
 
 struct PlannedTable {
@@ -108,10 +111,17 @@ struct Plan {
   std::vector<std::string> notes;      ///< what was left out and why
 };
 
+/// A degree choice made before for a texture with these options and inputs (the files to
+/// open and their names as the manifest writes them), or nullopt to search again.
+using ChoiceLookup = std::function<std::optional<brdf::DegreeChoice>(
+    const std::string& texture_path, const std::string& options,
+    const std::vector<std::string>& input_files, const std::vector<std::string>& input_names)>;
+
 struct PlanContext {
   std::string manifest_path;           ///< as given; its folder anchors relative paths
   std::string ocio_env;                ///< $OCIO, read by the CLI
   Exec exec;                           ///< for the degree choices and the bake
+  ChoiceLookup cached_choice;          ///< optional (bake::recorded_degree_choice)
 };
 
 /// The qualities this version knows ("reference": every stage at full accuracy).

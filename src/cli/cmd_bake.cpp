@@ -99,6 +99,7 @@ void run_bake(const CLI::App& app, const BakeArgs& args, const Diagnostics& diag
   context.manifest_path = args.manifest;
   if (const char* ocio = std::getenv("OCIO")) context.ocio_env = ocio;
   context.exec = args.exec;
+  if (!args.force) context.cached_choice = bake::recorded_degree_choice;
   bake::Plan plan = bake::make_plan(doc, context);
   bake::measure_plan(plan);
   int lmax = 0;

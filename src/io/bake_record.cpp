@@ -25,6 +25,17 @@ std::string format_bake_record(const BakeRecord& r) {
   }
   j["options_sha256"] = r.options_sha256;
   j["options"] = r.options;
+  if (r.degree_choice) {
+    const DegreeChoiceRecord& d = *r.degree_choice;
+    Json c;
+    c["lmax"] = d.lmax;
+    c["out_of_band"] = finite_number(d.out_of_band, "out_of_band");
+    c["worst_wo"] = Json::array();
+    for (const double v : d.worst_wo) c["worst_wo"].push_back(finite_number(v, "worst_wo"));
+    c["worst_by_lmax"] = Json::array();
+    for (const double v : d.worst_by_lmax) c["worst_by_lmax"].push_back(finite_number(v, "worst_by_lmax"));
+    j["degree_choice"] = c;
+  }
   return to_json_text(j);
 }
 
@@ -43,6 +54,16 @@ std::optional<BakeRecord> parse_bake_record(std::string_view text) {
     }
     r.options_sha256 = j.at("options_sha256").get<std::string>();
     r.options = j.at("options").get<std::string>();
+    if (const auto c = j.find("degree_choice"); c != j.end()) {
+      DegreeChoiceRecord d;
+      d.lmax = c->at("lmax").get<int>();
+      d.out_of_band = c->at("out_of_band").get<double>();
+      const Json& w = c->at("worst_wo");
+      if (w.size() != 3) return std::nullopt;
+      for (std::size_t k = 0; k < 3; ++k) d.worst_wo[k] = w[k].get<double>();
+      d.worst_by_lmax = c->at("worst_by_lmax").get<std::vector<double>>();
+      r.degree_choice = d;
+    }
     return r;
   } catch (const nlohmann::json::exception&) {
     return std::nullopt;

@@ -8,6 +8,7 @@
 // output: `.shbake/NAME.record.json` for the output NAME (formats/conventions.md).
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -26,6 +27,17 @@ struct RecordInput {
   bool operator==(const RecordInput&) const = default;
 };
 
+/// The degree a BRDF texture's lmax was chosen with (brdf::DegreeChoice), kept in the
+/// texture's record so that a later plan with the same options and inputs reuses it instead
+/// of searching again (the search is the costly part of planning).
+struct DegreeChoiceRecord {
+  int lmax = 0;
+  double out_of_band = 0;
+  std::array<double, 3> worst_wo{};
+  std::vector<double> worst_by_lmax;
+  bool operator==(const DegreeChoiceRecord&) const = default;
+};
+
 struct BakeRecord {
   std::string output;            ///< the output's file name in the output folder
   std::string output_sha256;     ///< of the output's bytes
@@ -33,6 +45,7 @@ struct BakeRecord {
   std::string options;           ///< the canonical options text (one "key = value" per line)
   std::string options_sha256;    ///< SHA-256 of `options`
   std::string tool_version;
+  std::optional<DegreeChoiceRecord> degree_choice;  ///< BRDF textures whose lmax was chosen
 };
 
 /// The record as JSON text (deterministic).

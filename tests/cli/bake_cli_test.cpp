@@ -347,6 +347,38 @@ TEST_CASE("bake skips what is up to date, rebuilds what changed, --force keeps i
   }
 }
 
+TEST_CASE("a texture's record keeps its degree choice: later plans reuse it, and rebake the same bytes",
+          "[cli][bake]") {
+  t::TempDir dir;
+  write_scene(dir);
+  bake_report({}, dir);
+  const std::string exr = t::read_bytes(dir.file("out/floor.brdf.exr"));
+  const std::string sidecar = t::read_bytes(dir.file("out/floor.brdf.json"));
+  const Json record = Json::parse(t::read_bytes(dir.file("out/.shbake/floor.brdf.exr.record.json")));
+  CHECK(record["degree_choice"]["lmax"] == Json::parse(sidecar)["lmax"]);
+  const auto floor_reason = [&] {
+    const Json plan = dry_run_json(dir.file("scene.json"));
+    for (const Json& item : plan["items"]) {
+      if (item["name"] == "material floor") return item["lmax_reason"].get<std::string>();
+    }
+    return std::string();
+  };
+  CHECK_THAT(floor_reason(), Catch::Contains("choice kept in the texture's record"));
+  // Without the texture the item is baked again from the kept choice: the same bytes,
+  // worst_by_lmax included (the record holds the doubles in round-trip form).
+  fs::remove(dir.file("out/floor.brdf.exr"));
+  fs::remove(dir.file("out/floor.brdf.json"));
+  const Json r = bake_report({}, dir);
+  CHECK(statuses(r)[2] == "material floor ok");
+  CHECK(t::read_bytes(dir.file("out/floor.brdf.exr")) == exr);
+  CHECK(t::read_bytes(dir.file("out/floor.brdf.json")) == sidecar);
+  // Other degree settings: the choice is made anew.
+  Json m = Json::parse(t::read_bytes(dir.file("scene.json")));
+  m["materials"][0]["max_error"] = 0.06;
+  write_manifest(dir.file("scene.json"), m);
+  CHECK_THAT(floor_reason(), !Catch::Contains("kept"));
+}
+
 TEST_CASE("a failing item does not stop the others; the exit code and the report say it failed",
           "[cli][bake]") {
   t::TempDir dir;
