@@ -158,6 +158,7 @@ TEST_CASE("bake --dry-run with a GGX alpha 0.1 material plans the lmax that mate
   const t::RunResult brdf = t::run_shbake(with(kGgxBrdfArgs, {"-o", dir.file("ggx.exr")}));
   INFO(brdf.err);
   REQUIRE(brdf.exit_code == 0);
+  SHBAKE_CHECK_SCHEMA(t::read_bytes(dir.file("ggx.json")), "brdf-sh-texture.schema.json");
   const Json sidecar = Json::parse(t::read_bytes(dir.file("ggx.json")));
   const Json& worst = sidecar["degree"]["worst_out_of_band_by_lmax"];
   REQUIRE(worst.size() > static_cast<std::size_t>(lmax));
@@ -203,6 +204,26 @@ const std::vector<std::string> kSceneOutputs{
     "sky.irradiance.json",  "sky.three.json",         "floor.brdf.exr",    "floor.brdf.json",
     "rotation-x90.json",    "rotation-x90.bin"};
 
+// Validates every JSON file of a bake's output folder (and its records) against its schema.
+void check_output_schemas(const fs::path& folder) {
+  if (!fs::exists(folder)) return;
+  const auto ends = [](const std::string& s, const std::string& end) {
+    return s.size() >= end.size() && s.compare(s.size() - end.size(), end.size(), end) == 0;
+  };
+  for (const auto& e : fs::recursive_directory_iterator(folder)) {
+    const std::string name = e.path().filename().string();
+    if (!e.is_regular_file() || !ends(name, ".json")) continue;
+    INFO(e.path());
+    std::string schema = "irradiance-targets.schema.json";  // NAME.TARGET.json
+    if (ends(name, ".record.json")) schema = "bake-record.schema.json";
+    else if (ends(name, ".irradiance.json")) schema = "irradiance.schema.json";
+    else if (ends(name, ".radiance.json")) schema = "sh-coefficients.schema.json";
+    else if (ends(name, ".brdf.json")) schema = "brdf-sh-texture.schema.json";
+    else if (name.rfind("rotation-", 0) == 0) schema = "sh-rotation-table.schema.json";
+    SHBAKE_CHECK_SCHEMA(t::read_bytes(e.path().string()), schema);
+  }
+}
+
 Json bake_report(const std::vector<std::string>& extra, const t::TempDir& dir, int expected_exit = 0) {
   std::vector<std::string> args{"bake", dir.file("scene.json"), "--report", dir.file("report.json")};
   args.insert(args.end(), extra.begin(), extra.end());
@@ -211,6 +232,7 @@ Json bake_report(const std::vector<std::string>& extra, const t::TempDir& dir, i
   CHECK(r.exit_code == expected_exit);
   const std::string text = t::read_bytes(dir.file("report.json"));
   SHBAKE_CHECK_SCHEMA(text, "report.schema.json");
+  check_output_schemas(dir.path() / "out");
   return Json::parse(text);
 }
 
@@ -263,6 +285,7 @@ TEST_CASE("bake writes what the single-purpose commands write, valid against the
   // Radiance: the same numbers `shbake project` computes at that lmax, byte for byte.
   REQUIRE(t::run_shbake({"project", dir.file("maps/sky.exr"), "--lmax", std::to_string(lmax), "-o",
                          dir.file("p.json")}).exit_code == 0);
+  SHBAKE_CHECK_SCHEMA(t::read_bytes(dir.file("p.json")), "sh-coefficients.schema.json");
   const Json radiance = Json::parse(out("sky.radiance.json"));
   CHECK(radiance["lmax"] == lmax);
   CHECK(coefficient_values(radiance) == coefficient_values(Json::parse(t::read_bytes(dir.file("p.json")))));
@@ -272,9 +295,11 @@ TEST_CASE("bake writes what the single-purpose commands write, valid against the
   // direct lmax-2 projection of the map sums in another order (Projector lanes depend on
   // lmax), so it agrees to rounding: 1e-12 of the largest coefficient.
   REQUIRE(t::run_shbake({"irradiance", dir.file("p.json"), "-o", dir.file("e.json")}).exit_code == 0);
+  SHBAKE_CHECK_SCHEMA(t::read_bytes(dir.file("e.json")), "irradiance.schema.json");
   CHECK(coefficient_values(Json::parse(out("sky.irradiance.json"))) ==
         coefficient_values(Json::parse(t::read_bytes(dir.file("e.json")))));
   REQUIRE(t::run_shbake({"irradiance", dir.file("maps/sky.exr"), "-o", dir.file("s.json")}).exit_code == 0);
+  SHBAKE_CHECK_SCHEMA(t::read_bytes(dir.file("s.json")), "irradiance.schema.json");
   const std::vector<double> a = coefficient_values(Json::parse(out("sky.irradiance.json")));
   const std::vector<double> b = coefficient_values(Json::parse(t::read_bytes(dir.file("s.json"))));
   REQUIRE(a.size() == b.size());
@@ -282,16 +307,20 @@ TEST_CASE("bake writes what the single-purpose commands write, valid against the
   for (std::size_t k = 0; k < a.size(); ++k) CHECK(std::abs(a[k] - b[k]) <= kRoundingTolerance * std::abs(b[0]));
   // At lmax 2 the bake projects exactly as `shbake irradiance` does: the same numbers.
   REQUIRE(t::run_shbake({"irradiance", dir.file("maps/studio.exr"), "-o", dir.file("studio.json")}).exit_code == 0);
+  SHBAKE_CHECK_SCHEMA(t::read_bytes(dir.file("studio.json")), "irradiance.schema.json");
   CHECK(coefficient_values(Json::parse(out("studio.irradiance.json"))) ==
         coefficient_values(Json::parse(t::read_bytes(dir.file("studio.json")))));
   // The engine export and the BRDF texture: byte for byte what the commands write.
   REQUIRE(t::run_shbake({"irradiance", dir.file("p.json"), "--target", "three", "-o", dir.file("three.json")}).exit_code == 0);
+  SHBAKE_CHECK_SCHEMA(t::read_bytes(dir.file("three.json")), "irradiance-targets.schema.json");
   CHECK(Json::parse(out("sky.three.json"))["coefficients"] ==
         Json::parse(t::read_bytes(dir.file("three.json")))["coefficients"]);
   REQUIRE(t::run_shbake(with(kGgxBrdfArgs, {"-o", dir.file("floor.brdf.exr")})).exit_code == 0);
+  SHBAKE_CHECK_SCHEMA(t::read_bytes(dir.file("floor.brdf.json")), "brdf-sh-texture.schema.json");
   CHECK(t::read_bytes(dir.file("floor.brdf.exr")) == out("floor.brdf.exr"));
   REQUIRE(t::run_shbake({"rotation-table", "--kind", "x90", "--lmax", std::to_string(lmax), "-o",
                          dir.file("rotation-x90.json")}).exit_code == 0);
+  SHBAKE_CHECK_SCHEMA(t::read_bytes(dir.file("rotation-x90.json")), "sh-rotation-table.schema.json");
   CHECK(t::read_bytes(dir.file("rotation-x90.bin")) == out("rotation-x90.bin"));
 }
 
@@ -472,6 +501,7 @@ TEST_CASE("bake --depfile names every output, kept or written, and every file re
     CHECK(prerequisites.find(d + "/scene.json") < prerequisites.find(d + "/maps/studio.exr"));
     CHECK_THAT(prerequisites, Catch::Contains(d + "/maps/sky.exr\n"));
   }
+  check_output_schemas(dir.path() / "out");
 }
 
 TEST_CASE("bake --progress always prints each item with an ETA; never and -q print none", "[cli][bake]") {
@@ -491,6 +521,7 @@ TEST_CASE("bake --progress always prints each item with an ETA; never and -q pri
     CHECK(r.exit_code == 0);
     CHECK_THAT(r.err, !Catch::Contains("ETA"));
   }
+  check_output_schemas(dir.path() / "out");
 }
 
 TEST_CASE("two bakes of one scene at once leave only complete, valid files", "[cli][bake][concurrency]") {
@@ -505,11 +536,7 @@ TEST_CASE("two bakes of one scene at once leave only complete, valid files", "[c
     expected.insert(".shbake");
     CHECK(folder_entries(dir.path() / "out") == expected);  // no temporary file left behind
     CHECK(folder_entries(dir.path() / "out/.shbake").size() == kSceneOutputs.size());
-    SHBAKE_CHECK_SCHEMA(t::read_bytes(dir.file("out/studio.radiance.json")), "sh-coefficients.schema.json");
-    SHBAKE_CHECK_SCHEMA(t::read_bytes(dir.file("out/floor.brdf.json")), "brdf-sh-texture.schema.json");
-    for (const std::string& f : kSceneOutputs) {
-      SHBAKE_CHECK_SCHEMA(t::read_bytes(dir.file("out/.shbake/" + f + ".record.json")), "bake-record.schema.json");
-    }
+    check_output_schemas(dir.path() / "out");  // every output and record complete and valid
   }
   // Both wrote the same bytes, so the records match the files: the next run skips all.
   const Json r = bake_report({}, dir);
@@ -539,4 +566,6 @@ TEST_CASE("bake and project --progress auto on a terminal rewrites one status li
   out = on_terminal(exe + " project '" + dir.file("maps/studio.exr") + "' -o '" + dir.file("p.json") +
                     "' --progress never");
   CHECK_THAT(out, !Catch::Contains("done"));
+  SHBAKE_CHECK_SCHEMA(t::read_bytes(dir.file("p.json")), "sh-coefficients.schema.json");
+  check_output_schemas(dir.path() / "out");
 }

@@ -90,6 +90,9 @@ TEST_CASE("examples/ninja: clean build, no-op run, and one changed map rebuilds 
   // 1. Clean build: the bake and every import.
   CHECK(steps(run_ninja({}).out) == all);
   SHBAKE_CHECK_SCHEMA(t::read_bytes((ex / "game/sky.unity.json").string()), "irradiance-targets.schema.json");
+  SHBAKE_CHECK_SCHEMA(t::read_bytes((ex / "baked/studio.radiance.json").string()), "sh-coefficients.schema.json");
+  SHBAKE_CHECK_SCHEMA(t::read_bytes((ex / "baked/sky.radiance.json").string()), "sh-coefficients.schema.json");
+  SHBAKE_CHECK_SCHEMA(t::read_bytes((ex / "baked/floor.brdf.json").string()), "brdf-sh-texture.schema.json");
   CHECK(Json::parse(t::read_bytes((ex / "baked/studio.radiance.json").string()))["lmax"] ==
         Json::parse(t::read_bytes((ex / "baked/floor.brdf.json").string()))["lmax"]);
   CHECK(Json::parse(t::read_bytes((ex / "baked/sky.radiance.json").string()))["lmax"] == 2);
