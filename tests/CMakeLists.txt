@@ -52,6 +52,7 @@ add_executable(shbake_tests
   unit/io/irradiance_json_test.cpp
   unit/io/depfile_test.cpp
   unit/io/run_report_test.cpp
+  unit/io/manifest_json_test.cpp
   unit/io/image_reader_test.cpp
   cli/bake_cli_test.cpp
   cli/bake_examples_test.cpp

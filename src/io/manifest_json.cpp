@@ -21,7 +21,8 @@ class Fields {
   }
 
   [[noreturn]] void fail(const std::string& at, const std::string& what) const {
-    throw Error(ErrorKind::invalid_input, file_ + ": reading the manifest: " + at + ": " + what);
+    throw Error(ErrorKind::invalid_input,
+                file_ + ": reading the manifest: " + (at.empty() ? "" : at + ": ") + what);
   }
 
   std::string at(const std::string& key) const { return where_.empty() ? key : where_ + "." + key; }

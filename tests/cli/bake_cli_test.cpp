@@ -13,6 +13,7 @@
 #include <set>
 
 #include "cli/exit_codes.h"
+#include "io/color.h"
 #include "support/maps.h"
 #include "support/run.h"
 #include "support/schema.h"
@@ -408,6 +409,36 @@ TEST_CASE("a texture's record keeps its degree choice: later plans reuse it, and
   CHECK_THAT(floor_reason(), !Catch::Contains("kept"));
 }
 
+TEST_CASE("an environment's rotation, colour space and layout are those of project's options", "[cli][bake]") {
+  t::TempDir dir;
+  write_sky(dir.file("sky.exr"), 1.0);
+  Json m = base_manifest();
+  m["defaults"] = Json{{"layout", "latlong"}, {"color_space", "ACEScg"}};
+  m["environments"] = Json::array({Json{{"name", "turned"}, {"path", "sky.exr"}, {"lmax", 3},
+                                        {"rotation", {"zyz-deg:90,0,0", "axis-angle-deg:1,0,0,30"}}},
+                                   Json{{"name", "plain"}, {"path", "sky.exr"}, {"color_space", "lin_rec709"}}});
+  write_manifest(dir.file("scene.json"), m);
+  const t::RunResult r = t::run_shbake({"bake", dir.file("scene.json")});
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  check_output_schemas(dir.path() / "out");
+  REQUIRE(t::run_shbake({"project", dir.file("sky.exr"), "--lmax", "3", "--layout", "latlong", "--input-colorspace",
+                         "ACEScg", "--rotation", "zyz-deg:90,0,0", "--rotation", "axis-angle-deg:1,0,0,30", "-o",
+                         dir.file("turned.json")}).exit_code == 0);
+  REQUIRE(t::run_shbake({"project", dir.file("sky.exr"), "--layout", "latlong", "--input-colorspace", "lin_rec709",
+                         "-o", dir.file("plain.json")}).exit_code == 0);
+  for (const char* name : {"turned", "plain"}) {
+    INFO(name);
+    const std::string direct = t::read_bytes(dir.file(std::string(name) + ".json"));
+    SHBAKE_CHECK_SCHEMA(direct, "sh-coefficients.schema.json");
+    const Json a = Json::parse(t::read_bytes(dir.file("out/" + std::string(name) + ".radiance.json")));
+    const Json b = Json::parse(direct);
+    CHECK(coefficient_values(a) == coefficient_values(b));
+    CHECK(a["convention"] == b["convention"]);
+    CHECK(a["color_space"] == b["color_space"]);
+  }
+}
+
 TEST_CASE("a failing item does not stop the others; the exit code and the report say it failed",
           "[cli][bake]") {
   t::TempDir dir;
@@ -489,6 +520,10 @@ TEST_CASE("bake refuses manifests whose paths leave their folders, and links", "
 TEST_CASE("bake --depfile names every output, kept or written, and every file read", "[cli][bake][depfile]") {
   t::TempDir dir;
   write_scene(dir);
+  t::write_bytes(dir.file("studio.ocio"), shbake::io::builtin_config_yaml());
+  Json m = Json::parse(t::read_bytes(dir.file("scene.json")));
+  m["ocio_config"] = "studio.ocio";
+  write_manifest(dir.file("scene.json"), m);
   const std::string d = dir.path().string();
   for (int run = 0; run < 2; ++run) {  // the second run keeps every output: the same depfile
     const t::RunResult r = t::run_shbake({"bake", dir.file("scene.json"), "--depfile", dir.file("scene.d")});
@@ -499,8 +534,11 @@ TEST_CASE("bake --depfile names every output, kept or written, and every file re
     for (const std::string& f : kSceneOutputs) CHECK_THAT(targets, Catch::Contains(d + "/out/" + f));
     const std::string prerequisites = text.substr(text.find(": \\\n"));
     CHECK(prerequisites.find(d + "/scene.json") < prerequisites.find(d + "/maps/studio.exr"));
-    CHECK_THAT(prerequisites, Catch::Contains(d + "/maps/sky.exr\n"));
+    CHECK_THAT(prerequisites, Catch::Contains(d + "/maps/sky.exr") && Catch::Contains(d + "/studio.ocio:\n"));
   }
+  // The config is an input of every environment's records, as the manifest names it.
+  const Json record = Json::parse(t::read_bytes(dir.file("out/.shbake/sky.radiance.json.record.json")));
+  CHECK(record["inputs"][1]["path"] == "studio.ocio");
   check_output_schemas(dir.path() / "out");
 }
 

@@ -1,0 +1,137 @@
+// SPDX-License-Identifier: MIT
+// Scene manifests and bake records: what parse_manifest accepts (and that the schema agrees),
+// the one-line errors for what it refuses, and records that read back to what was written.
+#include <catch2/catch.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+#include "io/bake_record.h"
+#include "io/manifest_json.h"
+#include "support/schema.h"
+
+namespace io = shbake::io;
+namespace t = shbake::test;
+using Json = nlohmann::json;
+
+namespace {
+
+Json minimal() {
+  return Json::parse(R"({"format": "shbake.manifest", "schema_version": 1, "output": "out",
+                         "environments": [{"name": "sky", "path": "sky.exr"}]})");
+}
+
+// The error parse_manifest gives, or "" if it accepts the manifest.
+std::string parse_error(const Json& m) {
+  try {
+    io::parse_manifest(m.dump(), "scene.json");
+    return "";
+  } catch (const shbake::Error& e) {
+    CHECK(e.kind() == shbake::ErrorKind::invalid_input);
+    return e.what();
+  }
+}
+
+}  // namespace
+
+TEST_CASE("parse_manifest reads every field the schema describes", "[io][manifest]") {
+  const Json m = Json::parse(R"({
+    "format": "shbake.manifest", "schema_version": 1, "output": "baked/scene",
+    "quality": "reference", "working_color_space": "ACEScg", "ocio_config": "cfg/studio.ocio",
+    "defaults": {"layout": "latlong", "targets": ["unity"], "max_pixels": 1000000},
+    "degree": {"max_error": 0.02, "max_error_angle": 60, "max_lmax": 24},
+    "brdf_texture": {"form": "isotropic", "resolution": 128, "pixel_type": "half"},
+    "rotation_tables": [{"kind": "frames", "grid": "octahedral", "resolution": 16, "storage": "angles"}],
+    "materials": [{"name": "floor", "model": "ggx", "roughness": 0.4, "f0": 0.05, "max_error_angle": 45}],
+    "environments": [
+      {"name": "cube", "path": ["px.exr", "nx.exr", "py.exr", "ny.exr", "pz.exr", "nz.exr"],
+       "rotation": ["zyz-deg:90,0,0"], "lmax": 6, "color_space": "srgb_texture", "materials": ["floor"]}
+    ]})");
+  SHBAKE_CHECK_SCHEMA(m.dump(), "manifest.schema.json");
+  const io::ManifestDocument d = io::parse_manifest(m.dump(), "scene.json");
+  CHECK(d.output == "baked/scene");
+  CHECK(d.working_color_space == "ACEScg");
+  CHECK(d.ocio_config == "cfg/studio.ocio");
+  CHECK(d.defaults.layout == "latlong");
+  CHECK(d.defaults.max_pixels == 1000000);
+  CHECK(d.defaults.targets == std::vector<std::string>{"unity"});
+  CHECK(d.degree.max_error == 0.02);
+  CHECK(d.degree.max_lmax == 24);
+  CHECK(d.brdf_texture.resolution == 128);
+  REQUIRE(d.rotation_tables.size() == 1);
+  CHECK(d.rotation_tables[0].grid == "octahedral");
+  REQUIRE(d.materials.size() == 1);
+  CHECK(d.materials[0].roughness == 0.4);
+  CHECK(!d.materials[0].alpha);
+  CHECK(d.materials[0].degree.max_error_angle == 45);
+  REQUIRE(d.environments.size() == 1);
+  const io::ManifestEnvironment& e = d.environments[0];
+  CHECK(e.paths.size() == 6);
+  CHECK(e.paths[5] == "nz.exr");
+  CHECK(e.rotation == std::vector<std::string>{"zyz-deg:90,0,0"});
+  CHECK(e.lmax == 6);
+  CHECK(e.settings.color_space == "srgb_texture");
+  CHECK(!e.settings.layout);  // taken from defaults by the plan, not here
+}
+
+TEST_CASE("parse_manifest refuses what the schema refuses, naming the field", "[io][manifest]") {
+  struct Case {
+    std::string pointer;  // where to change the minimal manifest (JSON pointer)
+    Json value;
+    std::string message;
+  };
+  const std::vector<Case> cases{
+      {"/format", "shbake.scene", "format: expected \"shbake.manifest\""},
+      {"/schema_version", 2, "schema_version: expected 1"},
+      {"/output", "/tmp/out", "output: '/tmp/out' is an absolute path"},
+      {"/output", "out/../..", "output: 'out/../..' leaves the manifest's folder"},
+      {"/environments/0/path", "/maps/sky.exr", "environments[0].path: '/maps/sky.exr' is an absolute path"},
+      {"/environments/0/path", Json::array({"a.exr", "b.exr"}), "environments[0].path: expected a file name, or an array of six"},
+      {"/environments/0/name", "sky/../x", "environments[0].name: 'sky/../x' is not a plain name"},
+      {"/environments/0/lmax", 65, "environments[0].lmax: 65 is out of range (expected 0..64)"},
+      {"/environments/0/lmax", 2.5, "environments[0].lmax: expected an integer"},
+      {"/environments/0/colour_space", "ACEScg", "environments[0].colour_space: unknown field"},
+      {"/environments", Json::array(), "environments: expected a non-empty array"},
+      {"/materials", Json::array({Json{{"name", "m"}}}), "materials[0].model: missing (required)"},
+      {"/defaults", Json{{"targets", "unity"}}, "defaults.targets: expected an array of strings"},
+  };
+  for (const Case& c : cases) {
+    INFO(c.pointer << " = " << c.value.dump());
+    Json m = minimal();
+    m[Json::json_pointer(c.pointer)] = c.value;
+    CHECK(t::schema_violations(m.dump(), "manifest.schema.json") != "");
+    CHECK_THAT(parse_error(m), Catch::StartsWith("scene.json: reading the manifest: " + c.message));
+  }
+  CHECK(parse_error(minimal()).empty());
+  CHECK_THAT(parse_error(Json("[")), Catch::Contains("expected a JSON object"));
+  try {
+    io::parse_manifest("{", "scene.json");
+    FAIL("accepted invalid JSON");
+  } catch (const shbake::Error& e) {
+    CHECK_THAT(e.what(), Catch::StartsWith("scene.json: reading the manifest: not valid JSON"));
+  }
+}
+
+TEST_CASE("bake records read back to what was written; anything else is no record", "[io][manifest]") {
+  io::BakeRecord r;
+  r.output = "sky.radiance.json";
+  r.output_sha256 = std::string(64, 'a');
+  r.inputs = {{"maps/sky.exr", std::string(64, 'b')}};
+  r.options = "item = environment\nlmax = 2\n";
+  r.options_sha256 = std::string(64, 'c');
+  r.tool_version = "0.1.0";
+  r.degree_choice = io::DegreeChoiceRecord{7, 0.0099, {0.1, -0.2, 0.974679434480896}, {0.9, 0.5, 1.0 / 3.0}};
+  const std::string text = io::format_bake_record(r);
+  SHBAKE_CHECK_SCHEMA(text, "bake-record.schema.json");
+  const std::optional<io::BakeRecord> back = io::parse_bake_record(text);
+  REQUIRE(back);
+  CHECK(back->output == r.output);
+  CHECK(back->inputs == r.inputs);
+  CHECK(back->options == r.options);
+  CHECK(back->tool_version == r.tool_version);
+  CHECK(back->degree_choice == r.degree_choice);  // doubles exactly (round-trip form)
+  CHECK(!io::parse_bake_record("{}"));
+  CHECK(!io::parse_bake_record("not json"));
+  CHECK(!io::parse_bake_record(R"({"format": "shbake.bake-record", "schema_version": 2})"));
+  CHECK(io::record_path("out/sky.radiance.json") == "out/.shbake/sky.radiance.json.record.json");
+}
