@@ -13,6 +13,7 @@
 #include "cli/progress.h"
 #include "core/error.h"
 #include "io/bake_plan.h"
+#include "io/depfile.h"
 #include "io/files.h"
 #include "io/manifest_json.h"
 
@@ -114,6 +115,14 @@ void run_bake(const CLI::App& app, const BakeArgs& args, const Diagnostics& diag
     return;
   }
 
+  // Every file the bake may read or write, before any work: with --depfile a path it cannot
+  // hold is refused here, not after half the scene was baked.
+  for (const bake::PlanItem& item : plan.items) {
+    for (const std::string& f : bake::item_inputs(plan, item)) record_input(diag, f);
+    if (diag.log != nullptr && !diag.log->depfile().empty()) {
+      for (const bake::PlannedOutput& out : item.outputs) io::escape_depfile_path(out.path);
+    }
+  }
   double total = 0;
   for (const bake::PlanItem& item : plan.items) total += std::max(item.cost, 1.0);
   Progress progress(args.progress, diag.quiet, diag.command, total);

@@ -542,6 +542,21 @@ TEST_CASE("bake --depfile names every output, kept or written, and every file re
   check_output_schemas(dir.path() / "out");
 }
 
+TEST_CASE("bake --depfile refuses a map name a depfile cannot hold before baking anything",
+          "[cli][bake][depfile]") {
+  t::TempDir dir;
+  write_scene(dir);
+  fs::rename(dir.file("maps/sky.exr"), dir.file("maps/sky|1.exr"));
+  Json m = Json::parse(t::read_bytes(dir.file("scene.json")));
+  m["environments"][1]["path"] = "maps/sky|1.exr";
+  write_manifest(dir.file("scene.json"), m);
+  const t::RunResult r = t::run_shbake({"bake", dir.file("scene.json"), "--depfile", dir.file("scene.d")});
+  CHECK(r.exit_code == code(ExitCode::usage));
+  CHECK_THAT(r.err, Catch::Contains("sky|1.exr") && Catch::Contains("depfile"));
+  CHECK(!fs::exists(dir.file("out")));
+  CHECK(!fs::exists(dir.file("scene.d")));
+}
+
 TEST_CASE("bake --progress always prints each item with an ETA; never and -q print none", "[cli][bake]") {
   t::TempDir dir;
   write_scene(dir);
