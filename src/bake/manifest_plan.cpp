@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -373,7 +374,7 @@ Plan make_plan(const io::ManifestDocument& doc, const PlanContext& context) {
     pm.options = material_options(pm, plan.quality);
     if (m.lmax) {
       pm.lmax = *m.lmax;
-      pm.lmax_reason = "lmax " + std::to_string(*m.lmax) + " given by the manifest";
+      pm.lmax_reason = "given by the manifest";
     } else {
       try {
         if (context.cached_choice) {
@@ -397,7 +398,9 @@ Plan make_plan(const io::ManifestDocument& doc, const PlanContext& context) {
       }
       pm.lmax = job.choice->lmax;
       const double theta = std::acos(std::fmin(1.0, job.choice->worst_wo.z)) * 180.0 / kPi;
-      pm.lmax_reason = "out-of-band energy " + number_text(job.choice->out_of_band) + " <= max_error " +
+      char oob[32];
+      std::snprintf(oob, sizeof oob, "%.3g", job.choice->out_of_band);
+      pm.lmax_reason = "out-of-band energy " + std::string(oob) + " <= max_error " +
                        number_text(job.max_error) + " at the worst texel (theta_o " +
                        number_text(std::round(theta * 10.0) / 10.0) + " deg) within " +
                        number_text(job.max_error_angle) + " deg of the normal" +
@@ -414,17 +417,17 @@ Plan make_plan(const io::ManifestDocument& doc, const PlanContext& context) {
     PlannedEnvironment& env = draft.env;
     const io::ManifestEnvironment& e = doc.environments[k];
     env.lmax = 2;
-    env.lmax_reason = "lmax 2: diffuse lighting (irradiance) and engine targets";
+    env.lmax_reason = "diffuse lighting (irradiance) and engine targets";
     if (e.lmax && *e.lmax > env.lmax) {
       env.lmax = *e.lmax;
-      env.lmax_reason = "lmax " + std::to_string(*e.lmax) + " given by the manifest";
+      env.lmax_reason = "given by the manifest";
     }
     for (const std::size_t m : draft.materials) {
       if (!planned_material[m]) continue;
       const PlannedMaterial& pm = plan.materials[*planned_material[m]];
       if (pm.lmax > env.lmax) {
         env.lmax = pm.lmax;
-        env.lmax_reason = "lmax " + std::to_string(pm.lmax) + " for material " + doc.materials[m].name;
+        env.lmax_reason = "needed by material " + doc.materials[m].name + " (" + pm.description + ")";
       }
     }
     const std::string& name = e.name;
