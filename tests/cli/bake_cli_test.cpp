@@ -517,6 +517,24 @@ TEST_CASE("bake refuses manifests whose paths leave their folders, and links", "
   }
 }
 
+TEST_CASE("bake refuses option mixes that make no sense, before reading the manifest", "[cli][bake]") {
+  t::TempDir dir;
+  write_scene(dir);
+  const std::string m = dir.file("scene.json");
+  for (const auto& [args, message] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"bake", m, "--json"}, "--json prints the plan: it needs --dry-run"},
+           {{"bake", m, "--dry-run", "--depfile", dir.file("d.d")}, "--dry-run writes nothing"},
+           {{"bake", m, "--dry-run", "--report", "-"}, "give --report a file"},
+           {{"bake", m, "--keep-going", "--no-keep-going"}, "excludes"},
+           {{"bake", m, "--progress", "sometimes"}, "'sometimes' is not one of auto|always|never"}}) {
+    INFO(message);
+    const t::RunResult r = t::run_shbake(args);
+    CHECK(r.exit_code == code(ExitCode::usage));
+    CHECK_THAT(r.err, Catch::Contains(message));
+  }
+  CHECK(!fs::exists(dir.file("out")));
+}
+
 TEST_CASE("bake --depfile names every output, kept or written, and every file read", "[cli][bake][depfile]") {
   t::TempDir dir;
   write_scene(dir);
