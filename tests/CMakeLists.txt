@@ -59,7 +59,10 @@ add_executable(shbake_tests
   unit/io/irradiance_json_test.cpp
   unit/io/depfile_test.cpp
   unit/io/run_report_test.cpp
+  unit/io/manifest_json_test.cpp
   unit/io/image_reader_test.cpp
+  cli/bake_cli_test.cpp
+  cli/bake_examples_test.cpp
   cli/brdf_cli_test.cpp
   cli/docs_test.cpp
   cli/build_cli_test.cpp

@@ -48,5 +48,6 @@ Command setup_brdf(CLI::App& parent);
 Command setup_completion(CLI::App& parent);
 Command setup_verify(CLI::App& parent);
 Command setup_preview(CLI::App& parent);
+Command setup_bake(CLI::App& parent);
 
 }  // namespace shbake::cli
