@@ -19,10 +19,6 @@ Json number_array(const std::vector<double>& v, const std::string& what) {
   return a;
 }
 
-Json rgb(const std::array<double, 3>& v, const std::string& what) {
-  return number_array({v[0], v[1], v[2]}, what);
-}
-
 Json window_json(const WindowRecord& w) {
   Json j;
   j["name"] = w.name;
@@ -43,8 +39,8 @@ Json light_json(const LightRecord& l) {
   j["direction"] = number_array({l.direction.x, l.direction.y, l.direction.z}, "light direction");
   j["solid_angle"] = finite_number(l.solid_angle, "light solid angle");
   j["angular_radius"] = finite_number(l.angular_radius, "light angular radius");
-  j["radiance"] = rgb(l.radiance, "light radiance");
-  j["irradiance"] = rgb(l.irradiance, "light irradiance");
+  j["radiance"] = rgb_json(l.radiance, "light radiance");
+  j["irradiance"] = rgb_json(l.irradiance, "light irradiance");
   j["texels"] = l.texels;
   j["flux_fraction"] = finite_number(l.flux_fraction, "light flux fraction");
   return j;
@@ -55,7 +51,7 @@ Json sun_json(const SunExtractionRecord& s) {
   j["threshold_ratio"] = finite_number(s.threshold_ratio, "sun threshold ratio");
   j["min_flux_fraction"] = finite_number(s.min_flux_fraction, "sun flux fraction");
   j["max_solid_angle_fraction"] = finite_number(s.max_solid_angle_fraction, "sun solid angle");
-  j["luminance_weights"] = rgb(s.luminance_weights, "luminance weights");
+  j["luminance_weights"] = rgb_json(s.luminance_weights, "luminance weights");
   j["median_luminance"] = finite_number(s.median_luminance, "median luminance");
   j["threshold"] = finite_number(s.threshold, "sun threshold");
   j["total_flux"] = finite_number(s.total_flux, "total flux");

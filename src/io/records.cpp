@@ -144,4 +144,8 @@ Json finite_number(double v, const std::string& what) {
   return Json(v);
 }
 
+Json rgb_json(const std::array<double, 3>& v, const std::string& what) {
+  return Json::array({finite_number(v[0], what), finite_number(v[1], what), finite_number(v[2], what)});
+}
+
 }  // namespace shbake::io

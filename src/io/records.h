@@ -5,6 +5,7 @@
 #pragma once
 
 #include <optional>
+#include <array>
 #include <string>
 #include <vector>
 
@@ -34,5 +35,8 @@ Json tool_json();
 /// The shortest-round-trip JSON number of v; throws Error(internal) naming `what` if v is
 /// not finite (outputs never carry NaN or infinity).
 Json finite_number(double v, const std::string& what);
+
+/// [R, G, B] as three finite_number values.
+Json rgb_json(const std::array<double, 3>& v, const std::string& what);
 
 }  // namespace shbake::io

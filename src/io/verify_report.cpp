@@ -11,12 +11,6 @@
 namespace shbake::io {
 namespace {
 
-Json rgb_json(const Rgb3& v, const std::string& what) {
-  Json a = Json::array();
-  for (double x : v) a.push_back(finite_number(x, what));
-  return a;
-}
-
 Json dirs_json(const std::array<Vec3, 3>& d, const std::string& what) {
   Json a = Json::array();
   for (const Vec3& v : d) a.push_back(rgb_json({v.x, v.y, v.z}, what));
