@@ -24,6 +24,10 @@ pkg_check_modules(OCIO REQUIRED IMPORTED_TARGET OpenColorIO)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 
+# libshbake-oiio.so goes here; every executable of the build finds it through its run path.
+set(SHBAKE_MODULE_DIR "${CMAKE_BINARY_DIR}/lib")
+list(APPEND CMAKE_BUILD_RPATH "${SHBAKE_MODULE_DIR}")
+
 add_subdirectory(src)
 
 if(SHBAKE_BUILD_TESTS)

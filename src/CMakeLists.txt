@@ -1,7 +1,9 @@
 configure_file(core/version.h.in "${CMAKE_CURRENT_BINARY_DIR}/generated/core/version.h" @ONLY)
 
-# The core library: everything except the CLI. Only src/io includes OpenImageIO, OpenEXR,
-# OpenColorIO or nlohmann-json; those are PRIVATE dependencies of this target.
+# The core library: everything except the CLI. Only src/io includes OpenEXR, OpenColorIO or
+# nlohmann-json; those are PRIVATE dependencies of this target. OpenImageIO is not linked:
+# src/io/oiio/ is built as the module libshbake-oiio.so, loaded when a run needs it
+# (io/oiio_module.h), so that a process does not pay OpenImageIO's start-up.
 add_library(shbake_core STATIC
   core/axes.cpp
   core/colorimetry.cpp
@@ -51,6 +53,9 @@ add_library(shbake_core STATIC
   io/depfile.cpp
   io/run_report.cpp
   io/image_reader.cpp
+  io/exr_source.cpp
+  io/rgbe_source.cpp
+  io/oiio_module.cpp
   io/info_report.cpp
   io/verify_report.cpp
   io/image_encode.cpp
@@ -81,8 +86,28 @@ target_include_directories(shbake_core PUBLIC
 target_compile_features(shbake_core PUBLIC cxx_std_20)
 target_link_libraries(shbake_core
   PUBLIC Threads::Threads
-  PRIVATE shbake_warnings shbake_fp PkgConfig::OIIO PkgConfig::OCIO nlohmann_json::nlohmann_json)
+  PRIVATE shbake_warnings shbake_fp PkgConfig::OPENEXR PkgConfig::OCIO nlohmann_json::nlohmann_json
+    ${CMAKE_DL_LIBS})
 shbake_sanitize(shbake_core)
+
+# OpenImageIO's decoders and encoders, dlopen()ed by shbake_core. Found through the run path
+# of every executable: ${SHBAKE_MODULE_DIR} in the build tree, lib/shbake when installed.
+add_library(shbake_oiio MODULE
+  io/oiio/module.cpp
+  io/oiio/oiio_source.cpp
+  io/oiio/oiio_encode.cpp
+)
+set_target_properties(shbake_oiio PROPERTIES
+  OUTPUT_NAME shbake-oiio
+  LIBRARY_OUTPUT_DIRECTORY "${SHBAKE_MODULE_DIR}"
+  CXX_VISIBILITY_PRESET hidden
+  VISIBILITY_INLINES_HIDDEN ON)
+target_include_directories(shbake_oiio PRIVATE
+  "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/generated")
+target_compile_features(shbake_oiio PRIVATE cxx_std_20)
+target_link_libraries(shbake_oiio PRIVATE shbake_warnings shbake_fp PkgConfig::OIIO)
+shbake_sanitize(shbake_oiio)
+add_dependencies(shbake_core shbake_oiio)
 
 add_executable(shbake
   cli/main.cpp
@@ -103,4 +128,8 @@ add_executable(shbake
   cli/cmd_preview.cpp
 )
 target_link_libraries(shbake PRIVATE shbake_core shbake_warnings shbake_fp CLI11::CLI11)
+set_target_properties(shbake PROPERTIES INSTALL_RPATH "$ORIGIN/../lib/shbake")
 shbake_sanitize(shbake)
+
+install(TARGETS shbake RUNTIME DESTINATION bin)
+install(TARGETS shbake_oiio LIBRARY DESTINATION lib/shbake)

@@ -61,6 +61,7 @@ add_executable(shbake_tests
   unit/io/run_report_test.cpp
   unit/io/manifest_json_test.cpp
   unit/io/image_reader_test.cpp
+  unit/io/image_decoder_test.cpp
   cli/bake_cli_test.cpp
   cli/bake_examples_test.cpp
   cli/brdf_cli_test.cpp

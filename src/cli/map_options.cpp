@@ -22,7 +22,7 @@ CLI::Option* add_map_input_argument(CLI::App& app, bake::MapInput& input) {
             input.face_paths.clear();
             if (files.size() == 6) input.face_paths = files;
           },
-          "Environment map (any format OpenImageIO reads), or six face images; a name "
+          "Environment map (OpenEXR, Radiance HDR or any format OpenImageIO reads), or six face images; a name "
           "holding {face} stands for the six files with px, nx, py, ny, pz, nz in its place")
       ->required()
       ->expected(1, 6)
@@ -49,6 +49,10 @@ void add_map_input_options(CLI::App& app, bake::MapInput& input) {
                  "Refuse images with more pixels than this, before reading them")
       ->check(CLI::PositiveNumber)
       ->default_str(std::to_string(input.read.max_pixels));
+  add_choice(app, "--decoder", input.read.decoder,
+             {{"auto", io::Decoder::automatic}, {"oiio", io::Decoder::openimageio}},
+             "auto: OpenEXR and Radiance HDR natively, others through OpenImageIO; oiio: "
+             "every file through OpenImageIO");
   add_choice(app, "--nonfinite", input.texels.nonfinite,
              {{"error", envmap::NonFinitePolicy::error},
               {"zero", envmap::NonFinitePolicy::zero},

@@ -1,9 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "io/brdf_texture.h"
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
-
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -12,6 +9,7 @@
 
 #include "core/error.h"
 #include "core/version.h"
+#include "io/image_encode.h"
 #include "io/json_text.h"
 #include "sh/coeffs.h"
 
@@ -278,33 +276,19 @@ BrdfTextureFiles encode_brdf_texture(const std::string& exr_path, const std::str
     }
   }
 
-  std::vector<unsigned char> encoded;
-  {
-    OIIO::Filesystem::IOVecOutput memory(encoded);
-    std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create("openexr");
-    if (!out || !out->supports("ioproxy")) {
-      throw Error(ErrorKind::internal, "OpenImageIO cannot write OpenEXR to memory");
-    }
-    OIIO::ImageSpec spec(doc.width, doc.height, static_cast<int>(nch),
-                         doc.pixel_type == PixelType::half ? OIIO::TypeDesc::HALF
-                                                            : OIIO::TypeDesc::FLOAT);
-    spec.channelnames.clear();
-    for (const ExrChannel& ch : channels) spec.channelnames.push_back(ch.name);
-    spec.alpha_channel = -1;
-    spec.attribute("compression", "zip");
-    // OpenImageIO stamps the current time unless DateTime is set; an empty one writes none,
-    // which keeps the file a function of its content.
-    spec.attribute("DateTime", "");
-    spec.attribute("shbake:format", kBrdfTextureFormat);
-    spec.attribute("shbake:schema_version", kBrdfTextureSchemaVersion);
-    spec.attribute("shbake:lmax", t.lmax);
-    spec.attribute("shbake:sidecar", path_relative_to(json_path, exr_path));
-    if (!out->set_ioproxy(&memory) || !out->open(exr_path, spec) ||
-        !out->write_image(OIIO::TypeDesc::FLOAT, pixels.data()) || !out->close()) {
-      throw Error(ErrorKind::io, exr_path + ": encoding the EXR: " + out->geterror());
-    }
-  }
-  files.exr.assign(encoded.begin(), encoded.end());
+  ImageData image;
+  image.width = doc.width;
+  image.height = doc.height;
+  image.channels.clear();
+  for (const ExrChannel& ch : channels) image.channels.push_back(ch.name);
+  image.pixels = std::move(pixels);
+  image.encoding = doc.pixel_type == PixelType::half ? ImageEncoding::exr_half
+                                                     : ImageEncoding::exr_float;
+  image.metadata = {{"shbake:format", kBrdfTextureFormat},
+                    {"shbake:sidecar", path_relative_to(json_path, exr_path)}};
+  image.int_metadata = {{"shbake:schema_version", kBrdfTextureSchemaVersion},
+                        {"shbake:lmax", t.lmax}};
+  files.exr = encode_image(exr_path, image);
   return files;
 }
 

@@ -1,31 +1,28 @@
 // SPDX-License-Identifier: MIT
 #include "io/image_reader.h"
 
-#include <OpenImageIO/imageio.h>
-
-#include <algorithm>
-#include <filesystem>
-#include <system_error>
-
+#include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <array>
+#include <cstring>
+#include <filesystem>
+#include <system_error>
+#include <tuple>
+#include <utility>
+
 #include "core/error.h"
+#include "io/image_source.h"
+#include "io/oiio_module.h"
 
 namespace shbake::io {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string oiio_error(const OIIO::ImageInput* in) {
-  std::string msg = in ? in->geterror() : OIIO::geterror();
-  if (msg.empty()) msg = OIIO::geterror();
-  while (!msg.empty() && (msg.back() == '\n' || msg.back() == ' ')) msg.pop_back();
-  if (const auto nl = msg.find('\n'); nl != std::string::npos) msg = msg.substr(0, nl);
-  return msg.empty() ? "unknown error" : msg;
-}
-
-// Classifies a path that OIIO could not open: missing or unreadable is an I/O problem,
-// anything else means the content is not a readable image.
+// Refuses paths that cannot be an image before any decoder sees them: missing or
+// unreadable is an I/O problem.
 void check_readable(const std::string& path) {
   std::error_code ec;
   const auto status = fs::status(path, ec);
@@ -40,6 +37,50 @@ void check_readable(const std::string& path) {
   }
 }
 
+constexpr int kStripRows = 64;
+
+enum class FileKind { openexr, radiance, other };
+
+FileKind sniff(const std::string& path) {
+  std::array<unsigned char, 4> magic{};
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    throw Error(ErrorKind::io, path + ": cannot open input: " + std::strerror(errno));
+  }
+  const ssize_t got = ::read(fd, magic.data(), magic.size());
+  ::close(fd);
+  if (got == 4 && magic[0] == 0x76 && magic[1] == 0x2f && magic[2] == 0x31 && magic[3] == 0x01) {
+    return FileKind::openexr;
+  }
+  if (got >= 2 && magic[0] == '#' && magic[1] == '?') return FileKind::radiance;
+  return FileKind::other;
+}
+
+// The source and the decoder's name (ImageHeader::decoder).
+std::pair<std::unique_ptr<ImageSource>, std::string> open_source(const std::string& path,
+                                                                 Decoder decoder) {
+  std::unique_ptr<ImageSource> source;
+  std::string name;
+  if (decoder == Decoder::automatic) {
+    switch (sniff(path)) {
+      case FileKind::openexr:
+        source = open_exr_source(path);
+        name = "openexr";
+        break;
+      case FileKind::radiance:
+        source = open_rgbe_source(path);
+        name = "rgbe";
+        break;
+      case FileKind::other: break;
+    }
+  }
+  if (!source) {
+    source = oiio_module("decoding " + path).open_source(path);
+    name = "openimageio";
+  }
+  return {std::move(source), name};
+}
+
 bool is_alpha_name(const std::string& name) {
   return name == "A" || name == "a" || name == "Alpha" || name == "alpha";
 }
@@ -49,22 +90,20 @@ bool is_alpha_name(const std::string& name) {
 struct ImageReader::Impl {
   std::string path;
   ImageHeader header;
-  std::unique_ptr<OIIO::ImageInput> input;
+  std::unique_ptr<ImageSource> source;
   std::array<int, 3> source_channel{0, 1, 2};
   int first_channel = 0;  // channels [first_channel, end_channel) are read
   int end_channel = 3;
   int strip_rows = 64;
-  int origin_x = 0;
-  int origin_y = 0;
   std::vector<float> raw;  // one strip, channels [first_channel, end_channel)
 
-  void map_channels(const OIIO::ImageSpec& spec, const std::string& layer,
+  void map_channels(const SourcePart& part, const std::string& layer,
                     const std::vector<std::string>& part_names);
 };
 
 // Chooses source_channel (and records header.channel_mapping's inputs) as described in
 // image_reader.h. `layer` is a channel prefix, or empty.
-void ImageReader::Impl::map_channels(const OIIO::ImageSpec& spec, const std::string& layer,
+void ImageReader::Impl::map_channels(const SourcePart& part, const std::string& layer,
                                      const std::vector<std::string>& part_names) {
   ImageHeader& h = header;
   const std::vector<std::string>& names = h.channel_names;
@@ -94,7 +133,7 @@ void ImageReader::Impl::map_channels(const OIIO::ImageSpec& spec, const std::str
   if (!layer.empty()) {
     const int r = find(layer + ".R"), g = find(layer + ".G"), b = find(layer + ".B");
     std::vector<int> in_layer;
-    for (int c = 0; c < spec.nchannels; ++c) {
+    for (int c = 0; c < h.nchannels; ++c) {
       const std::string& n = names[static_cast<std::size_t>(c)];
       if (n.rfind(layer + ".", 0) == 0 && !is_alpha_name(n.substr(layer.size() + 1))) {
         in_layer.push_back(c);
@@ -115,8 +154,8 @@ void ImageReader::Impl::map_channels(const OIIO::ImageSpec& spec, const std::str
   }
 
   std::vector<int> colour;
-  for (int c = 0; c < spec.nchannels; ++c) {
-    if (c != spec.alpha_channel && !is_alpha_name(names[static_cast<std::size_t>(c)])) {
+  for (int c = 0; c < h.nchannels; ++c) {
+    if (c != part.alpha_channel && !is_alpha_name(names[static_cast<std::size_t>(c)])) {
       colour.push_back(c);
     }
   }
@@ -152,18 +191,12 @@ ImageReader::ImageReader(const std::string& path, const ReadOptions& options)
   Impl& s = *impl_;
   s.path = path;
   check_readable(path);
-  s.input = OIIO::ImageInput::open(path);
-  if (!s.input) {
-    throw Error(ErrorKind::invalid_input,
-                path + ": reading header: not an image file OpenImageIO can read (" +
-                    oiio_error(nullptr) + ")");
-  }
-  int count = 0;
+  std::string decoder;
+  std::tie(s.source, decoder) = open_source(path, options.decoder);
+  const std::vector<SourcePart>& parts = s.source->parts();
+  const int count = static_cast<int>(parts.size());
   std::vector<std::string> part_names;
-  while (s.input->seek_subimage(count, 0)) {
-    part_names.emplace_back(s.input->spec().get_string_attribute("oiio:subimagename"));
-    ++count;
-  }
+  for (const SourcePart& p : parts) part_names.push_back(p.name);
   if (options.subimage < 0 || options.subimage >= count) {
     throw Error(ErrorKind::invalid_input,
                 path + ": subimage " + std::to_string(options.subimage) +
@@ -184,66 +217,52 @@ ImageReader::ImageReader(const std::string& path, const ReadOptions& options)
       layer_is_part = true;
     }
   }
-  if (!s.input->seek_subimage(subimage, 0)) {
-    throw Error(ErrorKind::invalid_input,
-                path + ": selecting subimage: " + oiio_error(s.input.get()));
-  }
-  const OIIO::ImageSpec& spec = s.input->spec();
+  const SourcePart& part = parts[static_cast<std::size_t>(subimage)];
   ImageHeader& h = s.header;
-  h.width = spec.width;
-  h.height = spec.height;
-  h.nchannels = spec.nchannels;
+  h.width = part.width;
+  h.height = part.height;
+  h.nchannels = static_cast<int>(part.channel_names.size());
   h.subimage = subimage;
   h.subimage_count = count;
-  h.subimage_name = part_names[static_cast<std::size_t>(subimage)];
+  h.subimage_name = part.name;
   if (layer_is_part) h.layer = options.layer;
-  h.format_name = s.input->format_name();
-  h.compression = std::string(spec.get_string_attribute("compression"));
-  h.tiled = spec.tile_width > 0;
-  h.tile_width = spec.tile_width;
-  h.tile_height = spec.tile_height;
-  h.texture_format = std::string(spec.get_string_attribute("textureformat"));
-  h.color_space = std::string(spec.get_string_attribute("oiio:ColorSpace"));
-  const OIIO::TypeDesc chromaticities_type(OIIO::TypeDesc::FLOAT, 8);
-  if (const OIIO::ParamValue* c = spec.find_attribute("chromaticities", chromaticities_type)) {
-    const auto* v = static_cast<const float*>(c->data());
-    h.chromaticities.assign(v, v + 8);
-  }
-  s.origin_x = spec.x;
-  s.origin_y = spec.y;
-  int levels = 1;
-  while (s.input->seek_subimage(subimage, levels)) ++levels;
-  h.miplevel_count = levels;
-  s.input->seek_subimage(subimage, 0);
+  h.format_name = s.source->format_name();
+  h.decoder = decoder;
+  h.compression = part.compression;
+  h.tiled = part.tiled;
+  h.tile_width = part.tile_width;
+  h.tile_height = part.tile_height;
+  h.texture_format = part.texture_format;
+  h.color_space = part.color_space;
+  h.chromaticities = part.chromaticities;
+  h.miplevel_count = part.miplevels;
 
-  if (spec.width < 1 || spec.height < 1 || spec.nchannels < 1) {
+  if (part.width < 1 || part.height < 1 || h.nchannels < 1) {
     throw Error(ErrorKind::invalid_input, path + ": reading header: empty image (" +
-                                              std::to_string(spec.width) + "x" +
-                                              std::to_string(spec.height) + ")");
+                                              std::to_string(part.width) + "x" +
+                                              std::to_string(part.height) + ")");
   }
-  if (spec.depth > 1) {
+  if (part.depth > 1) {
     throw Error(ErrorKind::unsupported, path + ": reading header: volume images (depth " +
-                                            std::to_string(spec.depth) +
+                                            std::to_string(part.depth) +
                                             ") are not environment maps");
   }
-  const std::int64_t pixels = std::int64_t{spec.width} * std::int64_t{spec.height};
+  const std::int64_t pixels = std::int64_t{part.width} * std::int64_t{part.height};
   if (pixels > options.max_pixels) {
     throw Error(ErrorKind::limit,
-                path + ": reading header: " + std::to_string(spec.width) + "x" +
-                    std::to_string(spec.height) + " is " + std::to_string(pixels) +
+                path + ": reading header: " + std::to_string(part.width) + "x" +
+                    std::to_string(part.height) + " is " + std::to_string(pixels) +
                     " pixels, more than --max-pixels " + std::to_string(options.max_pixels));
   }
-  if (spec.nchannels > 1024) {
+  if (h.nchannels > 1024) {
     throw Error(ErrorKind::invalid_input, path + ": reading header: " +
-                                              std::to_string(spec.nchannels) +
+                                              std::to_string(h.nchannels) +
                                               " channels is not a plausible image");
   }
-  for (int c = 0; c < spec.nchannels; ++c) {
-    h.channel_names.push_back(spec.channel_name(c));
-    h.channel_types.push_back(spec.channelformat(c).c_str());
-  }
+  h.channel_names = part.channel_names;
+  h.channel_types = part.channel_types;
 
-  s.map_channels(spec, layer_is_part ? std::string() : options.layer, part_names);
+  s.map_channels(part, layer_is_part ? std::string() : options.layer, part_names);
   for (std::size_t i = 0; i < 3; ++i) {
     if (i) h.channel_mapping += ',';
     h.rgb_sources[i] = h.channel_names[static_cast<std::size_t>(s.source_channel[i])];
@@ -252,11 +271,8 @@ ImageReader::ImageReader(const std::string& path, const ReadOptions& options)
   s.first_channel = *std::min_element(s.source_channel.begin(), s.source_channel.end());
   s.end_channel = *std::max_element(s.source_channel.begin(), s.source_channel.end()) + 1;
 
-  if (h.tiled) {
-    s.strip_rows = spec.tile_height * std::max(1, 64 / spec.tile_height);
-  } else {
-    s.strip_rows = 64;
-  }
+  s.strip_rows = kStripRows;
+  if (h.tiled) s.strip_rows = h.tile_height * std::max(1, kStripRows / h.tile_height);
   s.strip_rows = std::min(s.strip_rows, h.height);
 }
 
@@ -286,20 +302,8 @@ void ImageReader::read_rgb_rows(int y0, int y1, std::span<float> out) {
     s.raw.resize(width * rows * nch);
     dst = s.raw.data();
   }
-  bool ok = false;
-  if (h.tiled) {
-    ok = s.input->read_tiles(h.subimage, 0, s.origin_x, s.origin_x + h.width, s.origin_y + y0,
-                             s.origin_y + y1, 0, 1, s.first_channel, s.end_channel,
-                             OIIO::TypeFloat, dst);
-  } else {
-    ok = s.input->read_scanlines(h.subimage, 0, s.origin_y + y0, s.origin_y + y1, 0,
-                                 s.first_channel, s.end_channel, OIIO::TypeFloat, dst);
-  }
-  if (!ok) {
-    throw Error(ErrorKind::invalid_input,
-                s.path + ": reading rows " + std::to_string(y0) + "-" + std::to_string(y1 - 1) +
-                    ": " + oiio_error(s.input.get()) + " (corrupt or truncated file?)");
-  }
+  s.source->read_rows(h.subimage, y0, y1, s.first_channel, s.end_channel,
+                      std::span<float>(dst, width * rows * nch));
   if (direct) return;
   for (std::size_t t = 0, n = width * rows; t < n; ++t) {
     const float* px = s.raw.data() + t * nch;

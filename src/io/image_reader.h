@@ -1,7 +1,11 @@
 // SPDX-License-Identifier: MIT
-// Reading environment-map images through OpenImageIO, in strips of rows.
+// Reading environment-map images, in strips of rows.
 //
-// The reader hides OIIO behind this header: the rest of the library sees float RGB rows.
+// OpenEXR and Radiance .hdr files are decoded natively (OpenEXR's library, a small RGBE
+// reader); every other format, and the rare EXR and RGBE variants the native decoders leave
+// alone, through OpenImageIO, loaded on first use (io/image_source.h, io/oiio_module.h).
+// Both paths report the same header and the same float values. The rest of the library
+// sees float RGB rows.
 // It always reads MIP level 0 of the chosen subimage and the image's data window (not the
 // display window: OpenEXR cube maps have a display window of one face). Channels:
 // R, G, B by name in any stored order (B,G,R files work); one channel (or Y) is
@@ -10,8 +14,8 @@
 // diffuse.B); without it a file whose only colour channels are one such layer uses that
 // layer, and one with several is refused with the list. Otherwise the first three
 // non-alpha channels are used and a warning says so. Only the channels used are read.
-// Pixel values are converted to float by OIIO without any colour conversion (colour
-// management is a separate stage).
+// Pixel values are converted to float without any colour conversion (colour management is
+// a separate stage).
 #pragma once
 
 #include <array>
@@ -23,8 +27,13 @@
 
 namespace shbake::io {
 
+/// Which decoder reads a file: automatic (native for OpenEXR and Radiance HDR, else
+/// OpenImageIO) or OpenImageIO for every file (`--decoder oiio`, for comparison).
+enum class Decoder { automatic, openimageio };
+
 struct ReadOptions {
   int subimage = 0;
+  Decoder decoder = Decoder::automatic;
   /// An EXR part name or a channel-name prefix; empty for the plain R, G, B channels.
   std::string layer;
   /// Refuse images with more pixels than this before allocating anything for them.
@@ -37,7 +46,8 @@ struct ImageHeader {
   int nchannels = 0;
   std::vector<std::string> channel_names;
   std::vector<std::string> channel_types;  ///< per channel, e.g. "half", "float", "uint8"
-  std::string format_name;                 ///< OIIO's format name, e.g. "openexr", "hdr"
+  std::string format_name;                 ///< OpenImageIO's format name, e.g. "openexr", "hdr"
+  std::string decoder;  ///< what decoded it: "openexr", "rgbe" (native) or "openimageio"
   std::string compression;                 ///< e.g. "zip", "dwab", "rle", may be empty
   int subimage = 0;
   int subimage_count = 1;
@@ -61,9 +71,10 @@ struct ImageHeader {
 class ImageReader {
  public:
   /// Opens `path` and reads its header. Throws Error(io) if the file is missing or
-  /// unreadable, Error(invalid_input) if it is not an image OIIO can read, the subimage or
+  /// unreadable, Error(invalid_input) if it is not a readable image, the subimage or
   /// layer does not exist or the layer is ambiguous, Error(limit) if it exceeds
-  /// options.max_pixels.
+  /// options.max_pixels, Error(unsupported) if the file needs OpenImageIO and the
+  /// shbake-oiio module cannot be loaded.
   ImageReader(const std::string& path, const ReadOptions& options);
   ~ImageReader();
   ImageReader(const ImageReader&) = delete;

@@ -31,6 +31,7 @@ std::string format_info_json(const InfoDocument& info) {
   Json image;
   image["format"] = h.format_name;
   image["compression"] = h.compression;
+  image["decoder"] = h.decoder;
   image["width"] = h.width;
   image["height"] = h.height;
   image["subimage"] = h.subimage;
@@ -139,6 +140,7 @@ std::string format_info_text(const InfoDocument& info) {
   image += ", subimage " + std::to_string(h.subimage) + " of " + std::to_string(h.subimage_count);
   if (!h.subimage_name.empty()) image += " '" + h.subimage_name + "'";
   line("image", image);
+  line("decoder", h.decoder);
   std::string channels;
   for (std::size_t c = 0; c < h.channel_names.size(); ++c) {
     channels += (c ? ", " : "") + h.channel_names[c] + " " + h.channel_types[c];
