@@ -11,11 +11,12 @@
 //    the SHA-256 of the file, the records);
 //  * decode process: this benchmark run as a process that only decodes (start-up and
 //    loading OpenImageIO's libraries, then the decode above), the baseline for
-//  * CLI: the shbake binary (start-up, the in-process work, writing the JSON).
+//  * CLI: the shbake binary (start-up, the in-process work, writing the JSON). shbake
+//    decodes EXR natively and does not load OpenImageIO for it (io/image_source.h).
 // Each is the best of --repeats runs (default 5), interleaved, on a warm page cache.
-// Ratios: in-process / decode and CLI / decode process. Start-up alone (about 0.2 s of
-// CPU, mostly the dynamic linker resolving OpenImageIO's dependencies) dwarfs the decoding
-// of a 1k map, so the CLI ratio is only meaningful for large maps.
+// Ratios: in-process / decode and CLI / decode process. The decode process's start-up
+// (about 0.2 s of CPU, mostly the dynamic linker resolving OpenImageIO's dependencies)
+// dwarfs the decoding of a 1k map.
 //
 // Files: every lat-long EXR in ../shared/hdri (all 1k or smaller), and, because no larger
 // real maps are available offline (see its README), maps derived from the real

@@ -71,6 +71,7 @@ add_executable(shbake_tests
   cli/errors_cli_test.cpp
   cli/color_cli_test.cpp
   cli/info_cli_test.cpp
+  cli/decoder_cli_test.cpp
   cli/layouts_cli_test.cpp
   cli/project_cli_test.cpp
   cli/separable_cli_test.cpp
