@@ -61,6 +61,7 @@ add_executable(shbake_tests
   unit/io/run_report_test.cpp
   unit/io/manifest_json_test.cpp
   unit/io/image_reader_test.cpp
+  unit/io/image_decoder_test.cpp
   cli/bake_cli_test.cpp
   cli/bake_examples_test.cpp
   cli/brdf_cli_test.cpp
@@ -70,6 +71,7 @@ add_executable(shbake_tests
   cli/errors_cli_test.cpp
   cli/color_cli_test.cpp
   cli/info_cli_test.cpp
+  cli/decoder_cli_test.cpp
   cli/layouts_cli_test.cpp
   cli/project_cli_test.cpp
   cli/separable_cli_test.cpp
