@@ -50,9 +50,11 @@ void add_map_input_options(CLI::App& app, bake::MapInput& input) {
       ->check(CLI::PositiveNumber)
       ->default_str(std::to_string(input.read.max_pixels));
   add_choice(app, "--decoder", input.read.decoder,
-             {{"auto", io::Decoder::automatic}, {"oiio", io::Decoder::openimageio}},
+             {{"auto", io::Decoder::automatic},
+              {"oiio", io::Decoder::openimageio},
+              {"native", io::Decoder::native}},
              "auto: OpenEXR and Radiance HDR natively, others through OpenImageIO; oiio: "
-             "every file through OpenImageIO");
+             "every file through OpenImageIO; native: never OpenImageIO");
   add_choice(app, "--nonfinite", input.texels.nonfinite,
              {{"error", envmap::NonFinitePolicy::error},
               {"zero", envmap::NonFinitePolicy::zero},

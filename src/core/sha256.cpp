@@ -7,6 +7,7 @@
 #include <string_view>
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <cpuid.h>
 #include <immintrin.h>
 #define SHBAKE_SHA_NI 1
 #endif
@@ -64,7 +65,14 @@ void compress_portable(std::array<std::uint32_t, 8>& state, const std::uint8_t* 
 }
 
 #ifdef SHBAKE_SHA_NI
-bool cpu_has_sha() noexcept { return __builtin_cpu_supports("sha") && __builtin_cpu_supports("sse4.1"); }
+// CPUID leaf 7 EBX bit 29 (SHA) and leaf 1 ECX bit 19 (SSE4.1), read directly: Clang 14's
+// __builtin_cpu_supports does not know "sha".
+bool cpu_has_sha() noexcept {
+  unsigned a = 0, b = 0, c = 0, d = 0;
+  if (!__get_cpuid(1, &a, &b, &c, &d) || (c & (1u << 19)) == 0) return false;
+  if (!__get_cpuid_count(7, 0, &a, &b, &c, &d)) return false;
+  return (b & (1u << 29)) != 0;
+}
 
 // The same rounds on the SHA extensions. The state lives as ABEF / CDGH in two registers;
 // each sha256rnds2 does two rounds with the low two words of W + K; the message schedule

@@ -290,7 +290,14 @@ void units_baseline(const UnitArgs& u) { unit_loop_any(u); }
 #if defined(__x86_64__) && defined(__GNUC__)
 #define SHBAKE_ROW_KERNEL_X86 1
 [[gnu::target("avx2")]] void units_avx2(const UnitArgs& u) { unit_loop_any(u); }
-[[gnu::target("avx512f,prefer-vector-width=512")]] void units_avx512(const UnitArgs& u) {
+// GCC needs prefer-vector-width to use 512-bit registers in this clone; Clang does not
+// accept it in the target attribute (and needs no hint).
+#if defined(__clang__)
+#define SHBAKE_AVX512_TARGET "avx512f"
+#else
+#define SHBAKE_AVX512_TARGET "avx512f,prefer-vector-width=512"
+#endif
+[[gnu::target(SHBAKE_AVX512_TARGET)]] void units_avx512(const UnitArgs& u) {
   unit_loop_any(u);
 }
 #endif

@@ -61,7 +61,7 @@ std::pair<std::unique_ptr<ImageSource>, std::string> open_source(const std::stri
                                                                  Decoder decoder) {
   std::unique_ptr<ImageSource> source;
   std::string name;
-  if (decoder == Decoder::automatic) {
+  if (decoder != Decoder::openimageio) {
     switch (sniff(path)) {
       case FileKind::openexr:
         source = open_exr_source(path);
@@ -73,6 +73,12 @@ std::pair<std::unique_ptr<ImageSource>, std::string> open_source(const std::stri
         break;
       case FileKind::other: break;
     }
+  }
+  if (!source && decoder == Decoder::native) {
+    throw Error(ErrorKind::unsupported,
+                path + ": reading header: not a file the native decoders read (OpenEXR without "
+                       "deep, subsampled or UINT channels; Radiance RGBE with GAMMA=1 and "
+                       "-Y H +X); --decoder native refuses to use OpenImageIO");
   }
   if (!source) {
     source = oiio_module("decoding " + path).open_source(path);

@@ -28,8 +28,10 @@
 namespace shbake::io {
 
 /// Which decoder reads a file: automatic (native for OpenEXR and Radiance HDR, else
-/// OpenImageIO) or OpenImageIO for every file (`--decoder oiio`, for comparison).
-enum class Decoder { automatic, openimageio };
+/// OpenImageIO), OpenImageIO for every file (`--decoder oiio`, for comparison), or only
+/// the native decoders (`--decoder native`: never loads OpenImageIO; other files are
+/// refused with Error(unsupported)).
+enum class Decoder { automatic, openimageio, native };
 
 struct ReadOptions {
   int subimage = 0;

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -94,4 +95,23 @@ TEST_CASE("info names the decoder", "[cli][decoder]") {
   const t::RunResult oiio = t::run_shbake({"info", "--json", "--decoder", "oiio", exr});
   REQUIRE(oiio.exit_code == 0);
   CHECK(json::parse(oiio.out)["image"]["decoder"] == "openimageio");
+}
+
+TEST_CASE("--decoder native never loads OpenImageIO and refuses other files with exit 4",
+          "[cli][decoder]") {
+  t::TempDir dir;
+  const std::vector<float> px(32 * 16 * 3, 0.25f);
+  const std::string exr = dir.file("m.exr");
+  const std::string tif = dir.file("m.tif");
+  t::write_image(exr, 32, 16, px);
+  t::write_image(tif, 32, 16, px);
+  const t::RunResult ok = traced({"project", "--decoder", "native", exr, "-o", dir.file("m.json")});
+  CHECK(ok.exit_code == 0);
+  const t::RunResult refused =
+      traced({"project", "--decoder", "native", tif, "-o", dir.file("t.json")});
+  CHECK(refused.exit_code == 4);  // unsupported (man shbake, EXIT STATUS)
+  CHECK(refused.err.find(tif + ": reading header: not a file the native decoders read") !=
+        std::string::npos);
+  CHECK_FALSE(loaded(refused, "libOpenImageIO"));
+  CHECK_FALSE(std::filesystem::exists(dir.file("t.json")));
 }
