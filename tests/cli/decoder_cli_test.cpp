@@ -97,7 +97,7 @@ TEST_CASE("info names the decoder", "[cli][decoder]") {
   CHECK(json::parse(oiio.out)["image"]["decoder"] == "openimageio");
 }
 
-TEST_CASE("--decoder native never loads OpenImageIO and refuses other files with exit 4",
+TEST_CASE("project with --decoder native never loads OpenImageIO and refuses other files with exit 4",
           "[cli][decoder]") {
   t::TempDir dir;
   const std::vector<float> px(32 * 16 * 3, 0.25f);
