@@ -26,6 +26,9 @@ add_library(shbake_core STATIC
   envmap/direction_grid.cpp
   envmap/probe.cpp
   envmap/project.cpp
+  envmap/downsample.cpp
+  envmap/project_reduced.cpp
+  envmap/quality.cpp
   envmap/sun.cpp
   envmap/texel_policy.cpp
   io/coeff_json.cpp

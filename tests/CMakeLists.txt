@@ -29,6 +29,7 @@ add_executable(shbake_tests
   unit/envmap/layout_agreement_test.cpp
   unit/envmap/probe_test.cpp
   unit/envmap/project_test.cpp
+  unit/envmap/downsample_test.cpp
   unit/bake/irradiance_bruteforce_test.cpp
   unit/bake/window_hdri_test.cpp
   unit/bake/sun_test.cpp

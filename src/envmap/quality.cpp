@@ -1,0 +1,42 @@
+// SPDX-License-Identifier: MIT
+#include "envmap/quality.h"
+
+#include <algorithm>
+#include <cstdint>
+
+#include "envmap/downsample.h"
+
+namespace shbake::envmap {
+
+std::string_view quality_name(Quality q) noexcept {
+  switch (q) {
+    case Quality::draft: return "draft";
+    case Quality::balanced: return "balanced";
+    case Quality::reference: return "reference";
+  }
+  return "reference";
+}
+
+int quality_rows(Quality q, int lmax) noexcept {
+  const int bands = std::max(lmax, 0) + 1;
+  switch (q) {
+    case Quality::draft: return std::max(kDraftRowsPerDegree * bands, kDraftMinRows);
+    case Quality::balanced: return std::max(kBalancedRowsPerDegree * bands, kBalancedMinRows);
+    case Quality::reference: return 0;
+  }
+  return 0;
+}
+
+int reduced_rows(const Layout& layout, int lmax, const QualityOptions& options) noexcept {
+  int rows = quality_rows(options.quality, lmax);
+  if (options.max_resolution > 0) rows = rows == 0 ? options.max_resolution : std::min(rows, options.max_resolution);
+  if (rows <= 0) return 0;
+  rows = std::min(rows, 1 << 20);  // the largest grid a Downsampler accepts
+  const auto cells = std::int64_t{2} * rows * rows;
+  const auto texels = std::int64_t{layout.width()} * layout.height();
+  if (cells >= texels) return 0;
+  if (static_cast<std::size_t>(cells) * Downsampler::kCellBytes > kMaxGridBytes) return 0;
+  return rows;
+}
+
+}  // namespace shbake::envmap
