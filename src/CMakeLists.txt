@@ -45,6 +45,7 @@ add_library(shbake_core STATIC
   bake/inspect_map.cpp
   bake/layout_choice.cpp
   bake/project_map.cpp
+  bake/quality_projection.cpp
   bake/rotate_coeffs.cpp
   bake/rotation_table.cpp
   bake/irradiance.cpp

@@ -46,6 +46,7 @@ add_executable(shbake_tests
   cli/info_cli_test.cpp
   cli/layouts_cli_test.cpp
   cli/project_cli_test.cpp
+  cli/quality_cli_test.cpp
   cli/rotate_cli_test.cpp
   cli/rotation_table_cli_test.cpp
   cli/irradiance_cli_test.cpp

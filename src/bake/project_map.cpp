@@ -5,6 +5,7 @@
 #include <functional>
 #include <memory>
 
+#include "bake/quality_projection.h"
 #include "bake/rotate_coeffs.h"
 #include "core/error.h"
 #include "io/color.h"
@@ -164,7 +165,7 @@ ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& ba
   const std::vector<std::string>& files = m.files;
   const io::ImageHeader& h = m.readers.front()->header();
   const ChosenLayout& chosen = m.chosen;
-  envmap::Projector projector(*chosen.layout, options);
+  MapProjector projector(*chosen.layout, options, input.quality);  // quality: see quality_projection.h
   const std::int64_t saturated =
       stream_map(m, input, options.exec, out, [&](int y0, int rows, std::span<const float> rgb) {
         if (observer) observer(*chosen.layout, y0, rows, rgb);
@@ -213,6 +214,7 @@ ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& ba
   pr.negative_policy = std::string(envmap::policy_name(input.texels.negative));
   pr.nonfinite_values = out.texels.nonfinite();
   pr.nonfinite_policy = std::string(envmap::policy_name(input.texels.nonfinite));
+  projector.record(pr);
   doc.projection = pr;
   return out;
 }

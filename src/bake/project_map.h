@@ -19,6 +19,7 @@
 #include "core/parallel.h"
 #include "core/rotation.h"
 #include "envmap/project.h"
+#include "envmap/quality.h"
 #include "envmap/texel_policy.h"
 #include "io/coeff_json.h"
 #include "io/color.h"
@@ -37,6 +38,7 @@ struct MapInput {
   io::ReadOptions read;
   envmap::TexelPolicy texels;
   io::ColorOptions color;
+  envmap::QualityOptions quality;  ///< integration grid (envmap/quality.h); reference by default
 };
 
 /// The files `input` names: one, or six for the faces layout. Throws

@@ -141,6 +141,7 @@ Command setup_irradiance(CLI::App& parent) {
   app->add_option("--native-output", args->native_output,
                   "Also write the native irradiance JSON (all records) to this file");
   add_map_input_options(*app, args->input);
+  add_quality_options(*app, args->input.quality);
   add_exec_options(*app, args->options.exec);
   return {app, [args](const Diagnostics& diag) { run_irradiance(*args, diag); }};
 }

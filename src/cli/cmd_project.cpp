@@ -59,6 +59,7 @@ Command setup_project(CLI::App& parent) {
                       "Then rotate directions: quat:W,X,Y,Z, axis-angle-deg:X,Y,Z,A, "
                       "zyz-deg:A,B,C, matrix:M00,...,M22 or axes:SPEC (repeatable; applied in order)");
   add_map_input_options(*app, args->input);
+  add_quality_options(*app, args->input.quality);
   add_exec_options(*app, args->project.exec);
   return {app, [args](const Diagnostics& diag) { run_project(*args, diag); }};
 }

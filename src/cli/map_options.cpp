@@ -2,6 +2,7 @@
 #include "cli/map_options.h"
 
 #include <cstdlib>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -70,6 +71,24 @@ void add_color_options(CLI::App& app, io::ColorOptions& color) {
   app.add_option("--ocio-config", color.config_file,
                  "OpenColorIO config file (default: $OCIO, else the built-in config)");
   if (const char* env = std::getenv("OCIO")) color.config_env = env;
+}
+
+void add_quality_options(CLI::App& app, envmap::QualityOptions& quality) {
+  quality.quality = envmap::kDefaultQuality;
+  add_choice(app, "--quality", quality.quality,
+             {{"draft", envmap::Quality::draft},
+              {"balanced", envmap::Quality::balanced},
+              {"reference", envmap::Quality::reference}},
+             "Integration grid: reference uses every texel; balanced and draft a lat-long of "
+             "max(" + std::to_string(envmap::kBalancedRowsPerDegree) + " (lmax+1), " +
+                 std::to_string(envmap::kBalancedMinRows) + ") or max(" +
+                 std::to_string(envmap::kDraftRowsPerDegree) + " (lmax+1), " +
+                 std::to_string(envmap::kDraftMinRows) +
+                 ") rows, keeping the flux exactly and bright sources where they are");
+  app.add_option("--max-resolution", quality.max_resolution,
+                 "Integrate on at most N rows (a 2N x N lat-long); larger maps are downsampled")
+      ->check(CLI::Range(1, 1 << 20))
+      ->type_name("N");
 }
 
 void add_exec_options(CLI::App& app, Exec& exec) {

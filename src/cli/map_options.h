@@ -24,6 +24,10 @@ void add_map_input_options(CLI::App& app, bake::MapInput& input);
 /// $OCIO into color.config_env (the library reads no environment).
 void add_color_options(CLI::App& app, io::ColorOptions& color);
 
+/// --quality and --max-resolution, bound to `quality`, which starts at the command-line
+/// default envmap::kDefaultQuality (the library's own default is reference).
+void add_quality_options(CLI::App& app, envmap::QualityOptions& quality);
+
 /// --threads, bound to `exec`.
 void add_exec_options(CLI::App& app, Exec& exec);
 

@@ -129,6 +129,16 @@ void parse_records(const Json& j, CoeffDocument& doc, const std::string& name) {
     p.negative_policy = string_field(*it, "negative_policy", name, "projection");
     p.nonfinite_values = int_field(*it, "nonfinite_values", name, "projection");
     p.nonfinite_policy = string_field(*it, "nonfinite_policy", name, "projection");
+    if (it->contains("quality")) p.quality = string_field(*it, "quality", name, "projection");
+    if (const auto g = it->find("grid"); g != it->end()) {
+      if (!g->is_object()) bad(name, "projection.grid must be an object");
+      p.grid = string_field(*g, "kind", name, "projection.grid");
+      p.grid_width = static_cast<int>(int_field(*g, "width", name, "projection.grid"));
+      p.grid_height = static_cast<int>(int_field(*g, "height", name, "projection.grid"));
+    }
+    if (it->contains("max_resolution")) {
+      p.max_resolution = static_cast<int>(int_field(*it, "max_resolution", name, "projection"));
+    }
     doc.projection = p;
   }
   if (const auto it = j.find("rotations"); it != j.end()) {

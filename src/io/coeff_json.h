@@ -59,6 +59,12 @@ struct ProjectionRecord {
   std::string negative_policy = "keep";
   std::string nonfinite_policy = "error";
   std::int64_t nonfinite_values = 0;
+  // Optional (quality settings, envmap/quality.h); empty / 0 when not recorded.
+  std::string quality{};       ///< "draft", "balanced" or "reference"
+  std::string grid{};          ///< "source" (the layout's own texels) or "latlong" (reduced)
+  int grid_width = 0;          ///< size of the grid integrated
+  int grid_height = 0;
+  int max_resolution = 0;      ///< --max-resolution when given
 };
 
 /// One rotation of the frame: applied to texel directions after --axes (`project

@@ -103,7 +103,19 @@ Json source_json(const SourceRecord& s) {
 
 Json projection_json(const ProjectionRecord& p) {
   Json pr;
-  pr["quadrature"] = "texel centres, exact texel solid angles, double accumulation";
+  pr["quadrature"] = p.grid == "latlong"
+                        ? "source texels summed into lat-long cells (exact flux and solid angle), "
+                          "each cell a point at its flux-weighted centroid, double accumulation"
+                        : "texel centres, exact texel solid angles, double accumulation";
+  if (!p.quality.empty()) pr["quality"] = p.quality;
+  if (!p.grid.empty()) {
+    Json grid;
+    grid["kind"] = p.grid;
+    grid["width"] = p.grid_width;
+    grid["height"] = p.grid_height;
+    pr["grid"] = std::move(grid);
+  }
+  if (p.max_resolution > 0) pr["max_resolution"] = p.max_resolution;
   pr["texels"] = p.texels;
   pr["solid_angle_sum"] = p.solid_angle_sum;
   pr["negative_values"] = p.negative_values;

@@ -181,10 +181,12 @@ TEST_CASE("8-bit files without colour metadata default to sRGB, gamma tags are h
 TEST_CASE("a working colour space applies its matrix to every coefficient", "[cli][project][color]") {
   // Projection is linear, so the coefficients in ACEScg are M times those in lin_rec709,
   // with M = lin_rec709 -> ACEScg. Each converted texel is rounded to float once (6e-8
-  // relative), so the two agree to about 1e-7 of L00.
+  // relative), so the two agree to about 1e-7 of L00. (Exact integration: the reduced grids
+  // of draft and balanced weight their centroids by the channel values, which a matrix changes.)
   const std::string map = t::source_dir() + "/data/sample/studio.exr";
-  const Json base = run_ok({"project", map, "-o", "-", "--lmax", "2"});
-  const Json cg = run_ok({"project", map, "-o", "-", "--lmax", "2", "--working-colorspace", "ACEScg"});
+  const Json base = run_ok({"project", map, "-o", "-", "--lmax", "2", "--quality", "reference"});
+  const Json cg = run_ok({"project", map, "-o", "-", "--lmax", "2", "--quality", "reference",
+                          "--working-colorspace", "ACEScg"});
   CHECK(cg["color_space"]["working"] == "ACEScg");
   CHECK(cg["color_space"]["input"] == "lin_rec709");
   const Json& m = cg["color_space"]["matrix"];

@@ -75,7 +75,7 @@ TEST_CASE("project agrees with an independent brute-force projection of a real m
   const auto root = t::hdri_dir();
   if (!root) return;
   const std::string map = (*root / "polyhaven-1k-hdr/park.hdr").string();
-  const t::RunResult r = t::run_shbake({"project", map, "-o", "-", "--lmax", "1"});
+  const t::RunResult r = t::run_shbake({"project", map, "-o", "-", "--lmax", "1", "--quality", "reference"});
   REQUIRE(r.exit_code == 0);
   SHBAKE_CHECK_SCHEMA(r.out, "sh-coefficients.schema.json");
   const auto j = nlohmann::json::parse(r.out);
