@@ -16,6 +16,11 @@ namespace {
 
 constexpr int kSeedsPerChannel = 6;     // grid points refined per channel
 constexpr double kFinalStep = 1e-10;    // radians
+// Moves one refinement may make. A well-posed minimum takes a few dozen; a nearly flat
+// valley (the minimum of a zonal function is a whole ring, tilted by 1e-12 of quadrature
+// asymmetry) would otherwise be crawled along in steps of ~1e-6 rad, 1e8 evaluations,
+// for a value that changes by rounding only.
+constexpr int kMaxMoves = 2000;
 
 void check_lmax(int lmax) {
   if (lmax > kMaxMinimumLmax) {
@@ -125,7 +130,8 @@ SphereMinimum refine(const ShCoeffs& f, int ch, const Basis& basis, Vec3 start, 
   };
   Vec3 d = start;
   double best = value(d);
-  while (step > kFinalStep) {
+  int moves = 0;
+  while (step > kFinalStep && moves < kMaxMoves) {
     // Tangent basis at d.
     const Vec3 helper = std::fabs(d.z) < 0.9 ? Vec3{0, 0, 1} : Vec3{1, 0, 0};
     const Vec3 u = normalize(cross(helper, d));
@@ -138,6 +144,7 @@ SphereMinimum refine(const ShCoeffs& f, int ch, const Basis& basis, Vec3 start, 
         best = val;
         d = cand;
         moved = true;
+        ++moves;
         break;
       }
     }
