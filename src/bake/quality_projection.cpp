@@ -19,31 +19,32 @@ MapProjector::MapProjector(const envmap::Layout& layout, const envmap::ProjectOp
                       std::to_string(sh::kMaxLmax) + "]");
     }
     reduced_.emplace(layout, rows, options.exec);
+    envmap::ProjectOptions low = options;
+    low.lmax = envmap::kExactLmax;
+    full_.emplace(layout, low);
   } else {
     full_.emplace(layout, options);
   }
 }
 
 void MapProjector::add_rows(int y0, int rows, std::span<const float> rgb) {
-  if (reduced_) {
-    reduced_->add_rows(y0, rows, rgb);
-  } else {
-    full_->add_rows(y0, rows, rgb);
-  }
+  full_->add_rows(y0, rows, rgb);
+  if (reduced_) reduced_->add_rows(y0, rows, rgb);
 }
 
 sh::ShCoeffs MapProjector::result() const {
-  if (reduced_) return envmap::project_reduced(reduced_->finish(), options_);
-  return full_->result();
+  if (!reduced_) return full_->result();
+  sh::ShCoeffs out = envmap::project_reduced(reduced_->finish(), options_);
+  const sh::ShCoeffs low = full_->result();
+  for (int i = 0; i < low.size(); ++i) {
+    for (int c = 0; c < low.channels(); ++c) out(i, c) = low(i, c);
+  }
+  return out;
 }
 
-std::int64_t MapProjector::texel_count() const noexcept {
-  return reduced_ ? reduced_->texel_count() : full_->texel_count();
-}
+std::int64_t MapProjector::texel_count() const noexcept { return full_->texel_count(); }
 
-double MapProjector::solid_angle_sum() const noexcept {
-  return reduced_ ? reduced_->solid_angle_sum() : full_->solid_angle_sum();
-}
+double MapProjector::solid_angle_sum() const noexcept { return full_->solid_angle_sum(); }
 
 void MapProjector::record(io::ProjectionRecord& record) const {
   record.quality = std::string(envmap::quality_name(quality_.quality));
@@ -51,6 +52,7 @@ void MapProjector::record(io::ProjectionRecord& record) const {
   record.grid_width = reduced_ ? reduced_->width() : layout_.width();
   record.grid_height = reduced_ ? reduced_->height() : layout_.height();
   record.max_resolution = quality_.max_resolution;
+  record.exact_lmax = reduced_ ? envmap::kExactLmax : options_.lmax;
 }
 
 }  // namespace shbake::bake

@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: MIT
 // The projection stage of bake::project_map at a quality setting (envmap/quality.h): the
-// source's own texels through envmap::Projector (reference, or a map no larger than the
-// grid), or envmap::Downsampler followed by envmap::project_reduced (draft, balanced, or a
-// --max-resolution cap). Same streaming interface as envmap::Projector; byte-identical
-// results for any thread count either way.
+// source's own texels through envmap::Projector (reference, lmax <= kExactLmax, or a map no
+// larger than the grid); or, for draft, balanced or a --max-resolution cap, an exact
+// envmap::Projector at lmax kExactLmax for degrees 0..4 and envmap::Downsampler followed by
+// envmap::project_reduced for the degrees above, both fed the same strips. Same streaming
+// interface as envmap::Projector; byte-identical results for any thread count either way.
 #pragma once
 
 #include <cstdint>
@@ -34,15 +35,15 @@ class MapProjector {
   std::int64_t texel_count() const noexcept;
   double solid_angle_sum() const noexcept;
 
-  /// Fills the quality, grid and max_resolution fields of `record`.
+  /// Fills the quality, grid, exact_lmax and max_resolution fields of `record`.
   void record(io::ProjectionRecord& record) const;
 
  private:
   const envmap::Layout& layout_;
   envmap::ProjectOptions options_;
   envmap::QualityOptions quality_;
-  std::optional<envmap::Projector> full_;
-  std::optional<envmap::Downsampler> reduced_;
+  std::optional<envmap::Projector> full_;     // every degree, or degrees <= kExactLmax
+  std::optional<envmap::Downsampler> reduced_;  // the degrees above kExactLmax
 };
 
 }  // namespace shbake::bake

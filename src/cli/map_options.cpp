@@ -79,14 +79,19 @@ void add_quality_options(CLI::App& app, envmap::QualityOptions& quality) {
              {{"draft", envmap::Quality::draft},
               {"balanced", envmap::Quality::balanced},
               {"reference", envmap::Quality::reference}},
-             "Integration grid: reference uses every texel; balanced and draft a lat-long of "
-             "max(" + std::to_string(envmap::kBalancedRowsPerDegree) + " (lmax+1), " +
+             "Integration grid of the degrees above " + std::to_string(envmap::kExactLmax) +
+                 " (those up to it always use every texel): reference uses every texel; balanced "
+                 "and draft a lat-long of max(" +
+                 std::to_string(envmap::kBalancedRowsPerDegree) + " (lmax+1), " +
                  std::to_string(envmap::kBalancedMinRows) + ") or max(" +
                  std::to_string(envmap::kDraftRowsPerDegree) + " (lmax+1), " +
-                 std::to_string(envmap::kDraftMinRows) +
-                 ") rows, keeping the flux exactly and bright sources where they are");
+                 std::to_string(envmap::kDraftMinRows) + ") rows when the map has " +
+                 std::to_string(envmap::kMinReduction) +
+                 " texels per cell, keeping the flux exactly and bright sources where they are");
   app.add_option("--max-resolution", quality.max_resolution,
-                 "Integrate on at most N rows (a 2N x N lat-long); larger maps are downsampled")
+                 "Integrate the degrees above " + std::to_string(envmap::kExactLmax) +
+                     " on at most N rows (a 2N x N lat-long) when the map has enough texels, "
+                     "whatever --quality says")
       ->check(CLI::Range(1, 1 << 20))
       ->type_name("N");
 }

@@ -4,27 +4,43 @@
 //
 // Every source texel t (direction d_t, exact solid angle dOmega_t, radiance L_t) with a
 // non-zero solid angle goes, whole, to the cell of a W x H lat-long grid (W = 2 H, the
-// lat-long convention of envmap/latlong.h) that holds its centre direction. A cell c keeps
-//   flux        F_c = sum over its texels of L_t dOmega_t, per channel (exact, in double);
-//   solid angle Omega_c = sum of dOmega_t (so the cells sum to the source's 4 pi);
-//   direction   d_c = normalize(sum of w_t d_t), w_t = dOmega_t (max(R,0) + max(G,0) + max(B,0)),
-// the flux-weighted centroid of its texels (the cell's centre when no texel has positive
-// flux). Projected as a point, F_c Y(d_c) (envmap/project_reduced.h), it keeps the total
-// flux exactly and the flux-weighted direction of every cell: a compact source (a sun of
-// 1e6 times the sky) lands where its flux is, not at a cell centre, and moves only by the
-// sky flux sharing its cell. Smooth content sees the second-order error of integrating a
-// cell by one point; formats/conventions.md, "Quality", has the measured errors.
+// lat-long convention of envmap/latlong.h) that holds its centre direction. A cell keeps its
+// solid angle (the sum of dOmega_t, so the cells sum to the source's 4 pi) and, for each
+// channel (R, G, B) on its own, two parts: its positive values and its negative ones. Each
+// part keeps
+//   flux        F = sum of L_t dOmega_t over the part's texels (exact, in double);
+//   direction   d = m / |m|, m = sum of |L_t| dOmega_t d_t / sum of |L_t| dOmega_t: the
+//               flux-weighted centroid of the part;
+//   mean length |m| in (0, 1], how widely that flux spreads around d (1 for a point).
+// envmap/project_reduced.h turns each part into the point contribution
+// F |m|^(l(l+1)/2) Y_lm(d) to its channel. So the total flux is exact (F+ + F-); the
+// flux-weighted direction of every part is kept, so a compact source (a sun of 1e6 times
+// the sky) lands where its flux is, not at a cell centre, and moves only by the sky flux
+// sharing its cell; band 1 is exact (each part's F |m| d is its first moment); and the
+// spread within a part is accounted for to second order in the cell size.
+// Per channel because colour varies within cells (an orange horizon under a blue sky): one
+// centroid for all three channels leaves a first-order error in the channels that differ
+// from it, ten times the rest on sunlit maps. Negative values apart because resampled maps
+// ring around their suns (the pmndrs 512 EXRs reach -3894 next to a 1e5 sun): folded into
+// the positive centroid, that lobe would move by up to a cell.
+// formats/conventions.md, "Quality", has the measured errors.
 //
 // Which cell: for lat-long sources, exactly from the texel's integer position (column
 // floor((2x+1) W / (2 w)), row floor((2y+1) H / (2 h)) for a w x h source); for other
 // layouts from the centre direction through envmap::dir_to_latlong.
 //
-// Streaming and determinism: strips arrive in ascending order (as for envmap::Projector).
-// Source rows are dealt to a fixed number of lanes (row y to lane y mod P, P a function of
-// the grid size only), each lane keeps its own grid and sums its rows in ascending order,
-// and the lanes are added in ascending order at the end: identical bytes for any thread
-// count and any strip size. Memory is P grids (at most kLaneBudgetBytes, or one grid when
-// a grid is larger), independent of the source's size.
+// Streaming and determinism: strips arrive in ascending order (as for envmap::Projector),
+// and every cell sums its texels in ascending row, then column, order, whatever the strips:
+// identical bytes for any thread count and any strip size.
+//  * Lat-long sources: one grid. A strip is cut into tasks (grid row, column block), a
+//    fixed kColumnBlocks blocks per grid row; each task owns its cells, so tasks run in
+//    parallel without copies. Memory: one grid.
+//  * Other layouts (a source row reaches any cell): rows are dealt to a fixed number of
+//    lanes (row y to lane y mod P, P a function of the grid size only), each with its own
+//    grid, added in ascending order at the end. Memory: P grids, at most
+//    kLaneBudgetBytes (or one grid when a grid is larger).
+// Either way memory is independent of the source's size; finish() adds the ReducedMap it
+// returns (kReducedTexelBytes per cell).
 #pragma once
 
 #include <array>
@@ -39,10 +55,18 @@
 
 namespace shbake::envmap {
 
+/// One part of a cell: the positive or the negative values of one channel (see above).
+struct ReducedPart {
+  Vec3 dir;                  ///< unit flux-weighted centroid
+  double mean_length = 1.0;  ///< |m| in (0, 1]: 1 for a point source
+  double flux = 0.0;         ///< sum of L dOmega: >= 0 for a positive part, <= 0 for a negative one
+};
+
 struct ReducedTexel {
-  Vec3 dir;                    ///< unit flux-weighted centroid (see above)
-  double solid_angle = 0.0;    ///< sum of the source texels' solid angles (sr)
-  std::array<double, 3> flux{};  ///< sum of L dOmega per channel
+  double solid_angle = 0.0;  ///< sum of the source texels' solid angles (sr)
+  /// Part 2 c + 0: the positive values of channel c (R, G, B); 2 c + 1: the negative ones.
+  /// A part with no texel has flux 0.
+  std::array<ReducedPart, 6> parts;
 };
 
 /// A reduced lat-long grid, row-major; cells no source texel fell in have solid angle 0.
@@ -56,11 +80,16 @@ struct ReducedMap {
 
 class Downsampler {
  public:
-  /// Bytes of one cell's accumulators (flux, solid angle, weighted direction).
-  static constexpr std::size_t kCellBytes = 7 * sizeof(double);
-  /// Memory all lanes may use together; one lane is used whatever a grid's size.
-  static constexpr std::size_t kLaneBudgetBytes = std::size_t{64} << 20;
-  static constexpr int kMaxLanes = 8;
+  /// Bytes of one cell's accumulators: solid angle, and per channel and sign the sum of
+  /// |L| dOmega and its first moment.
+  static constexpr std::size_t kCellBytes = 25 * sizeof(double);
+  /// Bytes of one cell of the ReducedMap that finish() returns.
+  static constexpr std::size_t kReducedTexelBytes = sizeof(ReducedTexel);
+  /// Memory all lanes may use together (other layouts); one lane whatever a grid's size.
+  static constexpr std::size_t kLaneBudgetBytes = std::size_t{32} << 20;
+  static constexpr int kMaxLanes = 4;
+  /// Column blocks per grid row (lat-long sources): the tasks a strip is cut into.
+  static constexpr int kColumnBlocks = 8;
 
   /// Reduces `source` to a (2 rows) x rows lat-long grid. Throws Error(invalid_argument)
   /// unless rows >= 1. `source` must outlive the downsampler.
@@ -90,17 +119,23 @@ class Downsampler {
 
  private:
   struct Lane;
-  void add_row(Lane& lane, int y, std::span<const float> px, std::span<Vec3> dirs,
-               std::span<double> omega, std::span<int> cell) const;
+  struct Scratch;
+  void add_latlong_rows(int y0, int rows, std::span<const float> rgb);
+  void add_lane_rows(int y0, int rows, std::span<const float> rgb);
 
   const Layout& source_;
   Exec exec_;
   int width_;
   int height_;
   bool latlong_;  // the source is a lat-long: cells from integer positions
-  std::vector<int> column_cell_;  // lat-long sources: the grid column of each source column
   int next_row_ = 0;
-  int lane_count_;
+  // Lat-long sources: per source column its grid column and direction at the equator
+  // (sin lon, 0, cos lon); block_begin_[b] is the first source column of column block b.
+  std::vector<int> column_cell_;
+  std::vector<double> sin_lon_, cos_lon_;
+  std::vector<int> block_begin_;
+  int blocks_ = 1;
+  // Lanes: one for lat-long sources (its counters per task, grid row x block), P otherwise.
   std::vector<Lane> lanes_;
 };
 

@@ -37,12 +37,22 @@ sh::ShCoeffs project_reduced(const ReducedMap& map, const ProjectOptions& option
       for (std::size_t x = 0; x < w; ++x) {
         const ReducedTexel& t = map.texels[static_cast<std::size_t>(r) * w + x];
         if (t.solid_angle == 0.0) continue;
-        const Vec3 d = options.axes.apply(t.dir);
-        basis.eval(rotate ? options.rotation * d : d, y);
-        for (std::size_t i = 0; i < n; ++i) {
-          row[3 * i] += t.flux[0] * y[i];
-          row[3 * i + 1] += t.flux[1] * y[i];
-          row[3 * i + 2] += t.flux[2] * y[i];
+        for (std::size_t j = 0; j < t.parts.size(); ++j) {
+          const ReducedPart& part = t.parts[j];
+          if (part.flux == 0.0) continue;
+          const std::size_t c = j / 2;
+          const Vec3 d = options.axes.apply(part.dir);
+          basis.eval(rotate ? options.rotation * d : d, y);
+          // F g_l Y_lm with g_l = |m|^(l(l+1)/2), by g_l = g_(l-1) |m|^l.
+          double g = part.flux, power = 1.0;
+          row[c] += g * y[0];
+          for (int l = 1; l <= options.lmax; ++l) {
+            power *= part.mean_length;
+            g *= power;
+            const auto first = static_cast<std::size_t>(l * l);
+            const auto last = static_cast<std::size_t>((l + 1) * (l + 1));
+            for (std::size_t i = first; i < last; ++i) row[3 * i + c] += g * y[i];
+          }
         }
       }
       for (std::size_t i = 0; i < row.size(); ++i) acc[i] += row[i];

@@ -28,14 +28,16 @@ int quality_rows(Quality q, int lmax) noexcept {
 }
 
 int reduced_rows(const Layout& layout, int lmax, const QualityOptions& options) noexcept {
+  if (lmax <= kExactLmax) return 0;
   int rows = quality_rows(options.quality, lmax);
   if (options.max_resolution > 0) rows = rows == 0 ? options.max_resolution : std::min(rows, options.max_resolution);
   if (rows <= 0) return 0;
   rows = std::min(rows, 1 << 20);  // the largest grid a Downsampler accepts
   const auto cells = std::int64_t{2} * rows * rows;
   const auto texels = std::int64_t{layout.width()} * layout.height();
-  if (cells >= texels) return 0;
-  if (static_cast<std::size_t>(cells) * Downsampler::kCellBytes > kMaxGridBytes) return 0;
+  if (cells * kMinReduction > texels) return 0;
+  const std::size_t cell_bytes = Downsampler::kCellBytes + Downsampler::kReducedTexelBytes;
+  if (static_cast<std::size_t>(cells) * cell_bytes > kMaxGridBytes) return 0;
   return rows;
 }
 

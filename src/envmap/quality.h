@@ -2,17 +2,25 @@
 // Quality settings: on which grid a map is integrated.
 //
 //   reference  every texel of the source layout: exact full-resolution integration;
-//   balanced   a lat-long grid of height H = max(8 (lmax + 1), 128) and width 2 H;
+//   balanced   a lat-long grid of height H = max(12 (lmax + 1), 128) and width 2 H;
 //   draft      a lat-long grid of height H = max(4 (lmax + 1), 64) and width 2 H.
 //
-// The reduced grid is used only when it has fewer cells than the source has texels
-// (2 H^2 < width x height of the layout); a smaller map is integrated as it is, exactly.
+// Degrees l <= kExactLmax = 4 are always integrated exactly, from every source texel: they
+// hold 99.8 % of the clamped-cosine kernel (irradiance is almost entirely these bands), they
+// are where a dark side's small irradiance is most sensitive, and their exact projection
+// costs about what the downsampling does (and is the low-lmax kernel's range). So up to
+// lmax 4 every setting is the reference, and draft and balanced change only the degrees
+// above 4 (bake/quality_projection.h).
+//
+// The reduced grid is used only when the source has at least kMinReduction times as many
+// texels as the grid has cells (width x height >= kMinReduction 2 H^2): a grid that is not
+// much smaller than the map costs more to project (a few points per cell) than the map.
 // `max_resolution` N caps H at N for every setting (reference included), and a grid that
 // would need more than kMaxGridBytes falls back to the source texels (exact, streaming).
-// The source is reduced to the grid by envmap/downsample.h: total flux exact, every cell a
-// point at the flux-weighted centroid of its texels, so compact bright sources stay where
-// they are. Why these heights, and the errors they give on real maps: formats/conventions.md,
-// "Quality".
+// The source is reduced to the grid by envmap/downsample.h: total flux exact, and every cell,
+// per channel and sign, a point at the flux-weighted centroid of its texels, so compact
+// bright sources stay where they are. Why these heights, and the errors they give on real
+// maps: formats/conventions.md, "Quality".
 #pragma once
 
 #include <cstddef>
@@ -30,18 +38,27 @@ struct QualityOptions {
 };
 
 /// What the command line uses when --quality is not given: the fastest setting whose
-/// irradiance stays within 0.1 % of the reference on every map in ../shared/hdri
-/// (measured by bench/bench_tradeoff; formats/conventions.md, "Quality").
-inline constexpr Quality kDefaultQuality = Quality::draft;
+/// irradiance stays within 0.1 % of the reference on every map in ../shared/hdri at lmax
+/// 2, 4, 8, 16 and 32, as bench/bench_tradeoff measures it. Measured: balanced, worst 5.1e-4
+/// (studio.hdr at lmax 8); draft reaches 3.9e-3 (formats/conventions.md, "Quality").
+inline constexpr Quality kDefaultQuality = Quality::balanced;
+
+/// Degrees integrated exactly at every quality (see above).
+inline constexpr int kExactLmax = 4;
+
+/// How many source texels per grid cell the reduced grid needs to be used (see above).
+inline constexpr int kMinReduction = 8;
 
 /// Heights per degree and minimum heights of the reduced grids (see above).
 inline constexpr int kDraftRowsPerDegree = 4;
 inline constexpr int kDraftMinRows = 64;
-inline constexpr int kBalancedRowsPerDegree = 8;
+inline constexpr int kBalancedRowsPerDegree = 12;
 inline constexpr int kBalancedMinRows = 128;
 
-/// Largest reduced grid (all its accumulators); beyond it the source is integrated as it is.
-inline constexpr std::size_t kMaxGridBytes = std::size_t{64} << 20;
+/// Largest reduced grid, its accumulators and the reduced map together (envmap::Downsampler
+/// kCellBytes + kReducedTexelBytes, 448 bytes a cell); beyond it the source is integrated as
+/// it is. Balanced at lmax 32 (396 rows, 140 MiB) fits.
+inline constexpr std::size_t kMaxGridBytes = std::size_t{160} << 20;
 
 /// "draft", "balanced" or "reference".
 std::string_view quality_name(Quality q) noexcept;
@@ -49,9 +66,10 @@ std::string_view quality_name(Quality q) noexcept;
 /// The grid height a setting asks for at lmax, before any cap; 0 for reference (no limit).
 int quality_rows(Quality q, int lmax) noexcept;
 
-/// The height H of the reduced lat-long grid (width 2 H) to integrate `layout` on at lmax,
-/// or 0 when the layout's own texels are integrated (reference, a map no larger than the
-/// grid, or a grid beyond kMaxGridBytes).
+/// The height H of the reduced lat-long grid (width 2 H) to integrate the degrees above
+/// kExactLmax of `layout` on at lmax, or 0 when the layout's own texels are integrated
+/// (reference, lmax <= kExactLmax, a map with fewer than kMinReduction texels per cell, or
+/// a grid beyond kMaxGridBytes).
 int reduced_rows(const Layout& layout, int lmax, const QualityOptions& options) noexcept;
 
 }  // namespace shbake::envmap

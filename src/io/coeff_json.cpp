@@ -136,6 +136,9 @@ void parse_records(const Json& j, CoeffDocument& doc, const std::string& name) {
       p.grid_width = static_cast<int>(int_field(*g, "width", name, "projection.grid"));
       p.grid_height = static_cast<int>(int_field(*g, "height", name, "projection.grid"));
     }
+    if (it->contains("exact_lmax")) {
+      p.exact_lmax = static_cast<int>(int_field(*it, "exact_lmax", name, "projection"));
+    }
     if (it->contains("max_resolution")) {
       p.max_resolution = static_cast<int>(int_field(*it, "max_resolution", name, "projection"));
     }

@@ -65,6 +65,7 @@ struct ProjectionRecord {
   int grid_width = 0;          ///< size of the grid integrated
   int grid_height = 0;
   int max_resolution = 0;      ///< --max-resolution when given
+  int exact_lmax = -1;         ///< degrees <= this integrated from every texel; -1 unrecorded
 };
 
 /// One rotation of the frame: applied to texel directions after --axes (`project

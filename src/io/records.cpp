@@ -104,8 +104,9 @@ Json source_json(const SourceRecord& s) {
 Json projection_json(const ProjectionRecord& p) {
   Json pr;
   pr["quadrature"] = p.grid == "latlong"
-                        ? "source texels summed into lat-long cells (exact flux and solid angle), "
-                          "each cell a point at its flux-weighted centroid, double accumulation"
+                        ? "degrees <= exact_lmax: texel centres, exact texel solid angles; above: "
+                          "source texels summed into lat-long cells, each a point at its "
+                          "flux-weighted centroid with its spread; double accumulation"
                         : "texel centres, exact texel solid angles, double accumulation";
   if (!p.quality.empty()) pr["quality"] = p.quality;
   if (!p.grid.empty()) {
@@ -115,6 +116,7 @@ Json projection_json(const ProjectionRecord& p) {
     grid["height"] = p.grid_height;
     pr["grid"] = std::move(grid);
   }
+  if (p.exact_lmax >= 0) pr["exact_lmax"] = p.exact_lmax;
   if (p.max_resolution > 0) pr["max_resolution"] = p.max_resolution;
   pr["texels"] = p.texels;
   pr["solid_angle_sum"] = p.solid_angle_sum;

@@ -43,21 +43,25 @@ nlohmann::json run_json(const std::vector<std::string>& args, const std::string&
 TEST_CASE("project --quality records the grid of the documented rule", "[cli][quality]") {
   t::TempDir dir;
   const std::string sky = write_sky(dir);
-  // formats/conventions.md, "Quality": draft max(4 (lmax+1), 64) rows, balanced max(8 (lmax+1), 128).
+  // formats/conventions.md, "Quality": draft max(4 (lmax+1), 64) rows, balanced max(12 (lmax+1), 128),
+  // used for the degrees above 4 when the map has >= 8 texels per grid cell.
   struct Case {
     std::vector<std::string> flags;
     std::string quality, kind;
     int width, height;
   };
+  // Degrees <= 4 are always integrated from every texel (exact_lmax 4).
   const std::vector<Case> cases = {
-      {{"--quality", "reference"}, "reference", "source", 1024, 512},
-      {{"--quality", "balanced"}, "balanced", "latlong", 256, 128},
-      {{"--quality", "draft"}, "draft", "latlong", 128, 64},
+      {{"--lmax", "8"}, "balanced", "latlong", 256, 128},  // the default, envmap::kDefaultQuality
+      {{"--quality", "reference", "--lmax", "8"}, "reference", "source", 1024, 512},
+      {{"--quality", "balanced", "--lmax", "8"}, "balanced", "latlong", 256, 128},
+      {{"--quality", "draft", "--lmax", "8"}, "draft", "latlong", 128, 64},
+      {{"--quality", "draft", "--lmax", "4"}, "draft", "source", 1024, 512},
       {{"--quality", "draft", "--lmax", "20"}, "draft", "latlong", 168, 84},
-      {{"--quality", "reference", "--max-resolution", "32"}, "reference", "latlong", 64, 32},
-      {{"--quality", "balanced", "--max-resolution", "4096"}, "balanced", "latlong", 256, 128},
+      {{"--quality", "reference", "--lmax", "8", "--max-resolution", "32"}, "reference", "latlong", 64, 32},
+      {{"--quality", "balanced", "--lmax", "8", "--max-resolution", "4096"}, "balanced", "latlong", 256, 128},
   };
-  const nlohmann::json ref = run_json({"project", sky, "-o", "-", "--quality", "reference"},
+  const nlohmann::json ref = run_json({"project", sky, "-o", "-", "--quality", "reference", "--lmax", "8"},
                                       "sh-coefficients.schema.json");
   for (const Case& c : cases) {
     std::vector<std::string> args{"project", sky, "-o", "-"};
@@ -70,40 +74,55 @@ TEST_CASE("project --quality records the grid of the documented rule", "[cli][qu
     CHECK(p["grid"]["width"] == c.width);
     CHECK(p["grid"]["height"] == c.height);
     CHECK(p["texels"] == 1024 * 512);  // every source texel is integrated, at any quality
-    CHECK(p.contains("max_resolution") == (c.flags.size() > 2 && c.flags[2] == "--max-resolution"));
-    // The flux is kept exactly: L00 equals the reference bake's to rounding (1e-12).
-    for (int ch = 0; ch < 3; ++ch) {
-      const double a = j["coefficients"][0][ch].get<double>();
-      const double b = ref["coefficients"][0][ch].get<double>();
-      CHECK(std::fabs(a - b) <= 1e-12 * std::fabs(b));
+    CHECK(p.contains("max_resolution") == (c.flags.size() > 4 && c.flags[4] == "--max-resolution"));
+    CHECK(p["exact_lmax"] == (c.kind == "source" ? j["lmax"].get<int>() : 4));
+    // Degrees <= 4 are the exact projection, as in the reference bake (to rounding, 1e-12).
+    for (int i = 0; i < 25; ++i) {
+      for (int ch = 0; ch < 3; ++ch) {
+        const double a = j["coefficients"][i][ch].get<double>(), b = ref["coefficients"][i][ch].get<double>();
+        CHECK(std::fabs(a - b) <= 1e-12 * ref["coefficients"][0][ch].get<double>());
+      }
     }
   }
 }
 
-TEST_CASE("project at draft quality is identical for --threads 1 and 2", "[cli][quality]") {
+TEST_CASE("project at draft and balanced quality is identical for any --threads", "[cli][quality]") {
   t::TempDir dir;
   const std::string sky = write_sky(dir);
-  const t::RunResult one = t::run_shbake({"project", sky, "-o", "-", "--quality", "draft", "--lmax", "6", "--threads", "1"});
-  const t::RunResult two = t::run_shbake({"project", sky, "-o", "-", "--quality", "draft", "--lmax", "6", "--threads", "2"});
-  REQUIRE(one.exit_code == 0);
-  REQUIRE(two.exit_code == 0);
-  CHECK(one.out == two.out);
+  for (const std::string quality : {"draft", "balanced"}) {
+    INFO(quality);
+    std::string first;
+    for (const std::string threads : {"1", "2", "3", "0"}) {
+      const t::RunResult r = t::run_shbake(
+          {"project", sky, "-o", "-", "--quality", quality, "--lmax", "6", "--threads", threads});
+      INFO("--threads " << threads << ": " << r.err);
+      REQUIRE(r.exit_code == 0);
+      if (first.empty()) {
+        first = r.out;
+        CHECK(nlohmann::json::parse(r.out)["projection"]["grid"]["kind"] == "latlong");
+      }
+      CHECK(r.out == first);
+    }
+  }
 }
 
 TEST_CASE("irradiance takes --quality and records it", "[cli][quality]") {
   t::TempDir dir;
   const std::string sky = write_sky(dir);
-  const nlohmann::json d = run_json({"irradiance", sky, "-o", "-", "--quality", "draft"},
+  const nlohmann::json d = run_json({"irradiance", sky, "-o", "-", "--quality", "draft", "--lmax", "6"},
                                     "irradiance.schema.json");
-  const nlohmann::json r = run_json({"irradiance", sky, "-o", "-", "--quality", "reference"},
+  const nlohmann::json r = run_json({"irradiance", sky, "-o", "-", "--quality", "reference", "--lmax", "6"},
                                     "irradiance.schema.json");
   CHECK(d["projection"]["quality"] == "draft");
   CHECK(d["projection"]["grid"]["height"] == 64);
+  CHECK(d["projection"]["exact_lmax"] == 4);
   CHECK(r["projection"]["grid"]["kind"] == "source");
-  // E00 = pi L00 carries the exact flux at any quality.
-  for (int ch = 0; ch < 3; ++ch) {
-    const double a = d["coefficients"][0][ch].get<double>(), b = r["coefficients"][0][ch].get<double>();
-    CHECK(std::fabs(a - b) <= 1e-12 * std::fabs(b));
+  // E_lm = A_l L_lm for l <= 4 comes from the exact projection at any quality (to rounding).
+  for (int i = 0; i < 25; ++i) {
+    for (int ch = 0; ch < 3; ++ch) {
+      const double a = d["coefficients"][i][ch].get<double>(), b = r["coefficients"][i][ch].get<double>();
+      CHECK(std::fabs(a - b) <= 1e-12 * r["coefficients"][0][ch].get<double>());
+    }
   }
 }
 

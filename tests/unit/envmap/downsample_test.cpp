@@ -5,15 +5,19 @@
 // from the integer rule of the header, and closed-form coefficients.
 //
 // Error bound of the reduced grid, used by the band-limited test (formats/conventions.md,
-// "Quality"). A cell with flux F and flux-weighted mean direction m (|m| < 1) contributes
-// F Y(m / |m|) instead of the integral of L Y over the cell. With Y_lm a homogeneous
-// harmonic polynomial of degree l, Taylor expansion about m (the first-order term vanishes
-// because m is the flux-weighted mean) gives F Y(m) (|m|^-l - 1) from the normalisation and
-// -F Y l (l - 1) s^2 / 4 from the tangential Hessian (trace -l (l - 1) Y), where s^2 is the
-// flux-weighted spread of directions in the cell and |m| = 1 - s^2 / 2: in all
-// F Y l (l + 1) s^2 / 4 + O(s^4). A cell of a 2H x H grid spans pi/H in both angles, so
-// s^2 <= 2 (pi/H)^2 / 12, and with |Y_lm| <= sqrt((2l + 1) / (4 pi)) (addition theorem)
-//   |error of L_lm| <= (l (l + 1) / 24) (pi / H)^2 sqrt((2l + 1) / (4 pi)) * integral |L|.
+// "Quality"). Each channel of a cell becomes the point F |m|^(l(l+1)/2) Y(m^) with m^ = m/|m|
+// (envmap/project_reduced.h). In tangent coordinates about m^ the cell's flux has mean 0
+// (m^ is its normalised mean) and some covariance C; averaging the Taylor expansion of Y
+// gives <Y> = Y(m^) (1 - l (l + 1) tr C / 4) + tr(H C0) / 2 + O(s^3), with H the covariant
+// Hessian (trace -l (l + 1) Y) and C0 the traceless part of C. Since |m| = 1 - tr C / 2 +
+// O(s^4), the factor |m|^(l(l+1)/2) reproduces the first part, and the error per cell is
+// F tr(H C0) / 2, at most F h c with h <= l^2 max |Y| (Bernstein's inequality along great
+// circles) and c the larger eigenvalue of C0: (pi/H)^2 cos^2(theta) / 24 <= (pi/H)^2 / 24
+// for a uniform cell of pi/H by sin(theta) pi/H. With |Y_lm| <= sqrt((2l + 1) / (4 pi))
+// (addition theorem), summed over cells:
+//   |error of L_lm| <= (l^2 / 24) (pi / H)^2 sqrt((2l + 1) / (4 pi)) * integral |L|,
+// and the test takes l (l + 1) for l^2 to cover the O(s^3) remainder (skewness of cells
+// whose width changes with latitude).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -51,6 +55,14 @@ constexpr long double kPiL = 3.141592653589793238462643383279502884L;
 // Flux totals are sums of ~1e6 positive double terms against a long-double sum: rounding
 // is ~1e-16 per term in the worst case, 1e-12 relative is the issue's bar.
 constexpr double kFluxTolerance = 1e-12;
+
+// A part's centroid is m / |m| for m = (sum of w d) / (sum of w), computed in double from
+// the same terms: an angle (and a length |m|) good to a few ulp per term summed, so 1e-12
+// over a cell's few thousand texels at most, against the test's long-double sums.
+constexpr double kCentroidTolerance = 1e-12;
+
+// Unit vectors are normalised by one division: a few ulp.
+constexpr double kUnitTolerance = 1e-15;
 
 // Exact solid angle of a texel in row y of a w x h lat-long, in long double.
 long double latlong_omega(int y, int w, int h) {
@@ -93,9 +105,14 @@ bool same_bytes(const ReducedMap& a, const ReducedMap& b) {
   for (std::size_t i = 0; i < a.texels.size(); ++i) {
     const auto& p = a.texels[i];
     const auto& q = b.texels[i];
-    const double pa[7] = {p.dir.x, p.dir.y, p.dir.z, p.solid_angle, p.flux[0], p.flux[1], p.flux[2]};
-    const double qa[7] = {q.dir.x, q.dir.y, q.dir.z, q.solid_angle, q.flux[0], q.flux[1], q.flux[2]};
-    if (std::memcmp(pa, qa, sizeof pa) != 0) return false;
+    if (std::memcmp(&p.solid_angle, &q.solid_angle, sizeof(double)) != 0) return false;
+    for (std::size_t k = 0; k < p.parts.size(); ++k) {
+      const auto& u = p.parts[k];
+      const auto& v = q.parts[k];
+      const double ua[5] = {u.dir.x, u.dir.y, u.dir.z, u.mean_length, u.flux};
+      const double va[5] = {v.dir.x, v.dir.y, v.dir.z, v.mean_length, v.flux};
+      if (std::memcmp(ua, va, sizeof ua) != 0) return false;
+    }
   }
   return true;
 }
@@ -115,70 +132,117 @@ double angle_between(Vec3 a, Vec3 b) {
 TEST_CASE("quality rows follow the documented rule", "[envmap][quality]") {
   using shbake::envmap::Quality;
   using shbake::envmap::quality_rows;
-  // formats/conventions.md, "Quality": draft max(4 (lmax+1), 64), balanced max(8 (lmax+1), 128).
-  CHECK(quality_rows(Quality::draft, 2) == 64);
+  using shbake::envmap::reduced_rows;
+  // formats/conventions.md, "Quality": draft max(4 (lmax+1), 64), balanced max(12 (lmax+1), 128);
+  // degrees <= 4 always exact; a grid only with >= 8 source texels per cell.
+  CHECK(quality_rows(Quality::draft, 8) == 64);
   CHECK(quality_rows(Quality::draft, 32) == 132);
-  CHECK(quality_rows(Quality::balanced, 2) == 128);
-  CHECK(quality_rows(Quality::balanced, 32) == 264);
+  CHECK(quality_rows(Quality::balanced, 8) == 128);
+  CHECK(quality_rows(Quality::balanced, 32) == 396);
   CHECK(quality_rows(Quality::reference, 32) == 0);
 
-  const LatLongLayout big(1024, 512), small(128, 64);
+  const LatLongLayout big(1024, 512), small(256, 128);
   shbake::envmap::QualityOptions q;
   q.quality = Quality::draft;
-  CHECK(shbake::envmap::reduced_rows(big, 2, q) == 64);
-  CHECK(shbake::envmap::reduced_rows(small, 2, q) == 0);  // no fewer cells than texels
+  CHECK(reduced_rows(big, 8, q) == 64);
+  CHECK(reduced_rows(big, 32, q) == 132);
+  CHECK(reduced_rows(big, 4, q) == 0);    // lmax <= 4 is always exact
+  CHECK(reduced_rows(small, 8, q) == 0);  // 2 x 64^2 cells: 4 texels per cell, fewer than 8
   q.max_resolution = 16;
-  CHECK(shbake::envmap::reduced_rows(big, 2, q) == 16);
+  CHECK(reduced_rows(big, 8, q) == 16);
+  CHECK(reduced_rows(small, 8, q) == 16);
+  CHECK(reduced_rows(big, 4, q) == 0);
   q.quality = Quality::reference;
-  CHECK(shbake::envmap::reduced_rows(big, 2, q) == 16);  // the cap applies to reference too
+  CHECK(reduced_rows(big, 8, q) == 16);  // the cap applies to reference too
   q.max_resolution = 0;
-  CHECK(shbake::envmap::reduced_rows(big, 2, q) == 0);
+  CHECK(reduced_rows(big, 8, q) == 0);
   q.quality = Quality::balanced;
-  CHECK(shbake::envmap::reduced_rows(big, 100, q) == 0);  // 808 rows: more cells than texels
+  CHECK(reduced_rows(big, 8, q) == 128);
+  CHECK(reduced_rows(big, 16, q) == 0);  // 204 rows: under 8 texels per cell
+  // The memory cap, kMaxGridBytes for accumulators and reduced map (448 bytes a cell):
+  // 2 x 396^2 cells take 140 MiB and fit; 2 x 2412^2 (lmax 200) would take 5 GB.
+  const LatLongLayout huge(65536, 32768);
+  CHECK(reduced_rows(huge, 32, q) == 396);
+  CHECK(reduced_rows(huge, 200, q) == 0);
+  CHECK(Downsampler::kCellBytes + Downsampler::kReducedTexelBytes == 448);
 }
 
 TEST_CASE("downsampling keeps every texel's flux and solid angle in its cell", "[envmap][downsample]") {
-  // Odd sizes everywhere: source columns and rows do not divide into cells evenly.
+  // Odd sizes everywhere: source columns and rows do not divide into cells evenly. Blue
+  // changes sign inside many cells, so both parts of a cell are exercised.
   for (auto [w, h, rows] : std::vector<std::tuple<int, int, int>>{
            {37, 19, 5}, {1001, 501, 64}, {1024, 512, 7}, {64, 33, 1}}) {
     INFO(w << "x" << h << " -> " << 2 * rows << "x" << rows);
     const LatLongLayout layout(w, h);
     const std::vector<float> img = shbake::test::render_latlong(w, h, [](Vec3 d) {
-      return Rgb{1.0 + 0.5 * d.y + 0.3 * d.x * d.z, 2.0 + std::sin(7 * d.x), 0.25 + d.z * d.z};
+      return Rgb{1.0 + 0.5 * d.y + 0.3 * d.x * d.z, 2.0 + std::sin(7 * d.x), d.z - 0.3 + 0.2 * d.x};
     });
     const ReducedMap map = downsample(layout, img, rows);
     REQUIRE(map.width == 2 * rows);
     REQUIRE(map.height == rows);
-    std::vector<long double> flux(map.texels.size() * 3, 0.0L), omega(map.texels.size(), 0.0L);
-    long double total[3] = {0, 0, 0};
+    // The test's own sums per cell and part (2 c + 0 positive, 2 c + 1 negative values of
+    // channel c): |L| dOmega and its first moment, in long double.
+    struct Sums {
+      long double weight = 0, x = 0, y = 0, z = 0;
+    };
+    std::vector<Sums> parts(map.texels.size() * 6);
+    std::vector<long double> omega(map.texels.size(), 0.0L);
+    long double total[3] = {0, 0, 0}, total_abs[3] = {0, 0, 0};
     for (int y = 0; y < h; ++y) {
       const long double o = latlong_omega(y, w, h);
       for (int x = 0; x < w; ++x) {
         const auto c = static_cast<std::size_t>(cell_of(x, y, w, h, map.width, map.height));
+        const Vec3 d = shbake::test::latlong_texel_dir(x, y, w, h);
         omega[c] += o;
         for (std::size_t k = 0; k < 3; ++k) {
-          const long double f = o * img[(static_cast<std::size_t>(y) * w + x) * 3 + k];
-          flux[3 * c + k] += f;
-          total[k] += f;
+          const long double v = img[(static_cast<std::size_t>(y) * w + x) * 3 + k];
+          if (v == 0) continue;
+          Sums& part = parts[6 * c + 2 * k + (v < 0 ? 1 : 0)];
+          const long double f = o * std::fabs(v);
+          part.weight += f;
+          part.x += f * d.x;
+          part.y += f * d.y;
+          part.z += f * d.z;
+          total[k] += o * v;
+          total_abs[k] += f;
         }
       }
     }
     long double sum[3] = {0, 0, 0};
-    double worst_cell = 0;
+    double worst_flux = 0, worst_dir = 0, worst_length = 0;
+    int signed_cells = 0;
     for (std::size_t c = 0; c < map.texels.size(); ++c) {
       const auto& t = map.texels[c];
       // Per cell: a few hundred terms at most, so the same 1e-12 (relative to the cell).
-      worst_cell = std::max(worst_cell, static_cast<double>(std::fabs(t.solid_angle - omega[c]) / omega[c]));
-      for (std::size_t k = 0; k < 3; ++k) {
-        worst_cell = std::max(worst_cell, static_cast<double>(std::fabs(t.flux[k] - flux[3 * c + k]) /
-                                                              flux[3 * c + k]));
-        sum[k] += t.flux[k];
+      worst_flux = std::max(worst_flux, static_cast<double>(std::fabs(t.solid_angle - omega[c]) / omega[c]));
+      signed_cells += parts[6 * c + 5].weight > 0 && parts[6 * c + 4].weight > 0 ? 1 : 0;
+      for (std::size_t k = 0; k < 6; ++k) {
+        const auto& got = t.parts[k];
+        const Sums& want = parts[6 * c + k];
+        const long double sign = k % 2 == 0 ? 1 : -1;
+        sum[k / 2] += got.flux;
+        if (want.weight == 0) {
+          CHECK(got.flux == 0.0);
+          continue;
+        }
+        worst_flux = std::max(worst_flux, static_cast<double>(std::fabs(got.flux - sign * want.weight) / want.weight));
+        const long double len = std::sqrt(want.x * want.x + want.y * want.y + want.z * want.z);
+        const Vec3 centroid{static_cast<double>(want.x / len), static_cast<double>(want.y / len),
+                            static_cast<double>(want.z / len)};
+        worst_dir = std::max(worst_dir, angle_between(got.dir, centroid));
+        worst_length = std::max(worst_length, std::fabs(got.mean_length - static_cast<double>(len / want.weight)));
+        CHECK(std::fabs(length(got.dir) - 1.0) <= kUnitTolerance);
+        CHECK((got.mean_length > 0.0 && got.mean_length <= 1.0));
       }
-      CHECK(std::fabs(length(t.dir) - 1.0) <= 1e-15);
     }
-    CHECK(worst_cell <= kFluxTolerance);
+    INFO("worst flux " << worst_flux << ", direction " << worst_dir << " rad, |m| " << worst_length);
+    CHECK(signed_cells > 0);
+    CHECK(worst_flux <= kFluxTolerance);
+    CHECK(worst_dir <= kCentroidTolerance);
+    CHECK(worst_length <= kCentroidTolerance);
     for (std::size_t k = 0; k < 3; ++k) {
-      CHECK(static_cast<double>(std::fabs(sum[k] - total[k]) / total[k]) <= kFluxTolerance);
+      // Relative to the sum of |L| dOmega: blue's positive and negative flux cancel.
+      CHECK(static_cast<double>(std::fabs(sum[k] - total[k]) / total_abs[k]) <= kFluxTolerance);
     }
     CHECK(map.source_texels == std::int64_t{w} * h);
     CHECK(std::fabs(map.source_solid_angle - shbake::kFourPi) <= kFluxTolerance * shbake::kFourPi);
@@ -213,7 +277,7 @@ TEST_CASE("downsampling a cube keeps the total flux (directions to cells)", "[en
     long double sum[3] = {0, 0, 0}, cells = 0;
     for (const auto& t : map.texels) {
       cells += t.solid_angle;
-      for (std::size_t k = 0; k < 3; ++k) sum[k] += t.flux[k];
+      for (std::size_t k = 0; k < 6; ++k) sum[k / 2] += t.parts[k].flux;
     }
     for (std::size_t k = 0; k < 3; ++k) {
       CHECK(static_cast<double>(std::fabs(sum[k] - total[k]) / total[k]) <= kFluxTolerance);
@@ -252,22 +316,22 @@ TEST_CASE("a 1e6 sun keeps its flux-weighted centroid through downsampling", "[e
     }
   }
   REQUIRE(sun_flux > 0);
+  // The first moments of the sun's cells, sum over parts of F |m| d (each part's F |m| d is
+  // the sum of L dOmega d over its texels), and the sky flux that shares those cells.
   Vec3 reduced{0, 0, 0};
   for (std::size_t c = 0; c < map.texels.size(); ++c) {
     if (!sun_cell[c]) continue;
-    const auto& t = map.texels[c];
-    const double f = t.flux[0] + t.flux[1] + t.flux[2];
-    reduced = reduced + f * t.dir;
-    sky_in_sun_cells += f;
+    for (const auto& part : map.texels[c].parts) {
+      reduced = reduced + (part.flux * part.mean_length) * part.dir;
+      sky_in_sun_cells += part.flux;
+    }
   }
   sky_in_sun_cells -= sun_flux;
-  // The sky sharing the sun's cells moves the combined direction by at most its flux share
-  // times the cell's angular diameter sqrt(2) pi / rows (a point anywhere in the cell), and
-  // the normalisation of each cell's centroid by its spread (the sun's texels span well
-  // under a cell: s^2 <= (0.8 deg)^2) adds s^2 / 2; together, with a factor 2 of margin:
+  // The sun's own first moment is `centroid` (length |centroid|, nearly its flux); the sky
+  // sharing its cells adds a vector of length at most its flux, which turns the sum by at
+  // most asin(sky / |centroid|); plus the rounding of the centroids.
   const double diameter = std::sqrt(2.0) * shbake::kPi / rows;
-  const double spread = std::pow(0.8 * shbake::kPi / 180.0, 2);
-  const double bound = 2.0 * (static_cast<double>(sky_in_sun_cells / sun_flux) * diameter + spread / 2);
+  const double bound = std::asin(static_cast<double>(sky_in_sun_cells) / length(centroid)) + kCentroidTolerance;
   const double err = angle_between(normalize(reduced), normalize(centroid));
   INFO("centroid error " << err << " rad, bound " << bound << " rad, cell " << diameter << " rad");
   CHECK(err <= bound);
@@ -296,18 +360,23 @@ TEST_CASE("a 1e6 sun keeps its flux-weighted centroid through downsampling", "[e
 
 TEST_CASE("draft and balanced stay within the documented bound on a band-limited map",
           "[envmap][downsample]") {
-  // f = 1 + 0.5 y + 0.25 x z (positive), in three proportional channels. Closed form:
-  // L00 = 2 sqrt(pi), L1,-1 = 0.5 sqrt(4 pi / 3), L2,1 = 0.25 / ((1/2) sqrt(15 / pi)), all
-  // others 0; integral |f| = 4 pi.
+  // f = 1 + 0.5 y + 0.25 x z + 0.3 P_6(z) (positive: at least 0.075), in three proportional
+  // channels, projected at lmax 8: degree 6 is above envmap::kExactLmax, where the grid is
+  // what the library uses. Closed form: L00 = 2 sqrt(pi), L1,-1 = 0.5 sqrt(4 pi / 3),
+  // L2,1 = 0.25 / ((1/2) sqrt(15 / pi)), L6,0 = 0.3 sqrt(4 pi / 13) (P_l = sqrt(4 pi /
+  // (2l + 1)) Y_l0), all others 0; integral |f| = 4 pi.
   const double scale[3] = {1.0, 0.5, 2.0};
-  const auto f = [](Vec3 d) { return 1.0 + 0.5 * d.y + 0.25 * d.x * d.z; };
-  const int lmax = 4;
+  const auto f = [](Vec3 d) {
+    return 1.0 + 0.5 * d.y + 0.25 * d.x * d.z + 0.3 * static_cast<double>(shbake::test::legendre(6, d.z));
+  };
+  const int lmax = 8;
   ShCoeffs exact(lmax, 3);
   for (std::size_t c = 0; c < 3; ++c) {
     const int ch = static_cast<int>(c);
     exact(shbake::sh::sh_index(0, 0), ch) = scale[c] * 2 * std::sqrt(shbake::kPi);
     exact(shbake::sh::sh_index(1, -1), ch) = scale[c] * 0.5 * std::sqrt(4 * shbake::kPi / 3);
     exact(shbake::sh::sh_index(2, 1), ch) = scale[c] * 0.25 / (0.5 * std::sqrt(15 / shbake::kPi));
+    exact(shbake::sh::sh_index(6, 0), ch) = scale[c] * 0.3 * std::sqrt(4 * shbake::kPi / 13);
   }
   double coeff_sum = 0;
   for (int i = 0; i < exact.size(); ++i) coeff_sum += std::fabs(exact(i, 0));
@@ -316,6 +385,7 @@ TEST_CASE("draft and balanced stay within the documented bound on a band-limited
     const std::vector<float> img = shbake::test::render_latlong(w, h, [&](Vec3 d) {
       return Rgb{scale[0] * f(d), scale[1] * f(d), scale[2] * f(d)};
     });
+    std::vector<double> grid_errors;
     for (auto q : {shbake::envmap::Quality::draft, shbake::envmap::Quality::balanced}) {
       const int rows = shbake::envmap::quality_rows(q, lmax);
       INFO(w << "x" << h << " " << shbake::envmap::quality_name(q) << ": " << rows << " rows");
@@ -323,6 +393,7 @@ TEST_CASE("draft and balanced stay within the documented bound on a band-limited
       opt.lmax = lmax;
       const ShCoeffs got = shbake::envmap::project_reduced(downsample(layout, img, rows), opt);
       const double hc = shbake::kPi / rows, hs = shbake::kPi / h;
+      double worst = 0;
       for (int l = 0; l <= lmax; ++l) {
         // The reduced grid's bound (header) plus the source's own texel-centre quadrature,
         // (pi/h)^2 / 24 (2 lmax + 2) for each product Y_k Y_lm of degrees <= lmax
@@ -335,15 +406,36 @@ TEST_CASE("draft and balanced stay within the documented bound on a band-limited
           const int i = shbake::sh::sh_index(l, m);
           for (int c = 0; c < 3; ++c) {
             const double tol = 1.25 * (grid + source) * scale[c];
-            INFO("l " << l << " m " << m << " c " << c << ": " << got(i, c) - exact(i, c) << " vs " << tol);
-            CHECK(std::fabs(got(i, c) - exact(i, c)) <= tol);
+            worst = std::max(worst, std::fabs(got(i, c) - exact(i, c)) / tol);
           }
         }
       }
-      // The total flux is exact: L00 equals the full-resolution projection's to rounding.
+      INFO("largest error / bound " << worst);
+      CHECK(worst <= 1.0);
+      // The total flux is exact: L00 equals the full-resolution projection's to rounding. So is
+      // band 1 for a positive map: each cell's F |m| d is its first moment, sum L d dOmega.
       const ShCoeffs full = project_full(layout, img, opt);
-      for (int c = 0; c < 3; ++c) CHECK(std::fabs(got(0, c) - full(0, c)) <= kFluxTolerance * full(0, c));
+      double grid_error = 0;  // the grid's own error: against the source's exact projection
+      for (int i = 0; i < got.size(); ++i) grid_error = std::max(grid_error, std::fabs(got(i, 0) - full(i, 0)));
+      grid_errors.push_back(grid_error);
+      for (int c = 0; c < 3; ++c) {
+        CHECK(std::fabs(got(0, c) - full(0, c)) <= kFluxTolerance * full(0, c));
+        for (int m = -1; m <= 1; ++m) {
+          const int i = shbake::sh::sh_index(1, m);
+          CHECK(std::fabs(got(i, c) - full(i, c)) <= kFluxTolerance * full(0, c));
+        }
+      }
     }
+    // Second order, as derived in the header: balanced has twice draft's rows here (128 and
+    // 64 at lmax 8), so a quarter of its error. The next order, O(pi / H) relative, moves
+    // the ratio by about 10 % at 64 rows; an error of first order in the cell size would
+    // halve it.
+    const double ratio = grid_errors[0] / grid_errors[1];
+    INFO("draft / balanced grid error: " << grid_errors[0] << " / " << grid_errors[1] << " = " << ratio);
+    CHECK(shbake::envmap::quality_rows(shbake::envmap::Quality::balanced, lmax) ==
+          2 * shbake::envmap::quality_rows(shbake::envmap::Quality::draft, lmax));
+    CHECK(ratio >= 3.2);
+    CHECK(ratio <= 5.0);
   }
 }
 
