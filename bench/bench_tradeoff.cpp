@@ -1,0 +1,332 @@
+// SPDX-License-Identifier: MIT
+// The speed/accuracy trade of --quality, measured; and shbake against Filament's cmgen.
+//
+// Part 1, quality: every map of the chosen folders of ../shared/hdri (default all six, 59
+// files) is decoded once into memory as `shbake project` reads it, then projected from
+// memory by the projection stage of `shbake project` (bake::MapProjector, strips of 64
+// rows, all threads) at each quality and lmax in {2, 4, 8, 16, 32}. Per map, quality and lmax:
+//   time      best of --repeats runs (1 at lmax >= 16), decoding excluded;
+//   heap      the stage's peak heap growth (this program counts every operator new);
+//   coeff err max over channels and coefficients of |L - L_ref| / |L_00,ref|, L_ref the
+//             reference quality's result at the same lmax;
+//   irr err   over 400 Fibonacci normals n and the channels, |E(n) - E_ref(n)| / E_true(n):
+//             E and E_ref the irradiance of L and L_ref (sum A_l L_lm Y_lm(n)), E_true the
+//             map's own irradiance (sum over every texel of L max(0, n.d) dOmega, positive
+//             where an SH reconstruction may not be); its maximum and its mean.
+// Tables: the Poly Haven 1k maps (all 1024 x 512, so times per map compare), and the
+// worst case over every map read. The default quality is the fastest (total time over all
+// maps and degrees) whose irr err stays below 0.1 % on every map at every lmax; the program
+// prints which that is next to the compiled-in envmap::kDefaultQuality.
+//
+// Part 2 (cmgen_compare.h): `shbake project --lmax 2` against `cmgen --sh=3` on the 18
+// Poly Haven 1k maps, end to end.
+//
+// Outputs in --out DIR (default: a new folder under the system temp folder): tradeoff.csv
+// (one row per map, quality and lmax), cmgen.csv (one row per map and tool) and
+// tradeoff.png (error against time, log-log).
+//
+// Usage: bench_tradeoff [--markdown] [--out DIR] [--repeats N] [--quick] [--no-cmgen]
+//                       [--group DIR]... [--lmax N]...
+//   --quick  the Poly Haven 1k maps only, lmax 2, 4, 8, one repeat
+//   --group  only the maps of this folder of ../shared/hdri (repeatable)
+//   --lmax   only these degrees (repeatable); the default choice then covers only them
+#include <malloc.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <new>
+#include <string>
+#include <vector>
+
+#include "bench_util.h"
+#include "cmgen_compare.h"
+#include "plot_png.h"
+#include "tradeoff_maps.h"
+
+// ---- Heap accounting: every operator new of this program is counted. --------------------
+namespace {
+std::atomic<std::size_t> g_heap_now{0};
+std::atomic<std::size_t> g_heap_peak{0};
+void count_alloc(void* p) {
+  const std::size_t now = g_heap_now += malloc_usable_size(p);
+  std::size_t peak = g_heap_peak.load();
+  while (now > peak && !g_heap_peak.compare_exchange_weak(peak, now)) {
+  }
+}
+}  // namespace
+
+void* operator new(std::size_t n) {
+  void* p = std::malloc(n == 0 ? 1 : n);
+  if (p == nullptr) throw std::bad_alloc();
+  count_alloc(p);
+  return p;
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void operator delete(void* p) noexcept {
+  if (p == nullptr) return;
+  g_heap_now -= malloc_usable_size(p);
+  std::free(p);
+}
+void operator delete[](void* p) noexcept { operator delete(p); }
+void operator delete(void* p, std::size_t) noexcept { operator delete(p); }
+void operator delete[](void* p, std::size_t) noexcept { operator delete(p); }
+
+namespace shbake::bench {
+std::size_t heap_now() noexcept { return g_heap_now.load(); }
+std::size_t heap_peak() noexcept { return g_heap_peak.load(); }
+void reset_heap_peak() noexcept { g_heap_peak = g_heap_now.load(); }
+}  // namespace shbake::bench
+
+using namespace shbake;
+using namespace shbake::bench;
+
+namespace {
+
+constexpr int kNormals = 400;
+constexpr double kTarget = 1e-3;       // the 0.1 % irradiance bar of the default quality
+constexpr double kFloorError = 1e-7;   // where an error of 0 is drawn on the log plot
+const char* const kHeadlineGroup = "polyhaven-1k-hdr";
+
+const envmap::Quality kQualities[] = {envmap::Quality::draft, envmap::Quality::balanced,
+                                      envmap::Quality::reference};
+
+std::string quality_str(envmap::Quality q) { return std::string(envmap::quality_name(q)); }
+
+struct Row {
+  std::string map;
+  bool headline = false;  // one of the Poly Haven 1k maps
+  envmap::Quality quality{};
+  int lmax = 0;
+  StageRun run{};
+  double coeff_err = 0;
+  IrradianceError irr{};
+};
+
+struct Aggregate {
+  double time_sum = 0, heap = 0, coeff = 0, irr_max = 0, irr_mean_sum = 0;
+  std::string worst_map, grid;
+  int maps = 0, reduced = 0;
+  void add(const Row& r) {
+    time_sum += r.run.seconds;
+    heap = std::max(heap, r.run.heap_mib);
+    coeff = std::max(coeff, r.coeff_err);
+    if (r.irr.max >= irr_max) {
+      irr_max = r.irr.max;
+      worst_map = r.map;
+    }
+    irr_mean_sum += r.irr.mean;
+    maps += 1;
+    reduced += r.run.grid == "latlong" ? 1 : 0;
+    if (grid.empty()) {
+      grid = r.run.grid == "latlong" ? std::to_string(r.run.grid_width) + "x" + std::to_string(r.run.grid_height)
+                                     : "source";
+    }
+  }
+};
+
+using Key = std::pair<int, int>;  // (quality, lmax)
+
+Panel error_panel(const std::string& title, const std::string& y_label, const std::vector<int>& lmaxes,
+                  std::map<Key, Aggregate>& agg, bool coefficients) {
+  Panel p;
+  p.title = title;
+  p.x_label = "time per map (ms, projection stage from memory)";
+  p.y_label = y_label;
+  const std::array<float, 3> colours[] = {{0.85f, 0.33f, 0.1f}, {0.0f, 0.45f, 0.74f}, {0.3f, 0.3f, 0.3f}};
+  const Marker markers[] = {Marker::circle, Marker::square, Marker::triangle};
+  double tmin = 1e300, tmax = 0, emax = 0;
+  for (int qi = 0; qi < 3; ++qi) {
+    Series s;
+    s.label = quality_str(kQualities[qi]) +
+              (qi == 2 ? " (error 0: drawn at the floor)" : " (where its grid is used)");
+    s.colour = colours[qi];
+    s.marker = markers[qi];
+    for (int lmax : lmaxes) {
+      const Aggregate& a = agg[{qi, lmax}];
+      if (qi != 2 && a.reduced == 0) continue;  // the reference itself: drawn once, below
+      const double t = 1e3 * a.time_sum / a.maps;
+      const double e = qi == 2 ? kFloorError : std::max(coefficients ? a.coeff : a.irr_max, kFloorError);
+      s.points.push_back({t, e});
+      s.point_labels.push_back("lmax " + std::to_string(lmax));
+      tmin = std::min(tmin, t);
+      tmax = std::max(tmax, t);
+      emax = std::max(emax, e);
+    }
+    p.series.push_back(s);
+  }
+  p.x_min = tmin / 1.5;
+  p.x_max = tmax * 1.5;
+  p.y_min = kFloorError;
+  p.y_max = std::max(emax * 3, 1e-2);
+  if (!coefficients) p.y_lines.push_back({kTarget, "0.1 %"});
+  return p;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool markdown = false, quick = false, cmgen = true;
+  int repeats = 3;
+  std::string out_dir;
+  std::vector<std::string> groups;
+  std::vector<int> lmax_list;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--markdown") markdown = true;
+    else if (a == "--quick") quick = true;
+    else if (a == "--no-cmgen") cmgen = false;
+    else if (a == "--repeats" && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--out" && i + 1 < argc) out_dir = argv[++i];
+    else if (a == "--group" && i + 1 < argc) groups.push_back(argv[++i]);
+    else if (a == "--lmax" && i + 1 < argc) lmax_list.push_back(std::atoi(argv[++i]));
+    else {
+      std::fprintf(stderr, "usage: bench_tradeoff [--markdown] [--out DIR] [--repeats N] [--quick] [--no-cmgen] "
+                           "[--group DIR]... [--lmax N]...\n");
+      return 1;
+    }
+  }
+  if (quick) repeats = 1;
+  const std::filesystem::path root = SHBAKE_BENCH_HDRI_DIR;
+  if (!std::filesystem::exists(root)) {
+    std::fprintf(stderr, "bench_tradeoff: %s not found\n", root.c_str());
+    return 1;
+  }
+  if (out_dir.empty()) {
+    out_dir = (std::filesystem::temp_directory_path() / ("shbake-tradeoff-" + std::to_string(getpid()) + "-out")).string();
+  }
+  std::filesystem::create_directories(out_dir);
+  if (groups.empty()) {
+    groups = quick ? std::vector<std::string>{kHeadlineGroup}
+                   : std::vector<std::string>{"blender-studiolights", "polyhaven-1k-hdr", "polyhaven-512-dwab-exr",
+                                              "openexr-images", "pbrt-v2", "probulator"};
+  }
+  const std::vector<int> lmaxes = !lmax_list.empty() ? lmax_list
+                                  : quick             ? std::vector<int>{2, 4, 8}
+                                                      : std::vector<int>{2, 4, 8, 16, 32};
+  const std::vector<Vec3> normals = fibonacci(kNormals);
+
+  // Part 1.
+  std::vector<Row> rows;
+  std::vector<std::string> notes;
+  const std::vector<MapFile> maps = map_files(root, groups);
+  std::ofstream csv(out_dir + "/tradeoff.csv");
+  csv << "map,layout,width,height,quality,lmax,grid,grid_width,grid_height,time_s,heap_mib,coeff_err,"
+         "irr_err_max,irr_err_mean,true_irradiance_min_over_mean\n";
+  for (const MapFile& m : maps) {
+    const Decoded d = decode(m);
+    const TrueIrradiance truth = true_irradiance(d, normals);
+    for (int lmax : lmaxes) {
+      const int reps = lmax >= 16 ? 1 : repeats;
+      const StageRun reference = run_stage(d, lmax, envmap::Quality::reference, reps);
+      for (envmap::Quality q : kQualities) {
+        Row r{m.name, m.name.rfind(kHeadlineGroup, 0) == 0, q, lmax};
+        r.run = q == envmap::Quality::reference ? reference : run_stage(d, lmax, q, reps);
+        r.coeff_err = coeff_error(r.run.coeffs, reference.coeffs);
+        r.irr = irradiance_error(r.run.coeffs, reference.coeffs, truth);
+        if (r.irr.skipped > 0 && lmax == lmaxes.front() && q == kQualities[0]) {
+          notes.push_back(m.name + ": true irradiance <= 0 at " + std::to_string(r.irr.skipped) +
+                          " of the normal x channel pairs (negative texels); left out of its errors");
+        }
+        csv << m.name << "," << d.layout->name() << "," << d.layout->width() << "," << d.layout->height() << ","
+            << quality_str(q) << "," << lmax << "," << r.run.grid << "," << r.run.grid_width << ","
+            << r.run.grid_height << "," << r.run.seconds << "," << r.run.heap_mib << "," << r.coeff_err << ","
+            << r.irr.max << "," << r.irr.mean << "," << truth.min_over_mean << "\n";
+        rows.push_back(std::move(r));
+      }
+    }
+    std::fprintf(stderr, "bench_tradeoff: %s done\n", m.name.c_str());
+  }
+  csv.close();
+
+  std::map<Key, Aggregate> headline, all;
+  bool have_headline = false;
+  for (const Row& r : rows) {
+    const Key k{static_cast<int>(r.quality), r.lmax};
+    all[k].add(r);
+    if (r.headline) {
+      headline[k].add(r);
+      have_headline = true;
+    }
+  }
+  if (!have_headline) headline = all;
+  const std::size_t headline_maps = headline.begin()->second.maps;
+  std::printf("Quality settings on %s (%zu maps): projection stage from memory, decoding excluded; times "
+              "best of %d (1 at lmax >= 16), averaged over the maps; errors against the reference quality\n\n",
+              have_headline ? "polyhaven-1k-hdr, 1024x512" : "the maps read", headline_maps, repeats);
+  Table t1({"quality", "lmax", "grid", "time ms/map", "speed-up", "heap MiB", "coeff err", "irr err max",
+            "irr err mean"});
+  for (int lmax : lmaxes) {
+    const double ref_time = headline[{static_cast<int>(envmap::Quality::reference), lmax}].time_sum;
+    for (envmap::Quality q : kQualities) {
+      const Aggregate& a = headline[{static_cast<int>(q), lmax}];
+      const bool ref = q == envmap::Quality::reference;
+      t1.add({quality_str(q), std::to_string(lmax), a.grid, fmt(1e3 * a.time_sum / a.maps, 1),
+              fmt(ref_time / a.time_sum, 1) + "x", fmt(a.heap, 1), ref ? "0" : sci(a.coeff),
+              ref ? "0" : sci(a.irr_max), ref ? "0" : sci(a.irr_mean_sum / a.maps)});
+    }
+  }
+  t1.print(markdown);
+
+  std::printf("\nWorst case over all %zu maps read (%zu folders)\n\n", maps.size(), groups.size());
+  Table t2({"quality", "lmax", "maps on the grid", "coeff err", "irr err max", "worst map", "irr err mean"});
+  for (int lmax : lmaxes) {
+    for (envmap::Quality q : {envmap::Quality::draft, envmap::Quality::balanced}) {
+      const Aggregate& a = all[{static_cast<int>(q), lmax}];
+      t2.add({quality_str(q), std::to_string(lmax), std::to_string(a.reduced) + " of " + std::to_string(a.maps),
+              sci(a.coeff), sci(a.irr_max), a.irr_max > 0 ? a.worst_map : "", sci(a.irr_mean_sum / a.maps)});
+    }
+  }
+  t2.print(markdown);
+  for (const std::string& n : notes) std::printf("note: %s\n", n.c_str());
+
+  // The default: the fastest setting (total time over all maps and degrees) below 0.1 %.
+  std::printf("\n");
+  std::vector<std::pair<double, envmap::Quality>> passing;
+  for (envmap::Quality q : kQualities) {
+    double total = 0, worst = 0;
+    for (int lmax : lmaxes) {
+      total += all[{static_cast<int>(q), lmax}].time_sum;
+      worst = std::max(worst, all[{static_cast<int>(q), lmax}].irr_max);
+    }
+    std::printf("%-9s total %.2f s over all maps and degrees, worst irradiance error %s%s\n", quality_str(q).c_str(),
+                total, sci(worst).c_str(), worst < kTarget ? " (below 0.1 %)" : "");
+    if (worst < kTarget) passing.push_back({total, q});
+  }
+  std::sort(passing.begin(), passing.end());
+  const std::string chosen = passing.empty() ? "none" : quality_str(passing.front().second);
+  std::printf("default by this measurement (fastest below 0.1 %%): %s; compiled-in default: %s%s\n\n",
+              chosen.c_str(), quality_str(envmap::kDefaultQuality).c_str(),
+              chosen == quality_str(envmap::kDefaultQuality) ? "" : "  <-- they differ");
+
+  std::vector<Panel> panels;
+  const std::string set = have_headline ? std::to_string(headline_maps) + " Poly Haven 1k maps"
+                                        : std::to_string(headline_maps) + " maps";
+  panels.push_back(error_panel("quality x lmax, " + set + ": irradiance", "worst irradiance error vs reference",
+                               lmaxes, headline, false));
+  panels.push_back(error_panel("quality x lmax, " + set + ": coefficients", "worst coefficient error / L00",
+                               lmaxes, headline, true));
+
+  // Part 2.
+  if (cmgen) {
+    CmgenSettings s;
+    s.root = root;
+    s.shbake_exe = SHBAKE_BENCH_EXE;
+    s.normals = normals;
+    s.repeats = repeats;
+    s.out_dir = out_dir;
+    s.markdown = markdown;
+    s.floor_error = kFloorError;
+    s.target = kTarget;
+    cmgen = compare_with_cmgen(s, panels);
+  }
+  write_plot_png(out_dir + "/tradeoff.png", panels, 760, 600);
+  std::printf("\nwrote %s/tradeoff.csv%s and %s/tradeoff.png\n", out_dir.c_str(),
+              cmgen ? (", " + out_dir + "/cmgen.csv").c_str() : "", out_dir.c_str());
+  return 0;
+}
