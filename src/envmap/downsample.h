@@ -119,7 +119,6 @@ class Downsampler {
 
  private:
   struct Lane;
-  struct Scratch;
   void add_latlong_rows(int y0, int rows, std::span<const float> rgb);
   void add_lane_rows(int y0, int rows, std::span<const float> rgb);
 

@@ -20,6 +20,12 @@ namespace t = shbake::test;
 
 namespace {
 
+// Degrees <= 4 are the same texel sums at every quality, added in another order (the lanes
+// of envmap::Projector depend on lmax) and written as shortest round-trip decimals: they
+// agree to rounding, ~1e-15 of L00 for 0.5 M terms. 1e-12 leaves room and still fails if
+// they came from a grid (errors ~1e-3 of L00 there).
+constexpr double kExactDegreesTolerance = 1e-12;
+
 // A 1024 x 512 sky with a bright patch: large enough for draft and balanced to reduce it.
 std::string write_sky(const t::TempDir& dir) {
   const std::string path = dir.file("sky.exr");
@@ -76,11 +82,11 @@ TEST_CASE("project --quality records the grid of the documented rule", "[cli][qu
     CHECK(p["texels"] == 1024 * 512);  // every source texel is integrated, at any quality
     CHECK(p.contains("max_resolution") == (c.flags.size() > 4 && c.flags[4] == "--max-resolution"));
     CHECK(p["exact_lmax"] == (c.kind == "source" ? j["lmax"].get<int>() : 4));
-    // Degrees <= 4 are the exact projection, as in the reference bake (to rounding, 1e-12).
+    // Degrees <= 4 are the exact projection, as in the reference bake.
     for (int i = 0; i < 25; ++i) {
       for (int ch = 0; ch < 3; ++ch) {
         const double a = j["coefficients"][i][ch].get<double>(), b = ref["coefficients"][i][ch].get<double>();
-        CHECK(std::fabs(a - b) <= 1e-12 * ref["coefficients"][0][ch].get<double>());
+        CHECK(std::fabs(a - b) <= kExactDegreesTolerance * ref["coefficients"][0][ch].get<double>());
       }
     }
   }
@@ -121,7 +127,7 @@ TEST_CASE("irradiance takes --quality and records it", "[cli][quality]") {
   for (int i = 0; i < 25; ++i) {
     for (int ch = 0; ch < 3; ++ch) {
       const double a = d["coefficients"][i][ch].get<double>(), b = r["coefficients"][i][ch].get<double>();
-      CHECK(std::fabs(a - b) <= 1e-12 * r["coefficients"][0][ch].get<double>());
+      CHECK(std::fabs(a - b) <= kExactDegreesTolerance * r["coefficients"][0][ch].get<double>());
     }
   }
 }
