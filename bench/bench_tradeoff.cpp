@@ -3,7 +3,7 @@
 //
 // Part 1, quality: every map of the chosen folders of ../shared/hdri (default all six, 59
 // files) is decoded once into memory as `shbake project` reads it, then projected from
-// memory by the projection stage of `shbake project` (bake::MapProjector, strips of 64
+// memory by the projection stage of `shbake project` (bake::QualityIntegrator, strips of 64
 // rows, all threads) at each quality and lmax in {2, 4, 8, 16, 32}. Per map, quality and lmax:
 //   time      best of --repeats runs (1 at lmax >= 16), decoding excluded;
 //   heap      the stage's peak heap growth (this program counts every operator new);

@@ -6,6 +6,7 @@ add_library(shbake_core STATIC
   core/axes.cpp
   core/colorimetry.cpp
   core/error.cpp
+  core/gauss_legendre.cpp
   core/parallel.cpp
   core/rotation.cpp
   core/sha256.cpp
@@ -15,12 +16,15 @@ add_library(shbake_core STATIC
   sh/rotation.cpp
   sh/rotation_ir.cpp
   sh/rotation_zxzxz.cpp
+  sh/polar_permutation.cpp
   envmap/cube.cpp
   sh/evaluate.cpp
   sh/irradiance.cpp
   sh/sphere_min.cpp
   sh/window.cpp
+  sh/z_rotation.cpp
   envmap/latlong.cpp
+  envmap/latlong_rows.cpp
   envmap/latlong_transform.cpp
   envmap/paraboloid.cpp
   envmap/direction_grid.cpp
@@ -31,6 +35,13 @@ add_library(shbake_core STATIC
   envmap/quality.cpp
   envmap/sun.cpp
   envmap/texel_policy.cpp
+  brdf/degree.cpp
+  brdf/lobe_quadrature.cpp
+  brdf/material.cpp
+  brdf/merl.cpp
+  brdf/models.cpp
+  brdf/sh_texture.cpp
+  io/brdf_texture.cpp
   io/coeff_json.cpp
   io/color.cpp
   io/rotation_table_io.cpp
@@ -40,15 +51,32 @@ add_library(shbake_core STATIC
   io/shader_text.cpp
   io/json_text.cpp
   io/files.cpp
+  io/depfile.cpp
+  io/run_report.cpp
   io/image_reader.cpp
   io/info_report.cpp
+  io/verify_report.cpp
+  io/image_encode.cpp
+  io/preview_files.cpp
   bake/inspect_map.cpp
   bake/layout_choice.cpp
+  io/merl_file.cpp
+  io/manifest_json.cpp
+  io/bake_record.cpp
+  io/bake_plan.cpp
+  bake/manifest_plan.cpp
+  bake/manifest_bake.cpp
+  bake/brdf_texture.cpp
   bake/project_map.cpp
   bake/quality_projection.cpp
+  bake/projection_method.cpp
+  bake/strip_queue.cpp
   bake/rotate_coeffs.cpp
   bake/rotation_table.cpp
   bake/irradiance.cpp
+  bake/irradiance_reference.cpp
+  bake/verify.cpp
+  bake/preview.cpp
   targets/frame.cpp
   targets/targets.cpp
 )
@@ -63,11 +91,20 @@ shbake_sanitize(shbake_core)
 add_executable(shbake
   cli/main.cpp
   cli/map_options.cpp
+  cli/cmd_brdf.cpp
   cli/cmd_project.cpp
   cli/cmd_rotate.cpp
   cli/cmd_rotation_table.cpp
   cli/cmd_info.cpp
   cli/cmd_irradiance.cpp
+  cli/cmd_completion.cpp
+  cli/cmd_bake.cpp
+  cli/progress.cpp
+  cli/completion.cpp
+  cli/output_options.cpp
+  cli/run_command.cpp
+  cli/cmd_verify.cpp
+  cli/cmd_preview.cpp
 )
 target_link_libraries(shbake PRIVATE shbake_core shbake_warnings shbake_fp CLI11::CLI11)
 shbake_sanitize(shbake)

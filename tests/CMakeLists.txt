@@ -5,21 +5,35 @@ add_executable(shbake_tests
   support/main.cpp
   support/hdri.cpp
   support/layout_dirs.cpp
+  support/hemisphere.cpp
   support/maps.cpp
+  support/merl_writer.cpp
   support/run.cpp
   support/schema.cpp
   support/sphere.cpp
   support/temp_dir.cpp
+  support/zonal.cpp
+  support/tools.cpp
   unit/core/axes_test.cpp
   unit/core/colorimetry_test.cpp
+  unit/core/gauss_legendre_test.cpp
   unit/core/parallel_test.cpp
   unit/core/rotation_test.cpp
   unit/core/sha256_test.cpp
   unit/sh/basis_test.cpp
   unit/sh/rotation_test.cpp
+  unit/sh/polar_permutation_test.cpp
   unit/sh/irradiance_test.cpp
   unit/sh/window_test.cpp
+  unit/sh/z_rotation_test.cpp
+  unit/brdf/degree_test.cpp
+  unit/brdf/lobe_quadrature_test.cpp
+  unit/brdf/merl_test.cpp
+  unit/brdf/models_test.cpp
+  unit/brdf/sh_texture_test.cpp
+  unit/brdf/shading_test.cpp
   unit/envmap/latlong_test.cpp
+  unit/envmap/latlong_rows_test.cpp
   unit/envmap/latlong_transform_test.cpp
   unit/envmap/paraboloid_test.cpp
   unit/envmap/direction_grid_test.cpp
@@ -31,26 +45,43 @@ add_executable(shbake_tests
   unit/envmap/project_test.cpp
   unit/envmap/downsample_test.cpp
   unit/bake/irradiance_bruteforce_test.cpp
+  unit/bake/irradiance_reference_test.cpp
+  unit/bake/verify_test.cpp
   unit/bake/window_hdri_test.cpp
   unit/bake/sun_test.cpp
+  unit/bake/projection_method_test.cpp
+  unit/bake/strip_queue_test.cpp
+  unit/bake/quality_projection_test.cpp
   unit/io/coeff_json_test.cpp
+  unit/io/schema_records_test.cpp
   unit/io/color_test.cpp
   unit/io/rotation_io_test.cpp
   unit/targets/targets_test.cpp
   unit/io/files_test.cpp
   unit/io/irradiance_json_test.cpp
+  unit/io/depfile_test.cpp
+  unit/io/run_report_test.cpp
+  unit/io/manifest_json_test.cpp
   unit/io/image_reader_test.cpp
+  cli/bake_cli_test.cpp
+  cli/bake_examples_test.cpp
+  cli/brdf_cli_test.cpp
   cli/docs_test.cpp
+  cli/build_cli_test.cpp
+  cli/completion_cli_test.cpp
   cli/errors_cli_test.cpp
   cli/color_cli_test.cpp
   cli/info_cli_test.cpp
   cli/layouts_cli_test.cpp
   cli/project_cli_test.cpp
   cli/quality_cli_test.cpp
+  cli/separable_cli_test.cpp
   cli/rotate_cli_test.cpp
   cli/rotation_table_cli_test.cpp
   cli/irradiance_cli_test.cpp
   cli/shader_cli_test.cpp
+  cli/verify_cli_test.cpp
+  cli/preview_cli_test.cpp
 )
 target_include_directories(shbake_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(shbake_tests PRIVATE
@@ -70,4 +101,6 @@ shbake_sanitize(shbake_tests)
 add_dependencies(shbake_tests shbake)
 
 # A developer's own $OCIO must not change what the tests see; tests that want it set it.
-catch_discover_tests(shbake_tests PROPERTIES ENVIRONMENT "OCIO=")
+# -w NoTests: a test whose name ctest split (CMake lists split at ';') matches nothing and
+# must fail rather than pass silently.
+catch_discover_tests(shbake_tests EXTRA_ARGS -w NoTests PROPERTIES ENVIRONMENT "OCIO=")

@@ -1,14 +1,17 @@
 // SPDX-License-Identifier: MIT
 // shbake project: environment map -> radiance SH coefficient JSON.
 #include <memory>
+#include <string>
 
 #include "bake/project_map.h"
+#include "cli/choice.h"
 #include "cli/command.h"
 #include "cli/map_options.h"
+#include "cli/output_options.h"
+#include "cli/progress.h"
 #include "core/axes.h"
 #include "core/rotation.h"
 #include "io/coeff_json.h"
-#include "io/files.h"
 #include "sh/coeffs.h"
 
 namespace shbake::cli {
@@ -19,7 +22,9 @@ struct ProjectArgs {
   envmap::ProjectOptions project;
   std::string axes = "x,y,z";
   std::vector<std::string> rotations;
+  bake::PipelineOptions pipeline;
   std::string output;
+  ProgressMode progress = ProgressMode::automatic;
 };
 
 void run_project(const ProjectArgs& args, const Diagnostics& diag) {
@@ -27,7 +32,18 @@ void run_project(const ProjectArgs& args, const Diagnostics& diag) {
   options.axes = Axes::parse(args.axes);
   std::vector<RotationSpec> rotations;
   for (const auto& r : args.rotations) rotations.push_back(parse_rotation(r));
-  bake::ProjectedMap result = bake::project_map(args.input, options, rotations);
+  record_map_inputs(diag, args.input);
+  record_lmax(diag, options.lmax);
+  Progress progress(args.progress, diag.quiet, diag.command, 1.0);
+  progress.start_item(args.input.path, 0, 1, 1.0);
+  bake::ProjectedMap result = bake::project_map(
+      args.input, options, rotations,
+      [&](const envmap::Layout& layout, int y0, int rows, std::span<const float>) {
+        progress.update(static_cast<double>(y0 + rows) / layout.height());
+      },
+      args.pipeline);
+  progress.finish_item("done");
+  progress.clear();
   for (const auto& n : result.notes) diag.note(n);
   for (const auto& w : result.warnings) diag.warn(w);
   if (result.texels.negative > 0) {
@@ -37,7 +53,7 @@ void run_project(const ProjectArgs& args, const Diagnostics& diag) {
               std::to_string(result.texels.first_negative.y) + "), policy " +
               std::string(envmap::policy_name(args.input.texels.negative)) + ")");
   }
-  io::write_file_atomically(args.output, io::format_coeff_json(result.document));
+  write_output(diag, args.output, io::format_coeff_json(result.document));
 }
 
 }  // namespace
@@ -47,7 +63,9 @@ Command setup_project(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand(
       "project", "Project an environment map onto real SH and write the coefficient JSON");
   add_map_input_argument(*app, args->input);
-  app->add_option("-o,--output", args->output, "Output JSON file, or - for stdout")->required();
+  app->add_option("-o,--output", args->output, "Output JSON file, or - for stdout")
+      ->required()
+      ->type_name("FILE");
   app->add_option("--lmax", args->project.lmax, "Highest SH degree to compute")
       ->check(CLI::Range(0, sh::kMaxLmax))
       ->default_str("2");
@@ -58,9 +76,19 @@ Command setup_project(CLI::App& parent) {
   add_rotation_option(*app, args->rotations,
                       "Then rotate directions: quat:W,X,Y,Z, axis-angle-deg:X,Y,Z,A, "
                       "zyz-deg:A,B,C, matrix:M00,...,M22 or axes:SPEC (repeatable; applied in order)");
+  add_choice(*app, "--method", args->pipeline.method,
+             {{"auto", bake::ProjectionMethod::automatic},
+              {"per-texel", bake::ProjectionMethod::per_texel},
+              {"separable", bake::ProjectionMethod::separable},
+              {"row-kernel", bake::ProjectionMethod::row_kernel}},
+             "How to sum the projection: per-texel (any layout), separable (lat-long maps "
+             "only; much faster, most at high lmax), row-kernel (lat-long, lmax <= 4, near "
+             "memory bandwidth), or auto (the fastest that applies)");
   add_map_input_options(*app, args->input);
   add_quality_options(*app, args->input.quality);
   add_exec_options(*app, args->project.exec);
+  add_progress_option(*app, args->progress);
+  add_output_options(*app);
   return {app, [args](const Diagnostics& diag) { run_project(*args, diag); }};
 }
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -11,13 +12,26 @@
 
 namespace shbake::cli {
 
-/// Where a command sends its diagnostics (stderr, prefixed "shbake <verb>: warning: ").
+class RunLog;
+
+/// Where a command sends its diagnostics (stderr, prefixed "shbake <verb>: warning: ") and,
+/// through `log`, what it read and wrote (cli/output_options.h).
 struct Diagnostics {
   std::string command;
-  bool quiet = false;
+  bool quiet = false;     ///< -q: no warnings or notes on stderr (the report keeps them)
+  bool verbose = false;   ///< -v: also print info()
+  RunLog* log = nullptr;  ///< the record of this run; null outside a run
   void warn(const std::string& message) const;
   /// Information such as the chosen layout ("shbake <verb>: note: ").
   void note(const std::string& message) const;
+  /// Detail shown only with -v, such as the files written ("shbake <verb>: note: ").
+  void info(const std::string& message) const;
+};
+
+/// Thrown by a command when a check the user asked for fails (verify --max-error) after its
+/// output is written: main prints the message and exits with ExitCode::check_failed.
+struct CheckFailed : std::runtime_error {
+  using std::runtime_error::runtime_error;
 };
 
 struct Command {
@@ -30,5 +44,10 @@ Command setup_rotate(CLI::App& parent);
 Command setup_rotation_table(CLI::App& parent);
 Command setup_info(CLI::App& parent);
 Command setup_irradiance(CLI::App& parent);
+Command setup_brdf(CLI::App& parent);
+Command setup_completion(CLI::App& parent);
+Command setup_verify(CLI::App& parent);
+Command setup_preview(CLI::App& parent);
+Command setup_bake(CLI::App& parent);
 
 }  // namespace shbake::cli

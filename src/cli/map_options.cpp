@@ -69,18 +69,21 @@ void add_color_options(CLI::App& app, io::ColorOptions& color) {
                  "Linear colour space the coefficients are computed in")
       ->default_str(io::kDefaultWorkingSpace);
   app.add_option("--ocio-config", color.config_file,
-                 "OpenColorIO config file (default: $OCIO, else the built-in config)");
+                 "OpenColorIO config file (default: $OCIO, else the built-in config)")
+      ->type_name("FILE");
   if (const char* env = std::getenv("OCIO")) color.config_env = env;
 }
 
 void add_quality_options(CLI::App& app, envmap::QualityOptions& quality) {
   quality.quality = envmap::kDefaultQuality;
   add_choice(app, "--quality", quality.quality,
-             {{"draft", envmap::Quality::draft},
+             {{"auto", envmap::Quality::automatic},
+              {"draft", envmap::Quality::draft},
               {"balanced", envmap::Quality::balanced},
               {"reference", envmap::Quality::reference}},
              "Integration grid of the degrees above " + std::to_string(envmap::kExactLmax) +
-                 " (those up to it always use every texel): reference uses every texel; balanced "
+                 " (those up to it always use every texel): auto (the default) is reference for "
+                 "lat-long maps and balanced for other layouts; reference uses every texel; balanced "
                  "and draft a lat-long of max(" +
                  std::to_string(envmap::kBalancedRowsPerDegree) + " (lmax+1), " +
                  std::to_string(envmap::kBalancedMinRows) + ") or max(" +

@@ -3,7 +3,9 @@
 //
 //   reference  every texel of the source layout: exact full-resolution integration;
 //   balanced   a lat-long grid of height H = max(12 (lmax + 1), 128) and width 2 H;
-//   draft      a lat-long grid of height H = max(4 (lmax + 1), 64) and width 2 H.
+//   draft      a lat-long grid of height H = max(4 (lmax + 1), 64) and width 2 H;
+//   auto       reference for a lat-long map, balanced for every other layout
+//              (resolve_quality; why: kDefaultQuality below).
 //
 // Degrees l <= kExactLmax = 4 are always integrated exactly, from every source texel: they
 // hold 99.8 % of the clamped-cosine kernel (irradiance is almost entirely these bands), they
@@ -30,18 +32,29 @@
 
 namespace shbake::envmap {
 
-enum class Quality { draft, balanced, reference };
+enum class Quality { automatic, draft, balanced, reference };
 
 struct QualityOptions {
   Quality quality = Quality::reference;
   int max_resolution = 0;  ///< cap on the grid height H; 0 for none
 };
 
-/// What the command line uses when --quality is not given: the fastest setting whose
-/// irradiance stays within 0.1 % of the reference on every map in ../shared/hdri at lmax
-/// 2, 4, 8, 16 and 32, as bench/bench_tradeoff measures it. Measured: balanced, worst 5.1e-4
-/// (studio.hdr at lmax 8); draft reaches 3.9e-3 (formats/conventions.md, "Quality").
-inline constexpr Quality kDefaultQuality = Quality::balanced;
+/// What the command line and scene manifests use when no quality is given: per layout, the
+/// fastest setting whose irradiance stays within 0.1 % of the reference on every map in
+/// ../shared/hdri at lmax 2, 4, 8, 16 and 32, as bench/bench_tradeoff measures it.
+///  * Which settings qualify does not depend on the layout (a grid's error depends on the
+///    map's content and the grid, not on how the source stores its texels), so it is judged
+///    on all 59 maps: draft fails (3.3e-3 on polyhaven-1k-hdr/studio.hdr at lmax 16),
+///    balanced passes (worst 5.1e-4, the same map at lmax 8), reference is exact.
+///  * Which of those is fastest does: lat-long maps have an exact path that runs near the
+///    memory bandwidth (the row kernel to lmax 4, the separable transform above), faster on
+///    every real map than the grid at any setting (on the 1k maps at lmax 8: reference 12 ms,
+///    balanced 35 ms, draft 22 ms); every other layout's exact path is per-texel,
+///    O(texels lmax^2), and balanced is never much slower and up to 2.2 times faster
+///    (OrientationCube.exr at lmax 16).
+/// Hence auto: reference on lat-long maps, balanced elsewhere. Measured values: README,
+/// "Quality settings and the trade-off"; the rule: formats/conventions.md, "Quality".
+inline constexpr Quality kDefaultQuality = Quality::automatic;
 
 /// Degrees integrated exactly at every quality (see above).
 inline constexpr int kExactLmax = 4;
@@ -60,16 +73,21 @@ inline constexpr int kBalancedMinRows = 128;
 /// it is. Balanced at lmax 32 (396 rows, 140 MiB) fits.
 inline constexpr std::size_t kMaxGridBytes = std::size_t{160} << 20;
 
-/// "draft", "balanced" or "reference".
+/// "auto", "draft", "balanced" or "reference".
 std::string_view quality_name(Quality q) noexcept;
 
-/// The grid height a setting asks for at lmax, before any cap; 0 for reference (no limit).
+/// The setting `q` means for `layout`: automatic becomes reference for a LatLongLayout and
+/// balanced for any other layout; the others are returned as they are.
+Quality resolve_quality(Quality q, const Layout& layout) noexcept;
+
+/// The grid height a resolved setting asks for at lmax, before any cap; 0 for reference
+/// (no limit) and for automatic (resolve it first).
 int quality_rows(Quality q, int lmax) noexcept;
 
 /// The height H of the reduced lat-long grid (width 2 H) to integrate the degrees above
 /// kExactLmax of `layout` on at lmax, or 0 when the layout's own texels are integrated
 /// (reference, lmax <= kExactLmax, a map with fewer than kMinReduction texels per cell, or
-/// a grid beyond kMaxGridBytes).
+/// a grid beyond kMaxGridBytes). options.quality is resolved for the layout first.
 int reduced_rows(const Layout& layout, int lmax, const QualityOptions& options) noexcept;
 
 }  // namespace shbake::envmap

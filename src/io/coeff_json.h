@@ -59,6 +59,10 @@ struct ProjectionRecord {
   std::string negative_policy = "keep";
   std::string nonfinite_policy = "error";
   std::int64_t nonfinite_values = 0;
+  /// How the quadrature was summed (of the degrees <= exact_lmax when grid is "latlong"):
+  /// "per-texel", "separable" or "row-kernel"; empty (not written) in files from before the
+  /// field existed.
+  std::string method;
   // Optional (quality settings, envmap/quality.h); empty / 0 when not recorded.
   std::string quality{};       ///< "draft", "balanced" or "reference"
   std::string grid{};          ///< "source" (the layout's own texels) or "latlong" (reduced)
@@ -75,7 +79,7 @@ struct RotationStep {
   std::string spec;        ///< as given, e.g. "zyz-deg:10,20,30"
   Mat3 matrix;             ///< orthogonal, row-major, w' = matrix w
   std::string applied_by;  ///< "project" or "rotate"
-  std::string method;      ///< "texel directions", "zxzxz" or "ivanic-ruedenberg"
+  std::string method;      ///< "texel directions", "zxzxz", "ivanic-ruedenberg" or "signed permutation"
 };
 
 struct CoeffDocument {

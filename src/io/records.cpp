@@ -19,6 +19,17 @@ Json matrix_json(const Mat3& m) {
   return a;
 }
 
+Json basis_json() {
+  Json c;
+  c["basis"] = "real spherical harmonics";
+  c["normalization"] = "orthonormal";
+  c["condon_shortley_phase"] = false;
+  c["index"] = "l*(l+1)+m";
+  c["polar_axis"] = "+z";
+  c["azimuth"] = "atan2(y, x)";
+  return c;
+}
+
 Json convention_json(const std::string& axes, const std::optional<Mat3>& frame_rotation) {
   const Axes a = Axes::parse(axes);
   Json frame;
@@ -33,13 +44,7 @@ Json convention_json(const std::string& axes, const std::optional<Mat3>& frame_r
     det *= determinant(*frame_rotation) > 0 ? 1.0 : -1.0;
   }
   frame["handedness"] = det > 0 ? "right" : "left";
-  Json c;
-  c["basis"] = "real spherical harmonics";
-  c["normalization"] = "orthonormal";
-  c["condon_shortley_phase"] = false;
-  c["index"] = "l*(l+1)+m";
-  c["polar_axis"] = "+z";
-  c["azimuth"] = "atan2(y, x)";
+  Json c = basis_json();
   c["frame"] = frame;
   return c;
 }
@@ -108,6 +113,7 @@ Json projection_json(const ProjectionRecord& p) {
                           "source texels summed into lat-long cells, each a point at its "
                           "flux-weighted centroid with its spread; double accumulation"
                         : "texel centres, exact texel solid angles, double accumulation";
+  if (!p.method.empty()) pr["method"] = p.method;
   if (!p.quality.empty()) pr["quality"] = p.quality;
   if (!p.grid.empty()) {
     Json grid;
@@ -150,6 +156,10 @@ Json tool_json() {
 Json finite_number(double v, const std::string& what) {
   if (!std::isfinite(v)) throw Error(ErrorKind::internal, "JSON output: " + what + " is not finite");
   return Json(v);
+}
+
+Json rgb_json(const std::array<double, 3>& v, const std::string& what) {
+  return Json::array({finite_number(v[0], what), finite_number(v[1], what), finite_number(v[2], what)});
 }
 
 }  // namespace shbake::io

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <optional>
+#include <array>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,9 @@ namespace shbake::io {
 
 /// Row-major 3x3 as 9 numbers, without negative zeros.
 Json matrix_json(const Mat3& m);
+/// Basis, normalisation, phase, index, polar axis and azimuth: the start of every
+/// `convention` block.
+Json basis_json();
 /// The `convention` block: basis, phase, index, polar axis and the frame given by `axes`
 /// followed by `frame_rotation` (recorded, and counted in the handedness).
 Json convention_json(const std::string& axes, const std::optional<Mat3>& frame_rotation = {});
@@ -31,5 +35,8 @@ Json tool_json();
 /// The shortest-round-trip JSON number of v; throws Error(internal) naming `what` if v is
 /// not finite (outputs never carry NaN or infinity).
 Json finite_number(double v, const std::string& what);
+
+/// [R, G, B] as three finite_number values.
+Json rgb_json(const std::array<double, 3>& v, const std::string& what);
 
 }  // namespace shbake::io

@@ -55,17 +55,26 @@ TEST_CASE("project --quality records the grid of the documented rule", "[cli][qu
     std::vector<std::string> flags;
     std::string quality, kind;
     int width, height;
+    std::string method;  // of the degrees <= exact_lmax (bake/quality_projection.h)
   };
-  // Degrees <= 4 are always integrated from every texel (exact_lmax 4).
+  // Degrees <= 4 are always integrated from every texel (exact_lmax 4), by the method --method
+  // auto picks at that lmax: the row kernel; without a grid, the method of the whole lmax
+  // (separable from lmax 5 on a lat-long map).
   const std::vector<Case> cases = {
-      {{"--lmax", "8"}, "balanced", "latlong", 256, 128},  // the default, envmap::kDefaultQuality
-      {{"--quality", "reference", "--lmax", "8"}, "reference", "source", 1024, 512},
-      {{"--quality", "balanced", "--lmax", "8"}, "balanced", "latlong", 256, 128},
-      {{"--quality", "draft", "--lmax", "8"}, "draft", "latlong", 128, 64},
-      {{"--quality", "draft", "--lmax", "4"}, "draft", "source", 1024, 512},
-      {{"--quality", "draft", "--lmax", "20"}, "draft", "latlong", 168, 84},
-      {{"--quality", "reference", "--lmax", "8", "--max-resolution", "32"}, "reference", "latlong", 64, 32},
-      {{"--quality", "balanced", "--lmax", "8", "--max-resolution", "4096"}, "balanced", "latlong", 256, 128},
+      // The default, envmap::kDefaultQuality: auto, reference for a lat-long map.
+      {{"--lmax", "8"}, "reference", "source", 1024, 512, "separable"},
+      {{"--quality", "auto", "--lmax", "8"}, "reference", "source", 1024, 512, "separable"},
+      {{"--quality", "reference", "--lmax", "8"}, "reference", "source", 1024, 512, "separable"},
+      {{"--quality", "balanced", "--lmax", "8"}, "balanced", "latlong", 256, 128, "row-kernel"},
+      {{"--quality", "draft", "--lmax", "8"}, "draft", "latlong", 128, 64, "row-kernel"},
+      {{"--quality", "draft", "--lmax", "4"}, "draft", "source", 1024, 512, "row-kernel"},
+      {{"--quality", "draft", "--lmax", "20"}, "draft", "latlong", 168, 84, "row-kernel"},
+      {{"--quality", "draft", "--lmax", "8", "--method", "separable"}, "draft", "latlong", 128, 64, "separable"},
+      {{"--quality", "draft", "--lmax", "8", "--method", "per-texel"}, "draft", "latlong", 128, 64, "per-texel"},
+      {{"--quality", "reference", "--lmax", "8", "--max-resolution", "32"}, "reference", "latlong", 64, 32,
+       "row-kernel"},
+      {{"--quality", "balanced", "--lmax", "8", "--max-resolution", "4096"}, "balanced", "latlong", 256, 128,
+       "row-kernel"},
   };
   const nlohmann::json ref = run_json({"project", sky, "-o", "-", "--quality", "reference", "--lmax", "8"},
                                       "sh-coefficients.schema.json");
@@ -76,6 +85,7 @@ TEST_CASE("project --quality records the grid of the documented rule", "[cli][qu
     const nlohmann::json j = run_json(args, "sh-coefficients.schema.json");
     const auto& p = j["projection"];
     CHECK(p["quality"] == c.quality);
+    CHECK(p["method"] == c.method);
     CHECK(p["grid"]["kind"] == c.kind);
     CHECK(p["grid"]["width"] == c.width);
     CHECK(p["grid"]["height"] == c.height);
@@ -90,6 +100,36 @@ TEST_CASE("project --quality records the grid of the documented rule", "[cli][qu
       }
     }
   }
+}
+
+TEST_CASE("project --quality auto is reference for lat-long maps and balanced for other layouts", "[cli][quality]") {
+  t::TempDir dir;
+  const std::string sky = write_sky(dir);
+  // A vertical strip of six 256 x 256 faces (strip-v by its 1:6 aspect), 393 216 texels:
+  // 12 per cell of balanced's 256 x 128 grid at lmax 8, so the grid is used. The content
+  // only has to be positive and uneven.
+  constexpr int kFace = 256;
+  std::vector<float> strip(static_cast<std::size_t>(kFace) * 6 * kFace * 3);
+  for (std::size_t i = 0; i < strip.size(); ++i) strip[i] = 1.0f + static_cast<float>((i * 7919) % 1000) / 250.0f;
+  const std::string cube = dir.file("cube.exr");
+  t::write_image(cube, kFace, 6 * kFace, strip);
+  struct Case {
+    std::string map, quality;
+  };
+  for (const Case& c : {Case{sky, "reference"}, Case{cube, "balanced"}}) {
+    INFO(c.map);
+    const t::RunResult automatic = t::run_shbake({"project", c.map, "-o", "-", "--lmax", "8"});
+    const t::RunResult chosen = t::run_shbake({"project", c.map, "-o", "-", "--lmax", "8", "--quality", c.quality});
+    REQUIRE(automatic.exit_code == 0);
+    REQUIRE(chosen.exit_code == 0);
+    SHBAKE_CHECK_SCHEMA(automatic.out, "sh-coefficients.schema.json");
+    CHECK(nlohmann::json::parse(automatic.out)["projection"]["quality"] == c.quality);
+    CHECK(automatic.out == chosen.out);  // the same bake, byte for byte
+  }
+  const nlohmann::json b = nlohmann::json::parse(t::run_shbake({"project", cube, "-o", "-", "--lmax", "8"}).out);
+  CHECK(b["source"]["layout"] == "strip-v");
+  CHECK(b["projection"]["grid"]["kind"] == "latlong");
+  CHECK(b["projection"]["method"] == "per-texel");  // the exact part of a cube
 }
 
 TEST_CASE("project at draft and balanced quality is identical for any --threads", "[cli][quality]") {

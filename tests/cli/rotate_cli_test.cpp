@@ -91,7 +91,7 @@ TEST_CASE("rotate by R and then by R^-1 returns the input to 1e-12", "[cli][rota
   CHECK_FALSE(mirrored["convention"]["frame"].contains("rotation"));
 }
 
-TEST_CASE("rotate with axes equals project with --axes; project --rotation equals project then rotate",
+TEST_CASE("rotate with axes equals project with --axes, and project --rotation equals project then rotate",
           "[cli][rotate]") {
   t::TempDir dir;
   const std::string plain = dir.file("plain.json"), axes = dir.file("axes.json"),
@@ -104,7 +104,8 @@ TEST_CASE("rotate with axes equals project with --axes; project --rotation equal
   CHECK(ra["convention"]["frame"] == pa["convention"]["frame"]);
 
   const std::string spec = "zyz-deg:40,65,-20";
-  const json pr = run_to({"project", sample_map(), "-o", direct, "--lmax", "6", "--axes=x,z,-y", "--rotation", spec}, direct);
+  const json pr = run_to({"project", sample_map(), "-o", direct, "--lmax", "6", "--axes=x,z,-y", "--rotation", spec,
+                          "--method", "per-texel"}, direct);
   const json rr = run_to({"rotate", axes, "-o", rot, "--rotation", spec}, rot);
   CHECK(max_diff(pr, rr) <= 1e-13 * max_coeff(p));
   CHECK(pr["convention"]["frame"] == rr["convention"]["frame"]);
@@ -122,12 +123,14 @@ TEST_CASE("rotate with axes equals project with --axes; project --rotation equal
   CHECK(max_diff(two, one) <= 1e-13 * max_coeff(p));
 }
 
-TEST_CASE("rotate handles any lmax and channel count; band 1 is the permuted matrix",
+TEST_CASE("rotate handles any lmax and channel count, and band 1 is the permuted matrix",
           "[cli][rotate]") {
   t::TempDir dir;
   shbake::io::CoeffDocument doc;
   doc.channels = {"A", "B", "C", "D", "E"};
   doc.coeffs = shbake::sh::ShCoeffs(20, 5);
+  doc.color_space.input = "lin_rec709";  // a hand-made file still needs a valid colour record
+  doc.color_space.input_source = "format default";
   for (int i = 0; i < doc.coeffs.size(); ++i) {
     for (int c = 0; c < 5; ++c) doc.coeffs(i, c) = std::sin(1.0 + i * 0.37 + c);
   }

@@ -1,0 +1,99 @@
+// SPDX-License-Identifier: MIT
+// The integration stage of project_map: conditioned strips in, coefficients in the
+// requested frame out, by one of two methods that compute the same quadrature
+// (formats/conventions.md, "Projection"):
+//
+//  * per-texel (envmap::Projector, ProjectKernel::per_texel): the basis at every texel
+//    direction, O(W H lmax^2), any layout, any frame; rotations act on the texel directions.
+//    The reference the others are tested against.
+//  * row-kernel (envmap::Projector's lat-long kernel, envmap/latlong_rows.h; lat-long,
+//    lmax <= envmap::kMaxRowKernelLmax): the separable transform cut down for small lmax,
+//    per-row Fourier sums over four-texel symmetry units in SIMD, then one rotation of the
+//    coefficients into the frame (Ivanic-Ruedenberg band matrices). Runs near the memory
+//    bandwidth (README, "Fast projection at low lmax").
+//  * separable (envmap::LatLongTransform, lat-long only): per-row Fourier sums and one
+//    Legendre evaluation per row, O(W H lmax + H lmax^2). It yields coefficients c_g in the
+//    grid frame g = P d (P the --axes permutation "z,x,y", whose polar axis is the image's
+//    +Y); the requested frame w' = Q A d (A = --axes, Q = the product of the rotations) is
+//    reached by rotating the coefficients: c = D(M) c_g with M = Q A P^T (sh/rotation.h).
+//    When M is a signed permutation keeping the polar axis (the grid frame itself, or a
+//    Z-up frame such as --axes x,-z,y) D(M) only swaps and negates values
+//    (sh/polar_permutation.h), exactly, at any lmax. Otherwise D(M) is applied by zxzxz,
+//    accurate to rounding (max |D D^T - I| <= 2e-15 up to lmax 128, research/numerics.md
+//    sec. 5.3), for lmax <= sh::kMaxRotationLmax (its X90 table would need 0.5 GiB at 512
+//    and grows as lmax^3 beyond).
+//
+// All agree to rounding: tests/unit/bake/projection_method_test.cpp checks 1e-10 of
+// the largest coefficient (max |a - b| / max |b| over every index and channel) at several
+// lmax, sizes (odd widths included) and frames. Both are deterministic (rows dealt to
+// lanes fixed by lmax, envmap/project.h), so results are byte-identical for any --threads.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "core/mat3.h"
+#include "envmap/latlong_rows.h"
+#include "envmap/layout.h"
+#include "envmap/project.h"
+#include "sh/coeffs.h"
+
+namespace shbake::bake {
+
+enum class ProjectionMethod { automatic, per_texel, separable, row_kernel };
+
+/// "auto", "per-texel", "separable" or "row-kernel", as on the command line and in outputs.
+std::string_view projection_method_name(ProjectionMethod method) noexcept;
+
+/// Lowest lmax at which `auto` chooses the separable method for a lat-long map: above the
+/// row kernel's range. Measured with `bench_separable --crossover` and `bench_kernel`
+/// (README): the separable method beats per-texel at every lmax (4 to 13 times at lmax 0 to
+/// 4 on 2048 x 1024), and the row kernel beats the separable method by about 10 times where
+/// it applies.
+inline constexpr int kSeparableMinLmax = envmap::kMaxRowKernelLmax + 1;
+
+/// The frame the separable transform computes in, as an --axes spec.
+inline constexpr std::string_view kGridAxes = "z,x,y";
+
+/// M = Q A P^T: the rotation from the grid frame to the requested one (see above).
+Mat3 grid_to_frame(const envmap::ProjectOptions& options);
+
+/// The method that integrates `layout` under `options`: `requested` unless automatic;
+/// automatic picks, for a lat-long layout, row-kernel up to envmap::kMaxRowKernelLmax and
+/// separable above when it can reach the frame (see above); per-texel otherwise. Throws
+/// Error(invalid_argument) when separable or row-kernel is requested for a layout other
+/// than lat-long (`file` names the map) or row-kernel above its lmax, and
+/// Error(unsupported) when it is requested above sh::kMaxRotationLmax for a frame that
+/// needs a general rotation.
+ProjectionMethod resolve_projection_method(ProjectionMethod requested,
+                                           const envmap::Layout& layout,
+                                           const envmap::ProjectOptions& options,
+                                           const std::string& file);
+
+/// Strips of float RGB rows in ascending order (envmap::Projector's contract), then the
+/// coefficients in the frame w' = options.rotation options.axes d.
+class MapIntegrator {
+ public:
+  virtual ~MapIntegrator() = default;
+  virtual void add_rows(int y0, int rows, std::span<const float> rgb) = 0;
+  /// The coefficients (3 channels). Throws Error(internal) before every row was added.
+  virtual sh::ShCoeffs result() const = 0;
+  /// Texels with non-zero solid angle seen so far, and the sum of their solid angles.
+  virtual std::int64_t texel_count() const = 0;
+  virtual double solid_angle_sum() const = 0;
+  virtual ProjectionMethod method() const noexcept = 0;
+  /// How the frame's rotations reached the coefficients, as recorded in a rotation step:
+  /// "texel directions", "zxzxz" or "signed permutation".
+  virtual std::string rotation_method() const = 0;
+};
+
+/// An integrator of `method` (per_texel or separable, as resolve_projection_method
+/// returned it). `layout` must outlive it.
+std::unique_ptr<MapIntegrator> make_integrator(ProjectionMethod method,
+                                               const envmap::Layout& layout,
+                                               const envmap::ProjectOptions& options);
+
+}  // namespace shbake::bake
