@@ -5,7 +5,8 @@
 // files) is decoded once into memory as `shbake project` reads it, then projected from
 // memory by the projection stage of `shbake project` (bake::QualityIntegrator, strips of 64
 // rows, all threads) at each quality and lmax in {2, 4, 8, 16, 32}. Per map, quality and lmax:
-//   time      best of --repeats runs (1 at lmax >= 16), decoding excluded;
+//   time      best of --repeats runs (1 at lmax >= 16), decoding excluded; the settings
+//             take turns (round-robin), so load bursts fall on all of them;
 //   heap      the stage's peak heap growth (this program counts every operator new);
 //   coeff err max over channels and coefficients of |L - L_ref| / |L_00,ref|, L_ref the
 //             reference quality's result at the same lmax;
@@ -13,10 +14,14 @@
 //             E and E_ref the irradiance of L and L_ref (sum A_l L_lm Y_lm(n)), E_true the
 //             map's own irradiance (sum over every texel of L max(0, n.d) dOmega, positive
 //             where an SH reconstruction may not be); its maximum and its mean.
-// Tables: the Poly Haven 1k maps (all 1024 x 512, so times per map compare), and the
-// worst case over every map read. The default quality is the fastest (total time over all
-// maps and degrees) whose irr err stays below 0.1 % on every map at every lmax; the program
-// prints which that is next to the compiled-in envmap::kDefaultQuality.
+// Tables: the Poly Haven 1k maps (all 1024 x 512, so times per map compare), the worst case
+// over every map read, and each setting per kind of layout (lat-long maps, whose exact path
+// is the row kernel or the separable transform, and every other layout, whose exact path is
+// per-texel). The default: a setting qualifies when its irr err stays below 0.1 % on every
+// map read at every lmax (a grid's error depends on the content, not on how the source
+// stores it); for each kind of layout the default is the qualifying setting with the least
+// total time over that kind's maps and degrees. The program prints that choice next to
+// what the compiled-in envmap::kDefaultQuality (auto) resolves to, and its own run time.
 //
 // Part 2 (cmgen_compare.h): `shbake project --lmax 2` against `cmgen --sh=3` on the 18
 // Poly Haven 1k maps, end to end.
@@ -30,6 +35,9 @@
 //   --quick  the Poly Haven 1k maps only, lmax 2, 4, 8, one repeat
 //   --group  only the maps of this folder of ../shared/hdri (repeatable)
 //   --lmax   only these degrees (repeatable); the default choice then covers only them
+// The README's command: cmake --preset release && cmake --build --preset release -j2 --target
+// shbake bench_tradeoff && build/release/bench/bench_tradeoff --markdown --out bench/results
+// | tee bench/results/tradeoff.md
 #include <malloc.h>
 #include <unistd.h>
 
@@ -46,6 +54,9 @@
 
 #include "bench_util.h"
 #include "cmgen_compare.h"
+#include "envmap/cube.h"
+#include "envmap/latlong.h"
+#include "envmap/quality.h"
 #include "plot_png.h"
 #include "tradeoff_maps.h"
 
@@ -68,11 +79,17 @@ void* operator new(std::size_t n) {
   return p;
 }
 void* operator new[](std::size_t n) { return operator new(n); }
+// These replace the global operators, so malloc and free are the matching pair; GCC 12,
+// inlining the replacement delete into a container's deallocate, sees free() meet a
+// pointer from operator new and warns (-Wmismatched-new-delete) about its own inlining.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 void operator delete(void* p) noexcept {
   if (p == nullptr) return;
   g_heap_now -= malloc_usable_size(p);
   std::free(p);
 }
+#pragma GCC diagnostic pop
 void operator delete[](void* p) noexcept { operator delete(p); }
 void operator delete(void* p, std::size_t) noexcept { operator delete(p); }
 void operator delete[](void* p, std::size_t) noexcept { operator delete(p); }
@@ -101,6 +118,7 @@ std::string quality_str(envmap::Quality q) { return std::string(envmap::quality_
 struct Row {
   std::string map;
   bool headline = false;  // one of the Poly Haven 1k maps
+  bool latlong = false;   // the source layout is lat-long
   envmap::Quality quality{};
   int lmax = 0;
   StageRun run{};
@@ -132,6 +150,9 @@ struct Aggregate {
 
 using Key = std::pair<int, int>;  // (quality, lmax)
 
+const char* const kKinds[] = {"lat-long", "other layouts"};
+int kind_of(bool latlong) { return latlong ? 0 : 1; }
+
 Panel error_panel(const std::string& title, const std::string& y_label, const std::vector<int>& lmaxes,
                   std::map<Key, Aggregate>& agg, bool coefficients) {
   Panel p;
@@ -148,7 +169,7 @@ Panel error_panel(const std::string& title, const std::string& y_label, const st
     s.colour = colours[qi];
     s.marker = markers[qi];
     for (int lmax : lmaxes) {
-      const Aggregate& a = agg[{qi, lmax}];
+      const Aggregate& a = agg[{static_cast<int>(kQualities[qi]), lmax}];
       if (qi != 2 && a.reduced == 0) continue;  // the reference itself: drawn once, below
       const double t = 1e3 * a.time_sum / a.maps;
       const double e = qi == 2 ? kFloorError : std::max(coefficients ? a.coeff : a.irr_max, kFloorError);
@@ -171,6 +192,7 @@ Panel error_panel(const std::string& title, const std::string& y_label, const st
 }  // namespace
 
 int main(int argc, char** argv) {
+  const double started = now_seconds();
   bool markdown = false, quick = false, cmgen = true;
   int repeats = 3;
   std::string out_dir;
@@ -222,11 +244,24 @@ int main(int argc, char** argv) {
     const Decoded d = decode(m);
     const TrueIrradiance truth = true_irradiance(d, normals);
     for (int lmax : lmaxes) {
+      // Round-robin: every repeat runs each setting once and each keeps its fastest run, so
+      // a burst of load or a cold cache hits no setting alone.
       const int reps = lmax >= 16 ? 1 : repeats;
-      const StageRun reference = run_stage(d, lmax, envmap::Quality::reference, reps);
-      for (envmap::Quality q : kQualities) {
-        Row r{m.name, m.name.rfind(kHeadlineGroup, 0) == 0, q, lmax};
-        r.run = q == envmap::Quality::reference ? reference : run_stage(d, lmax, q, reps);
+      StageRun runs[3];
+      for (int rep = 0; rep < reps; ++rep) {
+        for (int qi = 0; qi < 3; ++qi) {
+          StageRun one = run_stage(d, lmax, kQualities[qi], 1);
+          if (rep == 0 || one.seconds < runs[qi].seconds) {
+            one.heap_mib = std::max(one.heap_mib, runs[qi].heap_mib);
+            runs[qi] = std::move(one);
+          }
+        }
+      }
+      const StageRun& reference = runs[2];
+      for (int qi = 0; qi < 3; ++qi) {
+        const envmap::Quality q = kQualities[qi];
+        Row r{m.name, m.name.rfind(kHeadlineGroup, 0) == 0, d.layout->name() == "latlong", q, lmax};
+        r.run = runs[qi];
         r.coeff_err = coeff_error(r.run.coeffs, reference.coeffs);
         r.irr = irradiance_error(r.run.coeffs, reference.coeffs, truth);
         if (r.irr.skipped > 0 && lmax == lmaxes.front() && q == kQualities[0]) {
@@ -244,11 +279,12 @@ int main(int argc, char** argv) {
   }
   csv.close();
 
-  std::map<Key, Aggregate> headline, all;
+  std::map<Key, Aggregate> headline, all, by_kind[2];
   bool have_headline = false;
   for (const Row& r : rows) {
     const Key k{static_cast<int>(r.quality), r.lmax};
     all[k].add(r);
+    by_kind[kind_of(r.latlong)][k].add(r);
     if (r.headline) {
       headline[k].add(r);
       have_headline = true;
@@ -285,24 +321,59 @@ int main(int argc, char** argv) {
   t2.print(markdown);
   for (const std::string& n : notes) std::printf("note: %s\n", n.c_str());
 
-  // The default: the fastest setting (total time over all maps and degrees) below 0.1 %.
-  std::printf("\n");
-  std::vector<std::pair<double, envmap::Quality>> passing;
-  for (envmap::Quality q : kQualities) {
-    double total = 0, worst = 0;
+  // Each setting per kind of layout: mean time per map, worst error.
+  std::printf("\nPer kind of layout: time per map (mean over that kind's maps) and worst irradiance error\n\n");
+  Table t3({"layout", "maps", "quality", "lmax", "maps on the grid", "time ms/map", "speed-up", "irr err max"});
+  for (int kind = 0; kind < 2; ++kind) {
     for (int lmax : lmaxes) {
-      total += all[{static_cast<int>(q), lmax}].time_sum;
-      worst = std::max(worst, all[{static_cast<int>(q), lmax}].irr_max);
+      const double ref_time = by_kind[kind][{static_cast<int>(envmap::Quality::reference), lmax}].time_sum;
+      for (envmap::Quality q : kQualities) {
+        const auto it = by_kind[kind].find({static_cast<int>(q), lmax});
+        if (it == by_kind[kind].end()) continue;
+        const Aggregate& a = it->second;
+        t3.add({kKinds[kind], std::to_string(a.maps), quality_str(q), std::to_string(lmax),
+                std::to_string(a.reduced) + " of " + std::to_string(a.maps), fmt(1e3 * a.time_sum / a.maps, 1),
+                fmt(ref_time / a.time_sum, 2) + "x", q == envmap::Quality::reference ? "0" : sci(a.irr_max)});
+      }
     }
-    std::printf("%-9s total %.2f s over all maps and degrees, worst irradiance error %s%s\n", quality_str(q).c_str(),
-                total, sci(worst).c_str(), worst < kTarget ? " (below 0.1 %)" : "");
-    if (worst < kTarget) passing.push_back({total, q});
   }
-  std::sort(passing.begin(), passing.end());
-  const std::string chosen = passing.empty() ? "none" : quality_str(passing.front().second);
-  std::printf("default by this measurement (fastest below 0.1 %%): %s; compiled-in default: %s%s\n\n",
-              chosen.c_str(), quality_str(envmap::kDefaultQuality).c_str(),
-              chosen == quality_str(envmap::kDefaultQuality) ? "" : "  <-- they differ");
+  t3.print(markdown);
+
+  // The default (see the top of this file): which settings qualify on every map, then per
+  // kind of layout the fastest of those.
+  std::printf("\n");
+  std::vector<envmap::Quality> qualifying;
+  for (envmap::Quality q : kQualities) {
+    double worst = 0;
+    for (int lmax : lmaxes) worst = std::max(worst, all[{static_cast<int>(q), lmax}].irr_max);
+    std::printf("%-9s worst irradiance error over all %zu maps and degrees %s%s\n", quality_str(q).c_str(),
+                maps.size(), sci(worst).c_str(), worst < kTarget ? " (below 0.1 %: qualifies)" : "");
+    if (worst < kTarget) qualifying.push_back(q);
+  }
+  const envmap::LatLongLayout latlong_probe(2, 1);
+  const envmap::CubeLayout cube_probe(envmap::CubeArrangement::strip_v, 1, envmap::CubeConvention::openexr);
+  const envmap::Layout* probes[] = {&latlong_probe, &cube_probe};
+  bool differ = false;
+  for (int kind = 0; kind < 2; ++kind) {
+    if (by_kind[kind].empty()) continue;
+    std::vector<std::pair<double, envmap::Quality>> times;
+    for (envmap::Quality q : qualifying) {
+      double total = 0;
+      for (int lmax : lmaxes) total += by_kind[kind][{static_cast<int>(q), lmax}].time_sum;
+      std::printf("%s: %-9s total %.3f s over %d maps and %zu degrees\n", kKinds[kind], quality_str(q).c_str(),
+                  total, by_kind[kind].begin()->second.maps, lmaxes.size());
+      times.push_back({total, q});
+    }
+    std::sort(times.begin(), times.end());
+    const std::string chosen = times.empty() ? "none" : quality_str(times.front().second);
+    const std::string compiled = quality_str(envmap::resolve_quality(envmap::kDefaultQuality, *probes[kind]));
+    differ = differ || chosen != compiled;
+    std::printf("default for %s by this measurement (fastest qualifying): %s; compiled-in %s: %s%s\n",
+                kKinds[kind], chosen.c_str(), quality_str(envmap::kDefaultQuality).c_str(), compiled.c_str(),
+                chosen == compiled ? "" : "  <-- they differ");
+  }
+  if (differ) std::printf("(see envmap/quality.h, kDefaultQuality: ties within the noise need a judgement)\n");
+  std::printf("\n");
 
   std::vector<Panel> panels;
   const std::string set = have_headline ? std::to_string(headline_maps) + " Poly Haven 1k maps"
@@ -311,6 +382,11 @@ int main(int argc, char** argv) {
                                lmaxes, headline, false));
   panels.push_back(error_panel("quality x lmax, " + set + ": coefficients", "worst coefficient error / L00",
                                lmaxes, headline, true));
+  if (!by_kind[1].empty()) {
+    const int n_other = by_kind[1].begin()->second.maps;
+    panels.push_back(error_panel("quality x lmax, " + std::to_string(n_other) + " maps of other layouts: irradiance",
+                                 "worst irradiance error vs reference", lmaxes, by_kind[1], false));
+  }
 
   // Part 2.
   if (cmgen) {
@@ -326,7 +402,7 @@ int main(int argc, char** argv) {
     cmgen = compare_with_cmgen(s, panels);
   }
   write_plot_png(out_dir + "/tradeoff.png", panels, 760, 600);
-  std::printf("\nwrote %s/tradeoff.csv%s and %s/tradeoff.png\n", out_dir.c_str(),
-              cmgen ? (", " + out_dir + "/cmgen.csv").c_str() : "", out_dir.c_str());
+  std::printf("\nwrote %s/tradeoff.csv%s and %s/tradeoff.png; bench_tradeoff ran %.0f s\n", out_dir.c_str(),
+              cmgen ? (", " + out_dir + "/cmgen.csv").c_str() : "", out_dir.c_str(), now_seconds() - started);
   return 0;
 }

@@ -218,10 +218,11 @@ bool compare_with_cmgen(const CmgenSettings& s, std::vector<Panel>& panels) {
     std::filesystem::remove_all(tmp_path);
     return false;
   }
-  const Proc shbake_start = run_best({s.shbake_exe, "--version"}, tmp + "/stdout.txt", s.repeats);
-  const Proc cmgen_start = run_best({"cmgen", "--help"}, tmp + "/stdout.txt", s.repeats);
-  std::printf("process start-up alone (best of %d): shbake --version %.3f s, cmgen --help %.3f s\n\n",
-              s.repeats, shbake_start.seconds, cmgen_start.seconds);
+  // Start-up alone, timed again beside every map (on a loaded machine one burst would
+  // decide it) and the best kept.
+  Proc shbake_start = run_best({s.shbake_exe, "--version"}, tmp + "/stdout.txt", s.repeats);
+  Proc cmgen_start = run_best({"cmgen", "--help"}, tmp + "/stdout.txt", s.repeats);
+  int start_runs = s.repeats;
 
   std::vector<Tool> tools = {{"shbake project --lmax 2"}, {"cmgen --sh=3 --sh-window=no"}, {"cmgen, shbake's texels"}};
   Table per_map({"map", "shbake s", "cmgen s", "cmgen / shbake", "cmgen coeff err", "cmgen irr err",
@@ -238,6 +239,12 @@ bool compare_with_cmgen(const CmgenSettings& s, std::vector<Panel>& panels) {
     const std::string json = tmp + "/out.json", exr = tmp + "/same.exr";
     std::vector<Proc> procs;
     std::vector<std::optional<sh::ShCoeffs>> coeffs;
+    for (const auto& [args, best] : {std::pair{std::vector<std::string>{s.shbake_exe, "--version"}, &shbake_start},
+                                     std::pair{std::vector<std::string>{"cmgen", "--help"}, &cmgen_start}}) {
+      const Proc p = run_once(args, tmp + "/stdout.txt");
+      if (p.seconds < best->seconds) *best = p;
+    }
+    ++start_runs;
     procs.push_back(run_best({s.shbake_exe, "project", m.path, "-o", json, "--lmax", "2"}, tmp + "/stdout.txt", s.repeats));
     coeffs.push_back(procs.back().status == 0
                          ? std::optional(io::parse_coeff_json(io::read_text_file(json), json).coeffs)
@@ -291,10 +298,17 @@ bool compare_with_cmgen(const CmgenSettings& s, std::vector<Panel>& panels) {
               "shbake faster at equal or lower irradiance error on %d of %zu maps\n",
               tools[1].wall / tools[0].wall, ratios.front(), ratios[ratios.size() / 2], ratios.back(), better,
               maps.size());
+  std::printf("process start-up alone (best of %d runs spread over the maps): shbake --version %.3f s, "
+              "cmgen --help %.3f s\n", start_runs, shbake_start.seconds, cmgen_start.seconds);
   const double n = static_cast<double>(maps.size());
   const double shbake_work = tools[0].wall - n * shbake_start.seconds, cmgen_work = tools[1].wall - n * cmgen_start.seconds;
-  std::printf("without each tool's process start-up (above): shbake %.2f s, cmgen %.2f s over all maps, "
-              "cmgen / shbake %.2fx\n", shbake_work, cmgen_work, cmgen_work / shbake_work);
+  if (shbake_work > 0 && cmgen_work > 0) {
+    std::printf("without each tool's process start-up: shbake %.2f s, cmgen %.2f s over all maps, "
+                "cmgen / shbake %.2fx\n", shbake_work, cmgen_work, cmgen_work / shbake_work);
+  } else {
+    std::printf("without each tool's process start-up: not separable in this run (start-up timed longer than "
+                "a whole run; the machine was too busy)\n");
+  }
 
   Panel p;
   p.title = "lmax 2, " + std::to_string(maps.size()) + " Poly Haven 1k maps: shbake project vs cmgen";

@@ -44,14 +44,15 @@ struct QualityOptions {
 /// ../shared/hdri at lmax 2, 4, 8, 16 and 32, as bench/bench_tradeoff measures it.
 ///  * Which settings qualify does not depend on the layout (a grid's error depends on the
 ///    map's content and the grid, not on how the source stores its texels), so it is judged
-///    on all 59 maps: draft fails (3.3e-3 on polyhaven-1k-hdr/studio.hdr at lmax 16),
-///    balanced passes (worst 5.1e-4, the same map at lmax 8), reference is exact.
+///    on all 59 maps: draft fails (3.9e-3 on polyhaven-512-dwab-exr/studio.exr at lmax 16),
+///    balanced passes (worst 5.1e-4, polyhaven-1k-hdr/studio.hdr at lmax 8), reference is
+///    exact.
 ///  * Which of those is fastest does: lat-long maps have an exact path that runs near the
-///    memory bandwidth (the row kernel to lmax 4, the separable transform above), faster on
-///    every real map than the grid at any setting (on the 1k maps at lmax 8: reference 12 ms,
-///    balanced 35 ms, draft 22 ms); every other layout's exact path is per-texel,
-///    O(texels lmax^2), and balanced is never much slower and up to 2.2 times faster
-///    (OrientationCube.exr at lmax 16).
+///    memory bandwidth (the row kernel to lmax 4, the separable transform above), faster
+///    than balanced's grid at every lmax (54 lat-long maps at lmax 8: reference 9.1 ms a map,
+///    balanced 21.4 ms; over all five degrees 3.8 s against 4.8 s); every other layout's
+///    exact path is per-texel, O(texels lmax^2), and there balanced was 1.45 times as fast at
+///    lmax 8 and 16 and the same where it falls back (18.3 s against 18.9 s in total).
 /// Hence auto: reference on lat-long maps, balanced elsewhere. Measured values: README,
 /// "Quality settings and the trade-off"; the rule: formats/conventions.md, "Quality".
 inline constexpr Quality kDefaultQuality = Quality::automatic;
