@@ -263,7 +263,8 @@ bool compare_with_cmgen(const CmgenSettings& s, std::vector<Panel>& panels) {
       irr[k] = irradiance_error(*coeffs[k], reference, truth);
       irr_true[k] = irradiance_error_vs_true(*coeffs[k], truth);
       add(tools[k], procs[k], ce[k], irr[k], irr_true[k], s.floor_error);
-      csv << m.name << "," << tools[k].name << "," << procs[k].seconds << "," << procs[k].cpu_seconds << ","
+      // Quoted: "cmgen, shbake's texels" holds a comma.
+      csv << m.name << ",\"" << tools[k].name << "\"," << procs[k].seconds << "," << procs[k].cpu_seconds << ","
           << procs[k].peak_mib << "," << ce[k] << "," << irr[k].max << "," << irr[k].mean << ","
           << irr_true[k].max << "," << irr_true[k].mean << "\n";
     }
