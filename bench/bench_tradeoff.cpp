@@ -31,8 +31,9 @@
 // tradeoff.png (error against time, log-log).
 //
 // Usage: bench_tradeoff [--markdown] [--out DIR] [--repeats N] [--quick] [--no-cmgen]
-//                       [--group DIR]... [--lmax N]...
+//                       [--cmgen-only] [--group DIR]... [--lmax N]...
 //   --quick  the Poly Haven 1k maps only, lmax 2, 4, 8, one repeat
+//   --cmgen-only  part 2 alone (cmgen.csv and its plot, cmgen.png)
 //   --group  only the maps of this folder of ../shared/hdri (repeatable)
 //   --lmax   only these degrees (repeatable); the default choice then covers only them
 // The README's command: cmake --preset release && cmake --build --preset release -j2 --target
@@ -193,7 +194,7 @@ Panel error_panel(const std::string& title, const std::string& y_label, const st
 
 int main(int argc, char** argv) {
   const double started = now_seconds();
-  bool markdown = false, quick = false, cmgen = true;
+  bool markdown = false, quick = false, cmgen = true, cmgen_only = false;
   int repeats = 3;
   std::string out_dir;
   std::vector<std::string> groups;
@@ -203,13 +204,14 @@ int main(int argc, char** argv) {
     if (a == "--markdown") markdown = true;
     else if (a == "--quick") quick = true;
     else if (a == "--no-cmgen") cmgen = false;
+    else if (a == "--cmgen-only") cmgen_only = true;
     else if (a == "--repeats" && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
     else if (a == "--out" && i + 1 < argc) out_dir = argv[++i];
     else if (a == "--group" && i + 1 < argc) groups.push_back(argv[++i]);
     else if (a == "--lmax" && i + 1 < argc) lmax_list.push_back(std::atoi(argv[++i]));
     else {
       std::fprintf(stderr, "usage: bench_tradeoff [--markdown] [--out DIR] [--repeats N] [--quick] [--no-cmgen] "
-                           "[--group DIR]... [--lmax N]...\n");
+                           "[--cmgen-only] [--group DIR]... [--lmax N]...\n");
       return 1;
     }
   }
@@ -232,6 +234,15 @@ int main(int argc, char** argv) {
                                   : quick             ? std::vector<int>{2, 4, 8}
                                                       : std::vector<int>{2, 4, 8, 16, 32};
   const std::vector<Vec3> normals = fibonacci(kNormals);
+  if (cmgen_only) {
+    std::vector<Panel> panels;
+    CmgenSettings s{root, SHBAKE_BENCH_EXE, normals, repeats, out_dir, markdown, kFloorError, kTarget};
+    if (!compare_with_cmgen(s, panels)) return 1;
+    write_plot_png(out_dir + "/cmgen.png", panels, 760, 600);
+    std::printf("\nwrote %s/cmgen.csv and %s/cmgen.png; bench_tradeoff ran %.0f s\n", out_dir.c_str(),
+                out_dir.c_str(), now_seconds() - started);
+    return 0;
+  }
 
   // Part 1.
   std::vector<Row> rows;

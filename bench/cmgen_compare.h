@@ -26,7 +26,7 @@
 //  * Its default --sh-window=auto windows the bands whenever the reconstruction would dip
 //    below zero; shbake applies no window unless asked, so the comparison passes
 //    --sh-window=no.
-//  * Its RGBE decoder returns (m + 0.5) 2^(e - 136) where OpenImageIO (and so shbake)
+//  * Its RGBE decoder returns (m + 0.5) 2^(e - 136) where shbake (and OpenImageIO)
 //    returns m 2^(e - 136): 0.2-0.4 % brighter on the Poly Haven maps. The "cmgen, shbake's
 //    texels" rows run cmgen on a float EXR of exactly the texels shbake integrates, which
 //    separates its integration from that decoding difference.
