@@ -32,6 +32,9 @@ add_library(shbake_core STATIC
   envmap/direction_grid.cpp
   envmap/probe.cpp
   envmap/project.cpp
+  envmap/downsample.cpp
+  envmap/project_reduced.cpp
+  envmap/quality.cpp
   envmap/sun.cpp
   envmap/texel_policy.cpp
   brdf/degree.cpp
@@ -70,6 +73,7 @@ add_library(shbake_core STATIC
   bake/manifest_bake.cpp
   bake/brdf_texture.cpp
   bake/project_map.cpp
+  bake/quality_projection.cpp
   bake/projection_method.cpp
   bake/strip_queue.cpp
   bake/rotate_coeffs.cpp

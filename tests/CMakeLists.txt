@@ -43,6 +43,7 @@ add_executable(shbake_tests
   unit/envmap/layout_agreement_test.cpp
   unit/envmap/probe_test.cpp
   unit/envmap/project_test.cpp
+  unit/envmap/downsample_test.cpp
   unit/bake/irradiance_bruteforce_test.cpp
   unit/bake/irradiance_reference_test.cpp
   unit/bake/verify_test.cpp
@@ -50,6 +51,7 @@ add_executable(shbake_tests
   unit/bake/sun_test.cpp
   unit/bake/projection_method_test.cpp
   unit/bake/strip_queue_test.cpp
+  unit/bake/quality_projection_test.cpp
   unit/io/coeff_json_test.cpp
   unit/io/schema_records_test.cpp
   unit/io/color_test.cpp
@@ -74,6 +76,7 @@ add_executable(shbake_tests
   cli/decoder_cli_test.cpp
   cli/layouts_cli_test.cpp
   cli/project_cli_test.cpp
+  cli/quality_cli_test.cpp
   cli/separable_cli_test.cpp
   cli/rotate_cli_test.cpp
   cli/rotation_table_cli_test.cpp

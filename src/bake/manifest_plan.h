@@ -103,7 +103,7 @@ struct Plan {
   std::string manifest;                ///< the manifest's path, as given
   std::string output_folder;           ///< joined to the manifest's folder
   std::string output_relative;         ///< as the manifest writes it, normalised
-  std::string quality;
+  std::string quality;                 ///< as the manifest names it, else the default ("auto")
   std::vector<PlannedEnvironment> environments;   ///< in manifest order
   std::vector<PlannedMaterial> materials;          ///< those that need a texture
   std::vector<PlannedTable> tables;
@@ -124,7 +124,8 @@ struct PlanContext {
   ChoiceLookup cached_choice;          ///< optional (bake::recorded_degree_choice)
 };
 
-/// The qualities this version knows ("reference": every stage at full accuracy).
+/// The qualities this version knows: auto, draft, balanced and reference (envmap/quality.h;
+/// the manifest's `quality`, the command line's default when it names none).
 std::vector<std::string> known_qualities();
 
 /// Builds the plan. Throws Error(invalid_input) naming the manifest and the field for

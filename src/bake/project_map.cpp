@@ -8,6 +8,7 @@
 #include <future>
 #include <memory>
 
+#include "bake/quality_projection.h"
 #include "bake/rotate_coeffs.h"
 #include "bake/strip_queue.h"
 #include "core/error.h"
@@ -197,9 +198,10 @@ ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& ba
   const std::vector<std::string>& files = m.files;
   const io::ImageHeader& h = m.readers.front()->header();
   const ChosenLayout& chosen = m.chosen;
-  const ProjectionMethod method =
-      resolve_projection_method(pipeline.method, *chosen.layout, options, files.front());
-  const std::unique_ptr<MapIntegrator> integrator = make_integrator(method, *chosen.layout, options);
+  // The method (resolve_projection_method, with its errors) and the quality's grid
+  // (bake/quality_projection.h): reference is make_integrator's integrator unchanged.
+  const auto integrator = std::make_unique<QualityIntegrator>(pipeline.method, *chosen.layout,
+                                                              options, input.quality, files.front());
   // The SHA-256 of every file only reads the files: with threads to spare it runs beside
   // the decoding and projection instead of after them.
   std::future<std::vector<std::string>> hashes = std::async(
@@ -251,7 +253,7 @@ ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& ba
   doc.source = src;
 
   io::ProjectionRecord pr;
-  pr.method = std::string(projection_method_name(integrator->method()));
+  integrator->record(pr);  // method, quality, grid, exact_lmax, max_resolution
   pr.texels = integrator->texel_count();
   pr.solid_angle_sum = integrator->solid_angle_sum();
   pr.negative_values = out.texels.negative;

@@ -154,6 +154,7 @@ Command setup_irradiance(CLI::App& parent) {
                   "Also write the native irradiance JSON (all records) to this file")
       ->type_name("FILE");
   add_map_input_options(*app, args->input);
+  add_quality_options(*app, args->input.quality);
   add_exec_options(*app, args->options.exec);
   add_output_options(*app);
   return {app, [args](const Diagnostics& diag) { run_irradiance(*args, diag); }};

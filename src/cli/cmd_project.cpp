@@ -85,6 +85,7 @@ Command setup_project(CLI::App& parent) {
              "only; much faster, most at high lmax), row-kernel (lat-long, lmax <= 4, near "
              "memory bandwidth), or auto (the fastest that applies)");
   add_map_input_options(*app, args->input);
+  add_quality_options(*app, args->input.quality);
   add_exec_options(*app, args->project.exec);
   add_progress_option(*app, args->progress);
   add_output_options(*app);

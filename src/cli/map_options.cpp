@@ -2,6 +2,7 @@
 #include "cli/map_options.h"
 
 #include <cstdlib>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -77,6 +78,31 @@ void add_color_options(CLI::App& app, io::ColorOptions& color) {
                  "OpenColorIO config file (default: $OCIO, else the built-in config)")
       ->type_name("FILE");
   if (const char* env = std::getenv("OCIO")) color.config_env = env;
+}
+
+void add_quality_options(CLI::App& app, envmap::QualityOptions& quality) {
+  quality.quality = envmap::kDefaultQuality;
+  add_choice(app, "--quality", quality.quality,
+             {{"auto", envmap::Quality::automatic},
+              {"draft", envmap::Quality::draft},
+              {"balanced", envmap::Quality::balanced},
+              {"reference", envmap::Quality::reference}},
+             "Integration grid of the degrees above " + std::to_string(envmap::kExactLmax) +
+                 " (those up to it always use every texel): auto (the default) is reference for "
+                 "lat-long maps and balanced for other layouts; reference uses every texel; balanced "
+                 "and draft a lat-long of max(" +
+                 std::to_string(envmap::kBalancedRowsPerDegree) + " (lmax+1), " +
+                 std::to_string(envmap::kBalancedMinRows) + ") or max(" +
+                 std::to_string(envmap::kDraftRowsPerDegree) + " (lmax+1), " +
+                 std::to_string(envmap::kDraftMinRows) + ") rows when the map has " +
+                 std::to_string(envmap::kMinReduction) +
+                 " texels per cell, keeping the flux exactly and bright sources where they are");
+  app.add_option("--max-resolution", quality.max_resolution,
+                 "Integrate the degrees above " + std::to_string(envmap::kExactLmax) +
+                     " on at most N rows (a 2N x N lat-long) when the map has enough texels, "
+                     "whatever --quality says")
+      ->check(CLI::Range(1, 1 << 20))
+      ->type_name("N");
 }
 
 void add_exec_options(CLI::App& app, Exec& exec) {

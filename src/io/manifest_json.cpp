@@ -113,6 +113,7 @@ void read_settings(Fields& f, ManifestMapSettings& s) {
   s.nonfinite = f.string("nonfinite");
   s.negative = f.string("negative");
   s.max_pixels = f.integer("max_pixels", 1, std::numeric_limits<std::int64_t>::max());
+  s.max_resolution = f.small_integer("max_resolution", 1, 1 << 20);
   s.targets = f.strings("targets");
   s.materials = f.strings("materials");
 }
@@ -229,7 +230,7 @@ ManifestDocument parse_manifest(std::string_view text, const std::string& name) 
                        "folder must lie inside it");
     }
   }
-  if (auto q = f.string("quality")) doc.quality = *q;
+  doc.quality = f.string("quality");
   doc.working_color_space = f.string("working_color_space");
   doc.ocio_config = f.string("ocio_config");
   if (doc.ocio_config) check_relative(f, "ocio_config", *doc.ocio_config);

@@ -25,6 +25,7 @@ struct ManifestMapSettings {
   std::optional<std::string> nonfinite;        ///< as `--nonfinite`
   std::optional<std::string> negative;         ///< as `--negative`
   std::optional<std::int64_t> max_pixels;      ///< as `--max-pixels`
+  std::optional<int> max_resolution;           ///< as `--max-resolution`
   std::optional<std::vector<std::string>> targets;    ///< engine targets (`--target` names)
   std::optional<std::vector<std::string>> materials;  ///< names of the materials it lights
 };
@@ -72,7 +73,7 @@ struct ManifestRotationTable {
 
 struct ManifestDocument {
   std::string output;                     ///< output folder, relative to the manifest's folder
-  std::string quality = "reference";
+  std::optional<std::string> quality;     ///< as `--quality`; unset: the command line's default
   std::optional<std::string> working_color_space;
   std::optional<std::string> ocio_config;
   ManifestMapSettings defaults;

@@ -37,23 +37,26 @@ std::string parse_error(const Json& m) {
 TEST_CASE("parse_manifest reads every field the schema describes", "[io][manifest]") {
   const Json m = Json::parse(R"({
     "format": "shbake.manifest", "schema_version": 1, "output": "baked/scene",
-    "quality": "reference", "working_color_space": "ACEScg", "ocio_config": "cfg/studio.ocio",
-    "defaults": {"layout": "latlong", "targets": ["unity"], "max_pixels": 1000000},
+    "quality": "balanced", "working_color_space": "ACEScg", "ocio_config": "cfg/studio.ocio",
+    "defaults": {"layout": "latlong", "targets": ["unity"], "max_pixels": 1000000, "max_resolution": 64},
     "degree": {"max_error": 0.02, "max_error_angle": 60, "max_lmax": 24},
     "brdf_texture": {"form": "isotropic", "resolution": 128, "pixel_type": "half"},
     "rotation_tables": [{"kind": "frames", "grid": "octahedral", "resolution": 16, "storage": "angles"}],
     "materials": [{"name": "floor", "model": "ggx", "roughness": 0.4, "f0": 0.05, "max_error_angle": 45}],
     "environments": [
       {"name": "cube", "path": ["px.exr", "nx.exr", "py.exr", "ny.exr", "pz.exr", "nz.exr"],
-       "rotation": ["zyz-deg:90,0,0"], "lmax": 6, "color_space": "srgb_texture", "materials": ["floor"]}
+       "rotation": ["zyz-deg:90,0,0"], "lmax": 6, "color_space": "srgb_texture", "materials": ["floor"],
+       "max_resolution": 32}
     ]})");
   SHBAKE_CHECK_SCHEMA(m.dump(), "manifest.schema.json");
   const io::ManifestDocument d = io::parse_manifest(m.dump(), "scene.json");
   CHECK(d.output == "baked/scene");
+  CHECK(d.quality == "balanced");
   CHECK(d.working_color_space == "ACEScg");
   CHECK(d.ocio_config == "cfg/studio.ocio");
   CHECK(d.defaults.layout == "latlong");
   CHECK(d.defaults.max_pixels == 1000000);
+  CHECK(d.defaults.max_resolution == 64);
   CHECK(d.defaults.targets == std::vector<std::string>{"unity"});
   CHECK(d.degree.max_error == 0.02);
   CHECK(d.degree.max_lmax == 24);
@@ -71,6 +74,7 @@ TEST_CASE("parse_manifest reads every field the schema describes", "[io][manifes
   CHECK(e.rotation == std::vector<std::string>{"zyz-deg:90,0,0"});
   CHECK(e.lmax == 6);
   CHECK(e.settings.color_space == "srgb_texture");
+  CHECK(e.settings.max_resolution == 32);
   CHECK(!e.settings.layout);  // taken from defaults by the plan, not here
 }
 
@@ -94,6 +98,7 @@ TEST_CASE("parse_manifest refuses what the schema refuses, naming the field", "[
       {"/environments", Json::array(), "environments: expected a non-empty array"},
       {"/materials", Json::array({Json{{"name", "m"}}}), "materials[0].model: missing (required)"},
       {"/defaults", Json{{"targets", "unity"}}, "defaults.targets: expected an array of strings"},
+      {"/defaults", Json{{"max_resolution", 0}}, "defaults.max_resolution: 0 is out of range (expected 1..1048576)"},
   };
   for (const Case& c : cases) {
     INFO(c.pointer << " = " << c.value.dump());

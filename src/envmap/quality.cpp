@@ -1,0 +1,52 @@
+// SPDX-License-Identifier: MIT
+#include "envmap/quality.h"
+
+#include <algorithm>
+#include <cstdint>
+
+#include "envmap/downsample.h"
+#include "envmap/latlong.h"
+
+namespace shbake::envmap {
+
+std::string_view quality_name(Quality q) noexcept {
+  switch (q) {
+    case Quality::automatic: return "auto";
+    case Quality::draft: return "draft";
+    case Quality::balanced: return "balanced";
+    case Quality::reference: return "reference";
+  }
+  return "reference";
+}
+
+Quality resolve_quality(Quality q, const Layout& layout) noexcept {
+  if (q != Quality::automatic) return q;
+  return dynamic_cast<const LatLongLayout*>(&layout) != nullptr ? Quality::reference : Quality::balanced;
+}
+
+int quality_rows(Quality q, int lmax) noexcept {
+  const int bands = std::max(lmax, 0) + 1;
+  switch (q) {
+    case Quality::draft: return std::max(kDraftRowsPerDegree * bands, kDraftMinRows);
+    case Quality::balanced: return std::max(kBalancedRowsPerDegree * bands, kBalancedMinRows);
+    case Quality::reference:
+    case Quality::automatic: return 0;
+  }
+  return 0;
+}
+
+int reduced_rows(const Layout& layout, int lmax, const QualityOptions& options) noexcept {
+  if (lmax <= kExactLmax) return 0;
+  int rows = quality_rows(resolve_quality(options.quality, layout), lmax);
+  if (options.max_resolution > 0) rows = rows == 0 ? options.max_resolution : std::min(rows, options.max_resolution);
+  if (rows <= 0) return 0;
+  rows = std::min(rows, 1 << 20);  // the largest grid a Downsampler accepts
+  const auto cells = std::int64_t{2} * rows * rows;
+  const auto texels = std::int64_t{layout.width()} * layout.height();
+  if (cells * kMinReduction > texels) return 0;
+  const std::size_t cell_bytes = Downsampler::kCellBytes + Downsampler::kReducedTexelBytes;
+  if (static_cast<std::size_t>(cells) * cell_bytes > kMaxGridBytes) return 0;
+  return rows;
+}
+
+}  // namespace shbake::envmap

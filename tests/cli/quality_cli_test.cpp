@@ -1,0 +1,188 @@
+// SPDX-License-Identifier: MIT
+// --quality and --max-resolution on `shbake project` and `shbake irradiance`: the real
+// binary on a synthetic map, checked against the documented grid rule, the exact flux and
+// the reference bake.
+#include <catch2/catch.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "cli/exit_codes.h"
+#include "support/maps.h"
+#include "support/run.h"
+#include "support/schema.h"
+#include "support/temp_dir.h"
+
+namespace t = shbake::test;
+
+namespace {
+
+// Degrees <= 4 are the same texel sums at every quality, added in another order (the lanes
+// of envmap::Projector depend on lmax) and written as shortest round-trip decimals: they
+// agree to rounding, ~1e-15 of L00 for 0.5 M terms. 1e-12 leaves room and still fails if
+// they came from a grid (errors ~1e-3 of L00 there).
+constexpr double kExactDegreesTolerance = 1e-12;
+
+// A 1024 x 512 sky with a bright patch: large enough for draft and balanced to reduce it.
+std::string write_sky(const t::TempDir& dir) {
+  const std::string path = dir.file("sky.exr");
+  t::write_image(path, 1024, 512, t::render_latlong(1024, 512, [](shbake::Vec3 d) {
+                   const double sun = d.x > 0.95 ? 1e4 : 0.0;
+                   return t::Rgb{1.0 + 0.5 * d.y + sun, 0.8 + sun, 0.6 - 0.2 * d.z + sun};
+                 }));
+  return path;
+}
+
+nlohmann::json run_json(const std::vector<std::string>& args, const std::string& schema) {
+  const t::RunResult r = t::run_shbake(args);
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  SHBAKE_CHECK_SCHEMA(r.out, schema);
+  return nlohmann::json::parse(r.out);
+}
+
+}  // namespace
+
+TEST_CASE("project --quality records the grid of the documented rule", "[cli][quality]") {
+  t::TempDir dir;
+  const std::string sky = write_sky(dir);
+  // formats/conventions.md, "Quality": draft max(4 (lmax+1), 64) rows, balanced max(12 (lmax+1), 128),
+  // used for the degrees above 4 when the map has >= 8 texels per grid cell.
+  struct Case {
+    std::vector<std::string> flags;
+    std::string quality, kind;
+    int width, height;
+    std::string method;  // of the degrees <= exact_lmax (bake/quality_projection.h)
+  };
+  // Degrees <= 4 are always integrated from every texel (exact_lmax 4), by the method --method
+  // auto picks at that lmax: the row kernel; without a grid, the method of the whole lmax
+  // (separable from lmax 5 on a lat-long map).
+  const std::vector<Case> cases = {
+      // The default, envmap::kDefaultQuality: auto, reference for a lat-long map.
+      {{"--lmax", "8"}, "reference", "source", 1024, 512, "separable"},
+      {{"--quality", "auto", "--lmax", "8"}, "reference", "source", 1024, 512, "separable"},
+      {{"--quality", "reference", "--lmax", "8"}, "reference", "source", 1024, 512, "separable"},
+      {{"--quality", "balanced", "--lmax", "8"}, "balanced", "latlong", 256, 128, "row-kernel"},
+      {{"--quality", "draft", "--lmax", "8"}, "draft", "latlong", 128, 64, "row-kernel"},
+      {{"--quality", "draft", "--lmax", "4"}, "draft", "source", 1024, 512, "row-kernel"},
+      {{"--quality", "draft", "--lmax", "20"}, "draft", "latlong", 168, 84, "row-kernel"},
+      {{"--quality", "draft", "--lmax", "8", "--method", "separable"}, "draft", "latlong", 128, 64, "separable"},
+      {{"--quality", "draft", "--lmax", "8", "--method", "per-texel"}, "draft", "latlong", 128, 64, "per-texel"},
+      {{"--quality", "reference", "--lmax", "8", "--max-resolution", "32"}, "reference", "latlong", 64, 32,
+       "row-kernel"},
+      {{"--quality", "balanced", "--lmax", "8", "--max-resolution", "4096"}, "balanced", "latlong", 256, 128,
+       "row-kernel"},
+  };
+  const nlohmann::json ref = run_json({"project", sky, "-o", "-", "--quality", "reference", "--lmax", "8"},
+                                      "sh-coefficients.schema.json");
+  for (const Case& c : cases) {
+    std::vector<std::string> args{"project", sky, "-o", "-"};
+    args.insert(args.end(), c.flags.begin(), c.flags.end());
+    INFO(c.quality << " " << c.width << "x" << c.height);
+    const nlohmann::json j = run_json(args, "sh-coefficients.schema.json");
+    const auto& p = j["projection"];
+    CHECK(p["quality"] == c.quality);
+    CHECK(p["method"] == c.method);
+    CHECK(p["grid"]["kind"] == c.kind);
+    CHECK(p["grid"]["width"] == c.width);
+    CHECK(p["grid"]["height"] == c.height);
+    CHECK(p["texels"] == 1024 * 512);  // every source texel is integrated, at any quality
+    CHECK(p.contains("max_resolution") == (c.flags.size() > 4 && c.flags[4] == "--max-resolution"));
+    CHECK(p["exact_lmax"] == (c.kind == "source" ? j["lmax"].get<int>() : 4));
+    // Degrees <= 4 are the exact projection, as in the reference bake.
+    for (int i = 0; i < 25; ++i) {
+      for (int ch = 0; ch < 3; ++ch) {
+        const double a = j["coefficients"][i][ch].get<double>(), b = ref["coefficients"][i][ch].get<double>();
+        CHECK(std::fabs(a - b) <= kExactDegreesTolerance * ref["coefficients"][0][ch].get<double>());
+      }
+    }
+  }
+}
+
+TEST_CASE("project --quality auto is reference for lat-long maps and balanced for other layouts", "[cli][quality]") {
+  t::TempDir dir;
+  const std::string sky = write_sky(dir);
+  // A vertical strip of six 256 x 256 faces (strip-v by its 1:6 aspect), 393 216 texels:
+  // 12 per cell of balanced's 256 x 128 grid at lmax 8, so the grid is used. The content
+  // only has to be positive and uneven.
+  constexpr int kFace = 256;
+  std::vector<float> strip(static_cast<std::size_t>(kFace) * 6 * kFace * 3);
+  for (std::size_t i = 0; i < strip.size(); ++i) strip[i] = 1.0f + static_cast<float>((i * 7919) % 1000) / 250.0f;
+  const std::string cube = dir.file("cube.exr");
+  t::write_image(cube, kFace, 6 * kFace, strip);
+  struct Case {
+    std::string map, quality;
+  };
+  for (const Case& c : {Case{sky, "reference"}, Case{cube, "balanced"}}) {
+    INFO(c.map);
+    const t::RunResult automatic = t::run_shbake({"project", c.map, "-o", "-", "--lmax", "8"});
+    const t::RunResult chosen = t::run_shbake({"project", c.map, "-o", "-", "--lmax", "8", "--quality", c.quality});
+    REQUIRE(automatic.exit_code == 0);
+    REQUIRE(chosen.exit_code == 0);
+    SHBAKE_CHECK_SCHEMA(automatic.out, "sh-coefficients.schema.json");
+    CHECK(nlohmann::json::parse(automatic.out)["projection"]["quality"] == c.quality);
+    CHECK(automatic.out == chosen.out);  // the same bake, byte for byte
+  }
+  const nlohmann::json b = nlohmann::json::parse(t::run_shbake({"project", cube, "-o", "-", "--lmax", "8"}).out);
+  CHECK(b["source"]["layout"] == "strip-v");
+  CHECK(b["projection"]["grid"]["kind"] == "latlong");
+  CHECK(b["projection"]["method"] == "per-texel");  // the exact part of a cube
+}
+
+TEST_CASE("project at draft and balanced quality is identical for any --threads", "[cli][quality]") {
+  t::TempDir dir;
+  const std::string sky = write_sky(dir);
+  for (const std::string quality : {"draft", "balanced"}) {
+    INFO(quality);
+    std::string first;
+    for (const std::string threads : {"1", "2", "3", "0"}) {
+      const t::RunResult r = t::run_shbake(
+          {"project", sky, "-o", "-", "--quality", quality, "--lmax", "6", "--threads", threads});
+      INFO("--threads " << threads << ": " << r.err);
+      REQUIRE(r.exit_code == 0);
+      if (first.empty()) {
+        first = r.out;
+        CHECK(nlohmann::json::parse(r.out)["projection"]["grid"]["kind"] == "latlong");
+      }
+      CHECK(r.out == first);
+    }
+  }
+}
+
+TEST_CASE("irradiance takes --quality and records it", "[cli][quality]") {
+  t::TempDir dir;
+  const std::string sky = write_sky(dir);
+  const nlohmann::json d = run_json({"irradiance", sky, "-o", "-", "--quality", "draft", "--lmax", "6"},
+                                    "irradiance.schema.json");
+  const nlohmann::json r = run_json({"irradiance", sky, "-o", "-", "--quality", "reference", "--lmax", "6"},
+                                    "irradiance.schema.json");
+  CHECK(d["projection"]["quality"] == "draft");
+  CHECK(d["projection"]["grid"]["height"] == 64);
+  CHECK(d["projection"]["exact_lmax"] == 4);
+  CHECK(r["projection"]["grid"]["kind"] == "source");
+  // E_lm = A_l L_lm for l <= 4 comes from the exact projection at any quality (to rounding).
+  for (int i = 0; i < 25; ++i) {
+    for (int ch = 0; ch < 3; ++ch) {
+      const double a = d["coefficients"][i][ch].get<double>(), b = r["coefficients"][i][ch].get<double>();
+      CHECK(std::fabs(a - b) <= kExactDegreesTolerance * r["coefficients"][0][ch].get<double>());
+    }
+  }
+}
+
+TEST_CASE("bad --quality and --max-resolution values are usage errors", "[cli][quality]") {
+  t::TempDir dir;
+  const std::string sky = write_sky(dir);
+  for (const auto& bad : std::vector<std::vector<std::string>>{
+           {"--quality", "fast"}, {"--max-resolution", "0"}, {"--max-resolution", "x"}}) {
+    std::vector<std::string> args{"project", sky, "-o", dir.file("out.json")};
+    args.insert(args.end(), bad.begin(), bad.end());
+    const t::RunResult r = t::run_shbake(args);
+    INFO(r.err);
+    CHECK(r.exit_code == static_cast<int>(shbake::cli::ExitCode::usage));
+    CHECK(r.err.find(bad[0]) != std::string::npos);
+  }
+  CHECK(dir.entries() == std::vector<std::string>{"sky.exr"});
+}
