@@ -4,6 +4,7 @@ configure_file(core/version.h.in "${CMAKE_CURRENT_BINARY_DIR}/generated/core/ver
 # OpenColorIO or nlohmann-json; those are PRIVATE dependencies of this target.
 add_library(shbake_core STATIC
   core/axes.cpp
+  core/cancel.cpp
   core/colorimetry.cpp
   core/error.cpp
   core/gauss_legendre.cpp
@@ -99,6 +100,7 @@ add_executable(shbake
   cli/completion.cpp
   cli/output_options.cpp
   cli/run_command.cpp
+  cli/signals.cpp
   cli/cmd_verify.cpp
   cli/cmd_preview.cpp
 )

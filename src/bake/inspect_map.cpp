@@ -19,7 +19,7 @@ struct Accumulator {
 
 }  // namespace
 
-MapInfo inspect_map(const MapInput& input) {
+MapInfo inspect_map(const MapInput& input, const CancelToken& cancel) {
   MapInfo info;
   const io::ColorContext colour_context(input.color);
   info.files = input_files(input);
@@ -74,6 +74,7 @@ MapInfo inspect_map(const MapInput& input) {
     io::ImageReader& reader = *readers[k];
     const auto w = static_cast<std::size_t>(h.width);
     for (int y0 = 0; y0 < h.height; y0 += reader.strip_rows()) {
+      cancel.check();
       const int y1 = std::min(h.height, y0 + reader.strip_rows());
       rgb.resize(3 * w * static_cast<std::size_t>(y1 - y0));
       reader.read_rgb_rows(y0, y1, rgb);

@@ -14,7 +14,7 @@ using MapInfo = io::InfoDocument;
 
 /// Reads `input` (the same inputs and options as project_map) and reports on it. A layout
 /// that cannot be told is reported in layout.error, not thrown; every other failure
-/// throws shbake::Error as project_map does.
-MapInfo inspect_map(const MapInput& input);
+/// throws shbake::Error as project_map does. `cancel` is checked before each strip.
+MapInfo inspect_map(const MapInput& input, const CancelToken& cancel = {});
 
 }  // namespace shbake::bake

@@ -88,7 +88,7 @@ ItemCheck check_outputs(const PlanItem& item, const Expected& e, std::vector<std
 }
 
 void write_records(const PlanItem& item, const Expected& e, std::span<const io::OutputFile> files,
-                   const std::optional<brdf::DegreeChoice>& choice) {
+                   const std::optional<brdf::DegreeChoice>& choice, const BakeOptions& options) {
   for (std::size_t k = 0; k < files.size(); ++k) {
     io::BakeRecord r;
     r.output = item.outputs[k].file;
@@ -104,7 +104,10 @@ void write_records(const PlanItem& item, const Expected& e, std::span<const io::
     }
     const std::string path = io::record_path(files[k].path);
     check_output_path(path);
-    io::write_file_atomically(path, io::format_bake_record(r), io::WriteOptions{.keep_identical = true});
+    // Not cancellable: the outputs are in place, and a record that matches them saves the
+    // next bake from doing this item again.
+    io::write_file_atomically(path, io::format_bake_record(r),
+                              io::WriteOptions{.keep_identical = true, .temps = options.temps});
   }
 }
 
@@ -200,7 +203,7 @@ std::optional<std::pair<ErrorKind, std::string>> bake_item(const Plan& plan, con
     if (item.kind == ItemKind::material && !plan.materials[item.index].job.lmax) {
       choice = plan.materials[item.index].job.choice;
     }
-    write_records(item, e, files, choice);
+    write_records(item, e, files, choice, options);
     return std::nullopt;
   } catch (const Error& err) {
     return std::make_pair(err.kind(), std::string(err.what()));
@@ -351,6 +354,7 @@ BakeSummary run_plan(const Plan& plan, const BakeOptions& options, BakeSink& sin
   BakeSummary summary;
   for (std::size_t k = 0; k < plan.items.size(); ++k) {
     const PlanItem& item = plan.items[k];
+    options.exec.cancel.check();
     if (summary.failed > 0 && !options.keep_going) {
       ++summary.not_run;
       sink.item_finished(item, {item.name, io::ItemStatus::skipped,

@@ -35,7 +35,10 @@ namespace shbake::bake {
 struct BakeOptions {
   bool force = false;       ///< bake items even when their records match
   bool keep_going = true;   ///< run the other items after one fails
+  /// Threads, and the token checked before each item and inside it: a cancelled bake
+  /// throws Cancelled (an item being baked writes nothing; finished items stay).
   Exec exec;
+  io::TempRegistry* temps = nullptr;  ///< where the records' temporary files are registered
 };
 
 /// Where a bake reports what it reads and writes; the CLI implements it (depfile, report,
@@ -96,7 +99,7 @@ std::optional<brdf::DegreeChoice> recorded_degree_choice(const std::string& text
 io::PlanRecord describe_plan(const Plan& plan);
 
 /// Bakes the plan's items in order. Never throws for an item's failure (it is reported to
-/// the sink and counted); throws only what prepare_output_folder throws.
+/// the sink and counted); throws only what prepare_output_folder throws, and Cancelled.
 BakeSummary run_plan(const Plan& plan, const BakeOptions& options, BakeSink& sink);
 
 }  // namespace shbake::bake

@@ -155,6 +155,7 @@ std::int64_t stream_map(OpenedMap& m, const MapInput& input, const Exec& exec, P
   std::int64_t saturated = 0;  // values the colour conversion took beyond the float range
   std::size_t bad_file = 0;
   while (const std::optional<StripQueue::Strip> s = queue.next()) {
+    exec.cancel.check();
     const int width = readers[s->file]->header().width;
     const std::int64_t negative_before = out.texels.negative;
     if (!poisoned &&

@@ -100,6 +100,7 @@ void run_bake(const CLI::App& app, const BakeArgs& args, const Diagnostics& diag
   context.manifest_path = args.manifest;
   if (const char* ocio = std::getenv("OCIO")) context.ocio_env = ocio;
   context.exec = args.exec;
+  context.exec.cancel = diag.cancel;
   if (!args.force) context.cached_choice = bake::recorded_degree_choice;
   bake::Plan plan = bake::make_plan(doc, context);
   bake::measure_plan(plan);
@@ -131,6 +132,8 @@ void run_bake(const CLI::App& app, const BakeArgs& args, const Diagnostics& diag
   options.force = args.force;
   options.keep_going = args.keep_going;
   options.exec = args.exec;
+  options.exec.cancel = diag.cancel;
+  options.temps = diag.temps;
   const bake::BakeSummary summary = bake::run_plan(plan, options, sink);
   progress.clear();
   diag.info(std::to_string(summary.ok) + " item(s) baked, " + std::to_string(summary.skipped) +

@@ -104,6 +104,7 @@ void run_brdf(const CLI::App& app, BrdfArgs args, const Diagnostics& diag) {
   }
   if (args.job.sidecar.empty()) args.job.sidecar = default_sidecar(args.job.output);
   if (args.lmax >= 0) args.job.lmax = args.lmax;
+  args.job.exec.cancel = diag.cancel;
   if (app.count("--tolerance") == 0) args.job.quadrature.tolerance = bake::default_tolerance(args.material.model);
   if (args.material.model == brdf::ModelKind::measured) record_input(diag, args.material.merl_path);
   if (args.lmax >= 0) record_lmax(diag, args.lmax);

@@ -44,6 +44,7 @@ std::string default_shader_path(const std::string& output, io::ShaderLanguage la
 
 void run_irradiance(const IrradianceArgs& args, const Diagnostics& diag) {
   bake::IrradianceOptions options = args.options;
+  options.exec.cancel = diag.cancel;
   options.axes = Axes::parse(args.axes);
   if (args.extract_sun) options.sun = args.sun;
   bake::TargetRequest request;

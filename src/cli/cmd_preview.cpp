@@ -28,7 +28,9 @@ void run_preview(const PreviewArgs& args, const Diagnostics& diag) {
   }
   record_map_inputs(diag, args.input);
   if (args.sh_file) record_input(diag, *args.sh_file);
-  const bake::PreviewResult result = bake::make_preview(args.input, args.sh_file, args.options);
+  bake::PreviewOptions options = args.options;
+  options.exec.cancel = diag.cancel;
+  const bake::PreviewResult result = bake::make_preview(args.input, args.sh_file, options);
   record_lmax(diag, result.document.lmax);
   for (const auto& n : result.notes) diag.note(n);
   for (const auto& w : result.warnings) diag.warn(w);

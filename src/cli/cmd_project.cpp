@@ -29,6 +29,7 @@ struct ProjectArgs {
 
 void run_project(const ProjectArgs& args, const Diagnostics& diag) {
   envmap::ProjectOptions options = args.project;
+  options.exec.cancel = diag.cancel;
   options.axes = Axes::parse(args.axes);
   std::vector<RotationSpec> rotations;
   for (const auto& r : args.rotations) rotations.push_back(parse_rotation(r));

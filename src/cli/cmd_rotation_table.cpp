@@ -70,7 +70,12 @@ void run_rotation_table(const TableArgs& args, const CLI::App& app, const Diagno
     case bake::TableKind::matrices:
       doc = bake::build_matrices_table(args.lmax, read_rotation_list(args.rotations));
       break;
-    case bake::TableKind::frames: doc = bake::build_frames_table(args.lmax, args.grid, args.exec); break;
+    case bake::TableKind::frames: {
+      Exec exec = args.exec;
+      exec.cancel = diag.cancel;
+      doc = bake::build_frames_table(args.lmax, args.grid, exec);
+      break;
+    }
   }
   const io::EncodedTable encoded = io::encode_rotation_table(doc, args.precision, data);
   const std::string data_path = (out.parent_path() / data).string();

@@ -27,7 +27,9 @@ struct VerifyArgs {
 void run_verify(const VerifyArgs& args, const Diagnostics& diag) {
   record_map_inputs(diag, args.input);
   record_input(diag, args.sh_file);
-  const bake::VerifyResult result = bake::verify_map(args.input, args.sh_file, args.options);
+  bake::VerifyOptions options = args.options;
+  options.exec.cancel = diag.cancel;
+  const bake::VerifyResult result = bake::verify_map(args.input, args.sh_file, options);
   for (const auto& n : result.notes) diag.note(n);
   for (const auto& w : result.warnings) diag.warn(w);
   const io::VerifyDocument& doc = result.document;

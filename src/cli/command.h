@@ -10,6 +10,12 @@
 
 #include <CLI/CLI.hpp>
 
+#include "core/cancel.h"
+
+namespace shbake::io {
+class TempRegistry;
+}
+
 namespace shbake::cli {
 
 class RunLog;
@@ -21,6 +27,10 @@ struct Diagnostics {
   bool quiet = false;     ///< -q: no warnings or notes on stderr (the report keeps them)
   bool verbose = false;   ///< -v: also print info()
   RunLog* log = nullptr;  ///< the record of this run; null outside a run
+  /// Set when the run is asked to stop (SIGINT, SIGTERM: cli/signals.h). Commands copy it
+  /// into the Exec of their options so that long loops stop; outputs are written with it.
+  CancelToken cancel;
+  io::TempRegistry* temps = nullptr;  ///< where output writers register temporary files
   void warn(const std::string& message) const;
   /// Information such as the chosen layout ("shbake <verb>: note: ").
   void note(const std::string& message) const;

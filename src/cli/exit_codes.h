@@ -19,6 +19,8 @@ enum class ExitCode : int {
   limit = 5,          ///< input exceeds a resource limit (--max-pixels)
   internal = 6,       ///< a bug in shbake (please report it)
   check_failed = 7,   ///< a check the user asked for failed (verify --max-error)
+  interrupted = 130,  ///< stopped by SIGINT (128 + 2): nothing more written, temporaries removed
+  terminated = 143,   ///< stopped by SIGTERM (128 + 15): the same
 };
 
 struct ExitCodeInfo {
@@ -27,7 +29,7 @@ struct ExitCodeInfo {
   std::string_view meaning;
 };
 
-inline constexpr std::array<ExitCodeInfo, 8> kExitCodes{{
+inline constexpr std::array<ExitCodeInfo, 10> kExitCodes{{
     {ExitCode::ok, "ok", "success"},
     {ExitCode::usage, "usage", "invalid command line or option value"},
     {ExitCode::io, "io", "an input could not be read or an output could not be written"},
@@ -37,7 +39,14 @@ inline constexpr std::array<ExitCodeInfo, 8> kExitCodes{{
     {ExitCode::limit, "limit", "an input exceeds a resource limit such as --max-pixels"},
     {ExitCode::internal, "internal", "an internal error (a bug in shbake)"},
     {ExitCode::check_failed, "check-failed", "a check the user asked for failed (verify --max-error)"},
+    {ExitCode::interrupted, "interrupted", "stopped by SIGINT; no partial output or temporary file left"},
+    {ExitCode::terminated, "terminated", "stopped by SIGTERM; no partial output or temporary file left"},
 }};
+
+/// The exit status of a run stopped by `signal` (core/cancel.h): 128 + its number.
+constexpr ExitCode exit_code_for_signal(int signal) noexcept {
+  return static_cast<ExitCode>(128 + signal);
+}
 
 constexpr ExitCode exit_code_for(ErrorKind kind) noexcept {
   switch (kind) {

@@ -1,12 +1,15 @@
 // SPDX-License-Identifier: MIT
-// shbake entry point: parses the command line, runs one subcommand, and maps library
-// errors to the exit codes of exit_codes.h. The only place that ends the process.
+// shbake entry point: turns SIGINT and SIGTERM into a request to stop (signals.h), parses
+// the command line, runs one subcommand, and maps library errors to the exit codes of
+// exit_codes.h. The only place that ends the process (besides a second signal's default
+// action, signals.h).
 #include <string>
 #include <vector>
 
 #include "cli/command.h"
 #include "cli/exit_codes.h"
 #include "cli/run_command.h"
+#include "cli/signals.h"
 #include "core/version.h"
 
 namespace shbake::cli {
@@ -17,7 +20,7 @@ std::string parsed_command_name(const CLI::App& app) {
   return {};
 }
 
-int run(int argc, char** argv) {
+int run(int argc, char** argv, const RunControl& control) {
   CLI::App app{"Bake HDR environment maps into spherical-harmonics assets.", "shbake"};
   app.set_version_flag("--version", std::string(kToolName) + " " + kToolVersion,
                        "Print the version and exit");
@@ -46,7 +49,9 @@ int run(int argc, char** argv) {
   }
 
   for (const Command& c : commands) {
-    if (c.app->parsed()) return run_command(c, flags, std::vector<std::string>(argv + 1, argv + argc));
+    if (c.app->parsed()) {
+      return run_command(c, flags, std::vector<std::string>(argv + 1, argv + argc), control);
+    }
   }
   return fail("", "no command given", ExitCode::usage);
 }
@@ -54,4 +59,9 @@ int run(int argc, char** argv) {
 }  // namespace
 }  // namespace shbake::cli
 
-int main(int argc, char** argv) { return shbake::cli::run(argc, argv); }
+int main(int argc, char** argv) {
+  // First, before any thread exists: SIGINT and SIGTERM become a request to stop.
+  shbake::io::TempRegistry temps;
+  const shbake::cli::SignalWatcher watcher(temps);
+  return shbake::cli::run(argc, argv, {watcher.token(), &temps});
+}

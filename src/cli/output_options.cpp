@@ -7,6 +7,7 @@
 #include "core/sha256.h"
 #include "io/color.h"
 #include "io/depfile.h"
+#include "io/files.h"
 
 namespace shbake::cli {
 namespace {
@@ -23,6 +24,18 @@ std::string option_name(const CLI::Option& opt) {
   if (!opt.get_lnames().empty()) return "--" + opt.get_lnames().front();
   if (!opt.get_snames().empty()) return "-" + opt.get_snames().front();
   return opt.get_name(true);
+}
+
+// Outputs named on the command line, known before anything is read.
+constexpr const char* kOutputOptions[] = {"--output", "--native-output", "--shader-output",
+                                          "--depfile", "--report"};
+
+// Refuses to let `output` replace `input` (the same file, by device and inode).
+void check_distinct(const std::string& input, const std::string& output) {
+  if (output.empty() || output == "-" || !io::same_file(input, output)) return;
+  throw Error(ErrorKind::invalid_argument,
+              output + ": is the same file as the input " + input +
+                  "; refusing to overwrite an input (give the output another name)");
 }
 
 std::string sha256_of(std::string_view bytes) {
@@ -60,8 +73,8 @@ io::WriteOutcome write_output(const Diagnostics& diag, const std::string& path,
                               std::string_view bytes) {
   if (diag.log != nullptr) diag.log->before_write(path);
   const auto start = std::chrono::steady_clock::now();
-  const io::WriteOutcome outcome =
-      io::write_file_atomically(path, bytes, io::WriteOptions{.keep_identical = true});
+  const io::WriteOutcome outcome = io::write_file_atomically(
+      path, bytes, io::WriteOptions{.keep_identical = true, .temps = diag.temps, .cancel = diag.cancel});
   const std::chrono::duration<double> took = std::chrono::steady_clock::now() - start;
   if (diag.log != nullptr) {
     diag.log->add_time("write", took.count());
@@ -81,8 +94,8 @@ std::vector<io::WriteOutcome> write_outputs(const Diagnostics& diag,
     for (const io::OutputFile& f : files) diag.log->before_write(f.path);
   }
   const auto start = std::chrono::steady_clock::now();
-  const std::vector<io::WriteOutcome> outcomes =
-      io::write_files_atomically(files, io::WriteOptions{.keep_identical = true});
+  const std::vector<io::WriteOutcome> outcomes = io::write_files_atomically(
+      files, io::WriteOptions{.keep_identical = true, .temps = diag.temps, .cancel = diag.cancel});
   const std::chrono::duration<double> took = std::chrono::steady_clock::now() - start;
   if (diag.log != nullptr) diag.log->add_time("write", took.count());
   for (std::size_t i = 0; i < files.size(); ++i) {
@@ -108,6 +121,10 @@ RunLog::RunLog(const CLI::App& app, std::vector<std::string> arguments)
       report_path_(option_value(app, "--report")),
       primary_output_(option_value(app, "--output")),
       start_(std::chrono::steady_clock::now()) {
+  for (const char* name : kOutputOptions) {
+    const std::string value = option_value(app, name);
+    if (!value.empty() && value != "-") planned_outputs_.push_back(value);
+  }
   report_.command = app.get_name();
   report_.arguments = std::move(arguments);
   report_.depfile = depfile_;
@@ -132,12 +149,14 @@ void RunLog::check_start() const {
 }
 
 void RunLog::add_input(const std::string& path) {
+  for (const std::string& out : planned_outputs_) check_distinct(path, out);
   if (!depfile_.empty()) io::escape_depfile_path(path);
   if (std::find(inputs_.begin(), inputs_.end(), path) == inputs_.end()) inputs_.push_back(path);
 }
 
 void RunLog::before_write(const std::string& path) {
   end_run_stage();
+  for (const std::string& in : inputs_) check_distinct(in, path);
   if (path == "-") {
     if (report_path_ == "-") {
       throw Error(ErrorKind::invalid_argument,

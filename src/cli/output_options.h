@@ -32,8 +32,9 @@ namespace shbake::cli {
 /// --depfile FILE and --report FILE|- on `app`. The values are read back by RunLog.
 void add_output_options(CLI::App& app);
 
-/// A file the command reads. With --depfile, a path that a depfile cannot hold is refused
-/// here, before any work (Error invalid_argument).
+/// A file the command reads, recorded before it is read. Refused here, before any work
+/// (Error invalid_argument): a path a requested depfile cannot hold, and a file that is
+/// also an output of the command line (RunLog::add_input).
 void record_input(const Diagnostics& diag, const std::string& path);
 
 /// The files of a map input (one, or the six faces) and the OCIO config file it uses, if
@@ -82,7 +83,12 @@ class RunLog {
   /// --depfile the -o path must be a file a depfile can hold.
   void check_start() const;
 
+  /// Records an input. Refuses (Error invalid_argument) one that is the same file (device
+  /// and inode, through links) as an output named on the command line (-o, --native-output,
+  /// --shader-output, --depfile, --report), before it is read.
   void add_input(const std::string& path);
+  /// Checks made before an output is written: the same refusal against every input so far,
+  /// and standard output / depfile constraints.
   void before_write(const std::string& path);
   void add_output(const std::string& path, std::string_view bytes, io::WriteOutcome outcome);
   void add_warning(const std::string& message) { report_.warnings.push_back(message); }
@@ -105,6 +111,7 @@ class RunLog {
   std::string depfile_;
   std::string report_path_;
   std::string primary_output_;
+  std::vector<std::string> planned_outputs_;
   std::vector<std::string> inputs_;
   io::RunReport report_;
   std::chrono::steady_clock::time_point start_;

@@ -52,6 +52,7 @@ namespace {
 struct Failure {
   ExitCode code;
   std::string message;
+  bool cancelled = false;
 };
 
 template <class F>
@@ -59,6 +60,9 @@ std::optional<Failure> attempt(F&& f) {
   try {
     f();
     return std::nullopt;
+  } catch (const Cancelled& e) {
+    return Failure{exit_code_for_signal(e.signal()),
+                   std::string(e.what()) + "; stopped, unfinished outputs removed", true};
   } catch (const Error& e) {
     return Failure{exit_code_for(e.kind()), e.what()};
   } catch (const CheckFailed& e) {
@@ -88,7 +92,8 @@ void write_depfile(const Diagnostics& diag, RunLog& log) {
   const StageTimer timer(diag, "depfile");
   const io::WriteOutcome outcome =
       io::write_file_atomically(log.depfile(), io::format_depfile(targets, log.input_files()),
-                                io::WriteOptions{.keep_identical = true});
+                                io::WriteOptions{.keep_identical = true, .temps = diag.temps,
+                                                 .cancel = diag.cancel});
   diag.info(outcome == io::WriteOutcome::written ? "wrote depfile " + log.depfile()
                                                  : log.depfile() + ": unchanged, not rewritten");
 }
@@ -127,23 +132,34 @@ void finish_report(const Diagnostics& diag, RunLog& log, const std::optional<Fai
     diag.info(line + " peak memory " + mebibytes(r.peak_memory_bytes));
   }
   if (!log.report_path().empty()) {
-    io::write_file_atomically(log.report_path(), io::format_run_report(r));
+    io::write_file_atomically(log.report_path(), io::format_run_report(r),
+                              io::WriteOptions{.temps = diag.temps, .cancel = diag.cancel});
   }
 }
 
 }  // namespace
 
 int run_command(const Command& command, const GlobalFlags& flags,
-                std::vector<std::string> arguments) {
+                std::vector<std::string> arguments, const RunControl& control) {
   RunLog log(*command.app, std::move(arguments));
-  const Diagnostics diag{command.app->get_name(), flags.quiet, flags.verbose, &log};
+  const Diagnostics diag{command.app->get_name(), flags.quiet, flags.verbose, &log,
+                         control.cancel, control.temps};
   std::optional<Failure> failure = attempt([&] {
     log.check_start();
     command.run(diag);
     log.end_run_stage();
     write_depfile(diag, log);
   });
+  if (failure && failure->cancelled) {
+    // Asked to stop: write nothing more (no report), and make sure nothing is left behind.
+    if (control.temps != nullptr) control.temps->remove_all();
+    return fail(diag.command, failure->message, failure->code);
+  }
   const std::optional<Failure> report_failure = attempt([&] { finish_report(diag, log, failure); });
+  if (report_failure && report_failure->cancelled) {
+    if (control.temps != nullptr) control.temps->remove_all();
+    return fail(diag.command, report_failure->message, report_failure->code);
+  }
   if (failure) {
     if (report_failure) fail(diag.command, report_failure->message, report_failure->code);
     return fail(diag.command, failure->message, failure->code);

@@ -11,6 +11,8 @@
 
 #include "cli/command.h"
 #include "cli/exit_codes.h"
+#include "core/cancel.h"
+#include "io/files.h"
 
 namespace shbake::cli {
 
@@ -26,9 +28,17 @@ void add_global_flags(CLI::App& app, GlobalFlags& flags);
 /// help) on stderr and returns the exit code.
 int fail(const std::string& command, const std::string& message, ExitCode code);
 
+/// What main gives a run so that it can be stopped (cli/signals.h).
+struct RunControl {
+  CancelToken cancel;
+  io::TempRegistry* temps = nullptr;
+};
+
 /// Runs `command` (already parsed) and returns the process exit code. `arguments` is the
-/// command line after the program name, for the report.
+/// command line after the program name, for the report. A run stopped through
+/// control.cancel removes every registered temporary file, writes no report or depfile,
+/// prints one line and returns 128 + the signal number.
 int run_command(const Command& command, const GlobalFlags& flags,
-                std::vector<std::string> arguments);
+                std::vector<std::string> arguments, const RunControl& control);
 
 }  // namespace shbake::cli

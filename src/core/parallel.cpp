@@ -34,6 +34,7 @@ void parallel_for(const Exec& exec, std::size_t count,
       const std::size_t i = next.fetch_add(1, std::memory_order_relaxed);
       if (i >= count) return;
       try {
+        exec.cancel.check();
         body(i);
       } catch (...) {
         const std::lock_guard<std::mutex> lock(error_mutex);

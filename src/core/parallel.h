@@ -10,11 +10,15 @@
 #include <cstddef>
 #include <functional>
 
+#include "core/cancel.h"
+
 namespace shbake {
 
-/// How many threads a kernel may use. threads == 0 means "all hardware threads".
+/// How many threads a kernel may use (threads == 0 means "all hardware threads"), and the
+/// token that asks it to stop (core/cancel.h; never cancelled by default).
 struct Exec {
   int threads = 0;
+  CancelToken cancel{};
 };
 
 /// Number of worker threads `exec` resolves to (>= 1).
@@ -24,7 +28,8 @@ int resolve_threads(const Exec& exec) noexcept;
 /// (the calling thread is one of them). Indices are handed out in ascending order but may
 /// run concurrently and finish in any order; body must only write state owned by index i.
 /// If any call throws, the remaining indices are skipped and the first exception (lowest
-/// index among those that threw) is rethrown on the calling thread.
+/// index among those that threw) is rethrown on the calling thread. exec.cancel is checked
+/// before each index: once it is set, the index about to run throws Cancelled instead.
 void parallel_for(const Exec& exec, std::size_t count,
                   const std::function<void(std::size_t)>& body);
 

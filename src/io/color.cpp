@@ -6,15 +6,13 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <filesystem>
 #include <limits>
 #include <sstream>
 #include <system_error>
 #include <vector>
 
-#include <unistd.h>
-
 #include "core/error.h"
+#include "io/files.h"
 
 namespace shbake::io {
 namespace {
@@ -213,18 +211,8 @@ double shortest_double(float f) {
 }
 
 bool readable_file(const std::string& path, std::string& why) {
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::exists(status)) {
-    why = "no such file";
-  } else if (std::filesystem::is_directory(status)) {
-    why = "is a directory, expected an OCIO config file";
-  } else if (::access(path.c_str(), R_OK) != 0) {
-    why = "permission denied";
-  } else {
-    return true;
-  }
-  return false;
+  why = input_file_problem(path);
+  return why.empty();
 }
 
 std::string one_line(const std::string& text) {

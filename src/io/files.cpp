@@ -27,13 +27,40 @@ namespace fs = std::filesystem;
   throw Error(ErrorKind::io, path + ": " + step + ": " + std::strerror(err));
 }
 
-// Closes a file descriptor and unlinks the temporary file unless released.
+// mkstemp in the folder of `target`, registered with `temps` when there is one.
+std::string make_temp_file(const std::string& target, TempRegistry* temps, int& fd) {
+  const fs::path t(target);
+  const fs::path dir = t.has_parent_path() ? t.parent_path() : fs::path(".");
+  const std::string pattern = (dir / ("." + t.filename().string() + ".tmp-XXXXXX")).string();
+  std::vector<char> name(pattern.begin(), pattern.end());
+  name.push_back('\0');
+  fd = temps != nullptr ? temps->make_temp(name) : ::mkstemp(name.data());
+  if (fd < 0) throw_errno(target, "creating a temporary file in " + dir.string(), errno);
+  return name.data();
+}
+
+void discard_temp(const std::string& temp, TempRegistry* temps) noexcept {
+  if (temps != nullptr) {
+    temps->discard(temp);
+  } else {
+    ::unlink(temp.c_str());
+  }
+}
+
+void rename_temp(const std::string& temp, const std::string& target, TempRegistry* temps) {
+  const int rc = temps != nullptr ? temps->rename_into_place(temp, target)
+                                  : std::rename(temp.c_str(), target.c_str());
+  if (rc != 0) throw_errno(target, "renaming the temporary file into place", errno);
+}
+
+// Closes a file descriptor and removes the temporary file unless released.
 class TempFile {
  public:
-  TempFile(std::string path, int fd) : path_(std::move(path)), fd_(fd) {}
+  TempFile(std::string path, int fd, TempRegistry* temps)
+      : path_(std::move(path)), fd_(fd), temps_(temps) {}
   ~TempFile() {
     if (fd_ >= 0) ::close(fd_);
-    if (!path_.empty()) ::unlink(path_.c_str());
+    if (!path_.empty()) discard_temp(path_, temps_);
   }
   TempFile(const TempFile&) = delete;
   TempFile& operator=(const TempFile&) = delete;
@@ -49,7 +76,17 @@ class TempFile {
  private:
   std::string path_;
   int fd_;
+  TempRegistry* temps_;
 };
+
+const char* file_type_name(mode_t mode) {
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISFIFO(mode)) return "a FIFO (named pipe)";
+  if (S_ISSOCK(mode)) return "a socket";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  return "not a regular file";
+}
 
 void write_all(int fd, std::string_view bytes, const std::string& path) {
   const char* p = bytes.data();
@@ -67,7 +104,73 @@ void write_all(int fd, std::string_view bytes, const std::string& path) {
 
 }  // namespace
 
+std::string input_file_problem(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) {
+    return errno == ENOENT ? std::string("no such file") : std::string(std::strerror(errno));
+  }
+  if (!S_ISREG(st.st_mode)) {
+    const std::string type = file_type_name(st.st_mode);
+    return (type.rfind("a ", 0) == 0 ? "is " + type : type) + ", expected a regular file";
+  }
+  if (::access(path.c_str(), R_OK) != 0) return "permission denied";
+  return {};
+}
+
+void check_input_file(const std::string& path) {
+  const std::string problem = input_file_problem(path);
+  if (!problem.empty()) throw Error(ErrorKind::io, path + ": cannot open input: " + problem);
+}
+
+bool same_file(const std::string& a, const std::string& b) noexcept {
+  struct stat sa {}, sb {};
+  if (::stat(a.c_str(), &sa) != 0 || ::stat(b.c_str(), &sb) != 0) return false;
+  return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+}
+
+int TempRegistry::make_temp(std::vector<char>& name) {
+  const std::lock_guard lock(mutex_);
+  if (closed_) {
+    errno = ECANCELED;
+    return -1;
+  }
+  temps_.reserve(temps_.size() + 1);  // so that registering cannot throw after mkstemp
+  const int fd = ::mkstemp(name.data());
+  if (fd >= 0) temps_.emplace_back(name.data());
+  return fd;
+}
+
+int TempRegistry::rename_into_place(const std::string& temp, const std::string& target) {
+  const std::lock_guard lock(mutex_);
+  if (closed_) {
+    errno = ECANCELED;
+    return -1;
+  }
+  if (std::rename(temp.c_str(), target.c_str()) != 0) return -1;
+  temps_.erase(std::remove(temps_.begin(), temps_.end(), temp), temps_.end());
+  return 0;
+}
+
+void TempRegistry::discard(const std::string& temp) noexcept {
+  const std::lock_guard lock(mutex_);
+  ::unlink(temp.c_str());
+  temps_.erase(std::remove(temps_.begin(), temps_.end(), temp), temps_.end());
+}
+
+void TempRegistry::remove_all() noexcept {
+  const std::lock_guard lock(mutex_);
+  closed_ = true;
+  for (const std::string& t : temps_) ::unlink(t.c_str());
+  temps_.clear();
+}
+
+std::vector<std::string> TempRegistry::paths() const {
+  const std::lock_guard lock(mutex_);
+  return temps_;
+}
+
 std::string sha256_file(const std::string& path) {
+  check_input_file(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(ErrorKind::io, path + ": cannot open input for hashing");
   Sha256 hash;
@@ -82,10 +185,7 @@ std::string sha256_file(const std::string& path) {
 }
 
 std::string read_text_file(const std::string& path) {
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) {
-    throw Error(ErrorKind::io, path + ": cannot open input: is a directory");
-  }
+  check_input_file(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw Error(ErrorKind::io, path + ": cannot open input: " + std::strerror(errno));
@@ -96,10 +196,7 @@ std::string read_text_file(const std::string& path) {
 }
 
 bool file_looks_like_json(const std::string& path) {
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) {
-    throw Error(ErrorKind::io, path + ": cannot open input: is a directory");
-  }
+  check_input_file(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(ErrorKind::io, path + ": cannot open input: " + std::strerror(errno));
   char c = 0;
@@ -110,56 +207,23 @@ bool file_looks_like_json(const std::string& path) {
 }
 
 void write_file_atomically(const std::string& path, std::string_view bytes) {
-  if (path == "-") {
-    if (std::fwrite(bytes.data(), 1, bytes.size(), stdout) != bytes.size() ||
-        std::fflush(stdout) != 0) {
-      throw_errno("<stdout>", "writing", errno);
-    }
-    return;
-  }
-  const fs::path target(path);
-  std::error_code ec;
-  if (fs::is_directory(target, ec)) {
-    throw Error(ErrorKind::io, path + ": cannot write output: is a directory");
-  }
-  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  std::string pattern = (dir / ("." + target.filename().string() + ".tmp-XXXXXX")).string();
-  std::vector<char> name(pattern.begin(), pattern.end());
-  name.push_back('\0');
-  const int fd = ::mkstemp(name.data());
-  if (fd < 0) throw_errno(path, "creating a temporary file in " + dir.string(), errno);
-  TempFile temp(name.data(), fd);
-  write_all(temp.fd(), bytes, path);
-  // mkstemp creates the file 0600; give it the mode a plain creat() would have.
-  const mode_t mask = ::umask(0);
-  ::umask(mask);
-  if (::fchmod(temp.fd(), 0666 & ~mask) != 0) throw_errno(path, "setting permissions", errno);
-  if (::fsync(temp.fd()) != 0) throw_errno(path, "flushing", errno);
-  if (temp.close() != 0) throw_errno(path, "closing", errno);
-  if (std::rename(temp.path().c_str(), path.c_str()) != 0) {
-    throw_errno(path, "renaming the temporary file into place", errno);
-  }
-  temp.release();
+  write_file_atomically(path, bytes, WriteOptions{});
 }
 
-PendingFile::PendingFile(std::string path) : path_(std::move(path)) {
-  const fs::path target(path_);
+PendingFile::PendingFile(std::string path, const WriteOptions& options)
+    : path_(std::move(path)), temps_(options.temps) {
+  options.cancel.check();
   std::error_code ec;
-  if (fs::is_directory(target, ec)) {
+  if (fs::is_directory(path_, ec)) {
     throw Error(ErrorKind::io, path_ + ": cannot write output: is a directory");
   }
-  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  std::string pattern = (dir / ("." + target.filename().string() + ".tmp-XXXXXX")).string();
-  std::vector<char> name(pattern.begin(), pattern.end());
-  name.push_back('\0');
-  const int fd = ::mkstemp(name.data());
-  if (fd < 0) throw_errno(path_, "creating a temporary file in " + dir.string(), errno);
+  int fd = -1;
+  temp_ = make_temp_file(path_, temps_, fd);
   ::close(fd);
-  temp_ = name.data();
 }
 
 PendingFile::~PendingFile() {
-  if (!temp_.empty()) ::unlink(temp_.c_str());
+  if (!temp_.empty()) discard_temp(temp_, temps_);
 }
 
 void PendingFile::commit() {
@@ -172,9 +236,7 @@ void PendingFile::commit() {
   const int err = errno;
   ::close(fd);
   if (synced != 0) throw_errno(path_, "flushing", err);
-  if (std::rename(temp_.c_str(), path_.c_str()) != 0) {
-    throw_errno(path_, "renaming the temporary file into place", errno);
-  }
+  rename_temp(temp_, path_, temps_);
   temp_.clear();
 }
 
@@ -203,10 +265,32 @@ bool file_holds(const std::string& path, std::string_view bytes) {
 
 WriteOutcome write_file_atomically(const std::string& path, std::string_view bytes,
                                    const WriteOptions& options) {
-  if (options.keep_identical && path != "-" && file_holds(path, bytes)) {
-    return WriteOutcome::unchanged;
+  options.cancel.check();
+  if (path == "-") {
+    if (std::fwrite(bytes.data(), 1, bytes.size(), stdout) != bytes.size() ||
+        std::fflush(stdout) != 0) {
+      throw_errno("<stdout>", "writing", errno);
+    }
+    return WriteOutcome::written;
   }
-  write_file_atomically(path, bytes);
+  if (options.keep_identical && file_holds(path, bytes)) return WriteOutcome::unchanged;
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) {
+    throw Error(ErrorKind::io, path + ": cannot write output: is a directory");
+  }
+  int fd = -1;
+  std::string name = make_temp_file(path, options.temps, fd);
+  TempFile temp(std::move(name), fd, options.temps);
+  write_all(temp.fd(), bytes, path);
+  // mkstemp creates the file 0600; give it the mode a plain creat() would have.
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  if (::fchmod(temp.fd(), 0666 & ~mask) != 0) throw_errno(path, "setting permissions", errno);
+  if (::fsync(temp.fd()) != 0) throw_errno(path, "flushing", errno);
+  if (temp.close() != 0) throw_errno(path, "closing", errno);
+  options.cancel.check();
+  rename_temp(temp.path(), path, options.temps);
+  temp.release();
   return WriteOutcome::written;
 }
 
@@ -221,7 +305,7 @@ std::vector<WriteOutcome> write_files_atomically(std::span<const OutputFile> fil
                   "<stdout>: a group of outputs cannot be written to standard output");
     }
     if (options.keep_identical && file_holds(f.path, f.bytes)) continue;
-    pending[i] = std::make_unique<PendingFile>(f.path);
+    pending[i] = std::make_unique<PendingFile>(f.path, options);
     const int fd = ::open(pending[i]->temp_path().c_str(), O_WRONLY | O_TRUNC);
     if (fd < 0) throw_errno(f.path, "opening the temporary file", errno);
     try {
@@ -232,6 +316,8 @@ std::vector<WriteOutcome> write_files_atomically(std::span<const OutputFile> fil
     }
     if (::close(fd) != 0) throw_errno(f.path, "closing", errno);
   }
+  // All or nothing: a cancellation stops the group before the first rename, never between.
+  options.cancel.check();
   for (std::size_t i = 0; i < files.size(); ++i) {
     if (!pending[i]) continue;
     pending[i]->commit();

@@ -1,28 +1,98 @@
 // SPDX-License-Identifier: MIT
-// Whole-file helpers: hashing inputs and writing outputs atomically.
+// Whole-file helpers: checking and hashing inputs, writing outputs atomically.
+//
+// Inputs are regular files. Anything else (a FIFO, a socket, a device) is refused before it
+// is opened: opening a FIFO that no one writes to blocks forever, and image readers seek.
+//
+// Outputs are written to a uniquely named temporary file in the target's folder and renamed
+// into place. A TempRegistry (owned by the CLI's main) can know every temporary file that
+// exists at any moment, so that a process told to stop at once removes them before it exits
+// (cli/signals.h); a CancelToken in WriteOptions is checked before each rename, so a run
+// asked to stop commits nothing more.
 #pragma once
 
+#include <mutex>
 #include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "core/cancel.h"
+
 namespace shbake::io {
 
-/// SHA-256 of a file's bytes as 64 hex digits. Throws Error(io) if it cannot be read.
+/// Why `path` cannot be read as an input, checked without opening it (links are followed):
+/// empty for a regular file, otherwise "no such file", "is a directory, expected a regular
+/// file", "is a FIFO (named pipe), expected a regular file", "is a socket, ...", "is a
+/// character device, ...", "is a block device, ...", "permission denied" (access(2); root
+/// passes it and finds out when the file is opened) or the error stat(2) gave.
+std::string input_file_problem(const std::string& path);
+
+/// Throws Error(io) "PATH: cannot open input: PROBLEM" unless input_file_problem is empty.
+void check_input_file(const std::string& path);
+
+/// True when `a` and `b` both exist and are the same file (same device and inode, after
+/// following links: hard links and symbolic links to one file are the same file).
+bool same_file(const std::string& a, const std::string& b) noexcept;
+
+/// SHA-256 of a file's bytes as 64 hex digits. Throws Error(io) if it cannot be read
+/// (check_input_file first).
 std::string sha256_file(const std::string& path);
 
-/// Reads a whole file. Throws Error(io) if it cannot be read.
+/// Reads a whole file. Throws Error(io) if it cannot be read (check_input_file first).
 std::string read_text_file(const std::string& path);
 
 /// True if the first non-whitespace byte of the file is '{' (a JSON object; no image format
-/// starts that way). Throws Error(io) if it cannot be read.
+/// starts that way). Throws Error(io) if it cannot be read (check_input_file first).
 bool file_looks_like_json(const std::string& path);
+
+/// The temporary files of atomic writes in progress. Each is created, renamed into place or
+/// removed under the registry's lock, so that remove_all() (from another thread) sees every
+/// temporary file that exists and none is created after it. Thread-safe.
+class TempRegistry {
+ public:
+  TempRegistry() = default;
+  TempRegistry(const TempRegistry&) = delete;
+  TempRegistry& operator=(const TempRegistry&) = delete;
+
+  /// mkstemp(name) and registers the file; after remove_all() fails with errno ECANCELED.
+  /// Returns the descriptor, or -1 with errno set.
+  int make_temp(std::vector<char>& name);
+  /// rename(temp, target) and forgets temp; after remove_all() fails with ECANCELED.
+  /// Returns 0, or -1 with errno set (temp stays registered).
+  int rename_into_place(const std::string& temp, const std::string& target);
+  /// unlink(temp) and forgets it.
+  void discard(const std::string& temp) noexcept;
+  /// Removes every registered temporary file, and refuses new ones from now on.
+  void remove_all() noexcept;
+  /// The registered temporary files (for tests).
+  std::vector<std::string> paths() const;
+
+ private:
+  mutable std::mutex mutex_;
+  std::vector<std::string> temps_;
+  bool closed_ = false;
+};
+
+struct WriteOptions {
+  /// Leave an existing regular file that already holds exactly `bytes` untouched, mtime
+  /// included, so that build systems comparing timestamps (Ninja `restat = 1`, Make) see
+  /// the output as unchanged and skip what depends on it. Costs one read of the old file
+  /// when its size matches.
+  bool keep_identical = false;
+  /// Where temporary files are registered while they exist; none when null.
+  TempRegistry* temps = nullptr;
+  /// Checked before writing and before the rename: a cancelled write throws Cancelled,
+  /// removes its temporary file and leaves the target as it was.
+  CancelToken cancel{};
+};
 
 /// Writes `bytes` to `path` so that readers only ever see the old file or the complete new
 /// one: the data goes to a uniquely named temporary file in the same folder, is flushed,
 /// and is renamed over `path`. On any failure the temporary file is removed and
-/// Error(io) names the path and the step that failed. path "-" writes to stdout.
+/// Error(io) names the path and the step that failed (a full disk or a file-size limit is
+/// "writing: ..."; the caller must ignore SIGXFSZ for the latter to be an error rather than
+/// the end of the process). path "-" writes to stdout.
 void write_file_atomically(const std::string& path, std::string_view bytes);
 
 /// A uniquely named, initially empty temporary file in the folder of `path`, for writers
@@ -31,7 +101,10 @@ void write_file_atomically(const std::string& path, std::string_view bytes);
 /// The constructor throws Error(io) if the folder is not writable (or `path` is a folder).
 class PendingFile {
  public:
-  explicit PendingFile(std::string path);
+  /// Registers the file with options.temps. Throws Cancelled if options.cancel is already
+  /// set; after that, checking it before commit() is the caller's business (a group of
+  /// files checks once, before its first rename).
+  explicit PendingFile(std::string path, const WriteOptions& options);
   ~PendingFile();
   PendingFile(const PendingFile&) = delete;
   PendingFile& operator=(const PendingFile&) = delete;
@@ -44,14 +117,7 @@ class PendingFile {
  private:
   std::string path_;
   std::string temp_;
-};
-
-struct WriteOptions {
-  /// Leave an existing regular file that already holds exactly `bytes` untouched, mtime
-  /// included, so that build systems comparing timestamps (Ninja `restat = 1`, Make) see
-  /// the output as unchanged and skip what depends on it. Costs one read of the old file
-  /// when its size matches.
-  bool keep_identical = false;
+  TempRegistry* temps_;
 };
 
 enum class WriteOutcome {
@@ -79,9 +145,10 @@ struct OutputFile {
 
 /// Writes a group of files (e.g. a texture and its sidecar) as one step: each file that
 /// changes is first written in full to a temporary file in its folder, and only when all of
-/// them are written are they renamed into place, so a failure before the renames leaves
-/// none of them. Outcomes are in the order of `files`. Throws Error(io) naming the file and
-/// the step, Error(invalid_argument) for "-".
+/// them are written (and options.cancel is not set) are they renamed into place, so a
+/// failure or a cancellation before the renames leaves none of them. Outcomes are in the
+/// order of `files`. Throws Error(io) naming the file and the step, Error(invalid_argument)
+/// for "-", Cancelled.
 std::vector<WriteOutcome> write_files_atomically(std::span<const OutputFile> files,
                                                  const WriteOptions& options);
 

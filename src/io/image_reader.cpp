@@ -4,17 +4,12 @@
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
-#include <filesystem>
-#include <system_error>
-
-#include <unistd.h>
 
 #include "core/error.h"
+#include "io/files.h"
 
 namespace shbake::io {
 namespace {
-
-namespace fs = std::filesystem;
 
 std::string oiio_error(const OIIO::ImageInput* in) {
   std::string msg = in ? in->geterror() : OIIO::geterror();
@@ -24,21 +19,9 @@ std::string oiio_error(const OIIO::ImageInput* in) {
   return msg.empty() ? "unknown error" : msg;
 }
 
-// Classifies a path that OIIO could not open: missing or unreadable is an I/O problem,
-// anything else means the content is not a readable image.
-void check_readable(const std::string& path) {
-  std::error_code ec;
-  const auto status = fs::status(path, ec);
-  if (ec || !fs::exists(status)) {
-    throw Error(ErrorKind::io, path + ": cannot open input: no such file");
-  }
-  if (fs::is_directory(status)) {
-    throw Error(ErrorKind::io, path + ": cannot open input: is a directory, expected an image file");
-  }
-  if (::access(path.c_str(), R_OK) != 0) {
-    throw Error(ErrorKind::io, path + ": cannot open input: permission denied");
-  }
-}
+// Missing, unreadable or not a regular file is an I/O problem, found before OIIO opens the
+// file (opening a FIFO would block until someone writes to it).
+void check_readable(const std::string& path) { check_input_file(path); }
 
 bool is_alpha_name(const std::string& name) {
   return name == "A" || name == "a" || name == "Alpha" || name == "alpha";

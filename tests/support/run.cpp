@@ -1,11 +1,16 @@
 // SPDX-License-Identifier: MIT
 #include "support/run.h"
 
+#include <algorithm>
 #include <cerrno>
-#include <poll.h>
+#include <chrono>
+#include <csignal>
 #include <stdexcept>
 
 #include <fcntl.h>
+#include <grp.h>
+#include <poll.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -14,57 +19,157 @@ namespace shbake::test {
 std::string shbake_exe() { return SHBAKE_TEST_EXE; }
 std::string source_dir() { return SHBAKE_TEST_SOURCE_DIR; }
 
-RunResult run_program(const std::string& program, const std::vector<std::string>& args) {
-  int out_pipe[2], err_pipe[2];
-  if (::pipe(out_pipe) != 0 || ::pipe(err_pipe) != 0) throw std::runtime_error("pipe failed");
-  const pid_t pid = ::fork();
-  if (pid < 0) throw std::runtime_error("fork failed");
-  if (pid == 0) {
-    const int devnull = ::open("/dev/null", O_RDONLY);
-    ::dup2(devnull, 0);
-    ::dup2(out_pipe[1], 1);
-    ::dup2(err_pipe[1], 2);
-    ::close(out_pipe[0]);
-    ::close(err_pipe[0]);
-    std::vector<char*> argv;
-    argv.push_back(const_cast<char*>(program.c_str()));
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(program.c_str(), argv.data());
-    ::_exit(127);
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// In the child after fork: only async-signal-safe calls until exec.
+[[noreturn]] void exec_child(const std::string& program, const std::vector<std::string>& args,
+                             const RunOptions& options, int out_fd, int err_fd) {
+  const int devnull = ::open("/dev/null", O_RDONLY);
+  ::dup2(devnull, 0);
+  ::dup2(out_fd, 1);
+  ::dup2(err_fd, 2);
+  if (options.file_size_limit >= 0) {
+    const auto limit = static_cast<rlim_t>(options.file_size_limit);
+    const rlimit r{limit, limit};
+    if (::setrlimit(RLIMIT_FSIZE, &r) != 0) ::_exit(126);
   }
-  ::close(out_pipe[1]);
-  ::close(err_pipe[1]);
-  RunResult r;
-  pollfd fds[2] = {{out_pipe[0], POLLIN, 0}, {err_pipe[0], POLLIN, 0}};
-  std::string* sinks[2] = {&r.out, &r.err};
-  int open_fds = 2;
-  char buf[65536];
-  while (open_fds > 0) {
-    if (::poll(fds, 2, -1) < 0) {
-      if (errno == EINTR) continue;
-      break;
+  if (options.gid >= 0 && (::setgroups(0, nullptr) != 0 || ::setgid(static_cast<gid_t>(options.gid)) != 0)) {
+    ::_exit(126);
+  }
+  if (options.uid >= 0 && ::setuid(static_cast<uid_t>(options.uid)) != 0) ::_exit(126);
+  // The test runner may block or ignore signals (a background job ignores SIGINT); the
+  // child starts with the defaults, as from an interactive shell.
+  ::signal(SIGINT, SIG_DFL);
+  ::signal(SIGTERM, SIG_DFL);
+  sigset_t none;
+  sigemptyset(&none);
+  ::sigprocmask(SIG_SETMASK, &none, nullptr);
+  std::vector<char*> argv;
+  argv.push_back(const_cast<char*>(program.c_str()));
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  ::execv(program.c_str(), argv.data());
+  ::_exit(127);
+}
+
+}  // namespace
+
+struct Child::State {
+  pid_t pid = -1;
+  pollfd fds[2] = {{-1, POLLIN, 0}, {-1, POLLIN, 0}};
+  RunResult result;
+  Clock::time_point start = Clock::now();
+  Clock::time_point deadline = Clock::time_point::max();
+  bool reaped = false;
+
+  // Reads what is there within `wait_ms` (or until the deadline); false once both pipes
+  // are closed.
+  bool pump(int wait_ms) {
+    if (fds[0].fd < 0 && fds[1].fd < 0) return false;
+    const auto now = Clock::now();
+    if (now >= deadline && !result.timed_out) {
+      ::kill(pid, SIGKILL);
+      result.timed_out = true;
     }
+    int timeout = wait_ms;
+    if (!result.timed_out && deadline != Clock::time_point::max()) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - now).count();
+      timeout = static_cast<int>(std::clamp<long long>(left, 0, wait_ms < 0 ? left : wait_ms));
+    }
+    const int ready = ::poll(fds, 2, timeout);
+    if (ready < 0) return errno == EINTR;
+    char buf[65536];
+    std::string* sinks[2] = {&result.out, &result.err};
     for (int i = 0; i < 2; ++i) {
       if (fds[i].fd < 0 || !(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
       const ssize_t n = ::read(fds[i].fd, buf, sizeof buf);
       if (n > 0) {
         sinks[i]->append(buf, static_cast<std::size_t>(n));
-      } else {
+      } else if (n == 0 || errno != EINTR) {
         ::close(fds[i].fd);
         fds[i].fd = -1;
-        --open_fds;
       }
     }
+    return true;
   }
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return r;
+
+  void reap() {
+    if (reaped) return;
+    int status = 0;
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    reaped = true;
+    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    result.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  }
+};
+
+Child::Child(const std::string& program, const std::vector<std::string>& args, const RunOptions& options)
+    : state_(std::make_unique<State>()) {
+  int out_pipe[2], err_pipe[2];
+  if (::pipe2(out_pipe, O_CLOEXEC) != 0) throw std::runtime_error("pipe failed");
+  if (::pipe2(err_pipe, O_CLOEXEC) != 0) {
+    ::close(out_pipe[0]);
+    ::close(out_pipe[1]);
+    throw std::runtime_error("pipe failed");
+  }
+  State& s = *state_;
+  if (options.timeout_seconds > 0) {
+    s.deadline = s.start + std::chrono::duration_cast<Clock::duration>(
+                               std::chrono::duration<double>(options.timeout_seconds));
+  }
+  s.pid = ::fork();
+  if (s.pid < 0) throw std::runtime_error("fork failed");
+  if (s.pid == 0) exec_child(program, args, options, out_pipe[1], err_pipe[1]);
+  ::close(out_pipe[1]);
+  ::close(err_pipe[1]);
+  s.fds[0].fd = out_pipe[0];
+  s.fds[1].fd = err_pipe[0];
 }
 
-RunResult run_shbake(const std::vector<std::string>& args) {
-  return run_program(shbake_exe(), args);
+Child::~Child() {
+  State& s = *state_;
+  if (!s.reaped) ::kill(s.pid, SIGKILL);
+  for (pollfd& p : s.fds) {
+    if (p.fd >= 0) ::close(p.fd);
+  }
+  s.reap();
+}
+
+int Child::pid() const noexcept { return state_->pid; }
+
+bool Child::wait_for_stderr(const std::string& text, double seconds) {
+  State& s = *state_;
+  const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+  while (s.result.err.find(text) == std::string::npos) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(until - Clock::now()).count();
+    if (left <= 0 || !s.pump(static_cast<int>(std::min<long long>(left, 100)))) break;
+  }
+  return s.result.err.find(text) != std::string::npos;
+}
+
+void Child::send(int signal) {
+  if (!state_->reaped) ::kill(state_->pid, signal);
+}
+
+RunResult Child::wait() {
+  State& s = *state_;
+  while (s.pump(-1)) {
+  }
+  s.reap();
+  return s.result;
+}
+
+RunResult run_program(const std::string& program, const std::vector<std::string>& args,
+                      const RunOptions& options) {
+  Child child(program, args, options);
+  return child.wait();
+}
+
+RunResult run_shbake(const std::vector<std::string>& args, const RunOptions& options) {
+  return run_program(shbake_exe(), args, options);
 }
 
 }  // namespace shbake::test

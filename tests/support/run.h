@@ -2,6 +2,7 @@
 // Runs the shbake executable (or another program) and captures its output and exit code.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -11,13 +12,52 @@ struct RunResult {
   int exit_code = -1;  ///< the process's exit status, or 128 + signal number
   std::string out;
   std::string err;
+  bool timed_out = false;  ///< RunOptions::timeout_seconds passed and the child was killed
+  double seconds = 0.0;    ///< wall-clock time from start to exit
+};
+
+struct RunOptions {
+  /// Kill the child with SIGKILL after this many seconds (0: no limit); the result then has
+  /// timed_out set and exit_code 128 + SIGKILL.
+  double timeout_seconds = 0.0;
+  /// The child's RLIMIT_FSIZE in bytes (what `ulimit -f` sets, without the shell's block
+  /// size), or -1 to inherit it.
+  long long file_size_limit = -1;
+  /// Run the child as this user and group id (the test must be root to change them); -1
+  /// keeps the test's own.
+  int uid = -1;
+  int gid = -1;
+};
+
+/// A program started in the background (no shell), stdin from /dev/null, stdout and stderr
+/// captured. The destructor kills (SIGKILL) and reaps a child still running.
+class Child {
+ public:
+  Child(const std::string& program, const std::vector<std::string>& args, const RunOptions& options = {});
+  ~Child();
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+
+  int pid() const noexcept;
+  /// Reads the child's output until its stderr holds `text`, it exits or `seconds` pass;
+  /// true if the text appeared.
+  bool wait_for_stderr(const std::string& text, double seconds);
+  /// Sends `signal` to the child (if it is still running).
+  void send(int signal);
+  /// Reads everything, reaps the child and returns the result (once).
+  RunResult wait();
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
 };
 
 /// Runs `program` with `args` (no shell), stdin from /dev/null.
-RunResult run_program(const std::string& program, const std::vector<std::string>& args);
+RunResult run_program(const std::string& program, const std::vector<std::string>& args,
+                      const RunOptions& options = {});
 
 /// Runs the shbake binary under test.
-RunResult run_shbake(const std::vector<std::string>& args);
+RunResult run_shbake(const std::vector<std::string>& args, const RunOptions& options = {});
 
 /// Path of the shbake binary under test, and the source tree's root.
 std::string shbake_exe();
