@@ -6,6 +6,7 @@ add_executable(shbake_tests
   support/hdri.cpp
   support/layout_dirs.cpp
   support/hemisphere.cpp
+  support/json_checks.cpp
   support/maps.cpp
   support/merl_writer.cpp
   support/run.cpp
@@ -15,6 +16,7 @@ add_executable(shbake_tests
   support/zonal.cpp
   support/tools.cpp
   unit/core/axes_test.cpp
+  unit/core/cancel_test.cpp
   unit/core/colorimetry_test.cpp
   unit/core/gauss_legendre_test.cpp
   unit/core/parallel_test.cpp
@@ -79,6 +81,7 @@ add_executable(shbake_tests
   cli/shader_cli_test.cpp
   cli/verify_cli_test.cpp
   cli/preview_cli_test.cpp
+  cli/malformed_cli_test.cpp
 )
 target_include_directories(shbake_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(shbake_tests PRIVATE

@@ -79,15 +79,10 @@ void run_rotation_table(const TableArgs& args, const CLI::App& app, const Diagno
   }
   const io::EncodedTable encoded = io::encode_rotation_table(doc, args.precision, data);
   const std::string data_path = (out.parent_path() / data).string();
-  const io::WriteOutcome sidecar = write_output(diag, data_path, encoded.sidecar);
-  try {
-    write_output(diag, args.output, encoded.json);
-  } catch (...) {
-    std::error_code ignored;
-    // No new sidecar without its description; an unchanged one still matches the old JSON.
-    if (sidecar == io::WriteOutcome::written) std::filesystem::remove(data_path, ignored);
-    throw;
-  }
+  // One group: either both files are replaced or neither (a failure must not leave the old
+  // JSON without its sidecar, nor a new sidecar beside the old JSON).
+  const std::vector<io::OutputFile> files{{args.output, encoded.json}, {data_path, encoded.sidecar}};
+  write_outputs(diag, files);
 }
 
 }  // namespace

@@ -102,6 +102,34 @@ void write_all(int fd, std::string_view bytes, const std::string& path) {
   }
 }
 
+enum class TargetKind {
+  file,    ///< a regular file or nothing yet: written atomically
+  stream,  ///< an existing character device or FIFO (/dev/null, >(...)): written in place
+};
+
+// What an output path is. Renaming a temporary file over /dev/null (which root may do)
+// would replace the device with a regular file, so devices and FIFOs are written in place,
+// as a shell redirection does; directories, sockets and block devices are refused.
+TargetKind target_kind(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0 || S_ISREG(st.st_mode)) return TargetKind::file;
+  if (S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode)) return TargetKind::stream;
+  const std::string why = S_ISDIR(st.st_mode) ? "" : ", expected a regular file, a character device or a FIFO";
+  throw Error(ErrorKind::io, path + ": cannot write output: is " + file_type_name(st.st_mode) + why);
+}
+
+void write_stream(const std::string& path, std::string_view bytes) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC);
+  if (fd < 0) throw_errno(path, "opening the output", errno);
+  try {
+    write_all(fd, bytes, path);
+  } catch (...) {
+    ::close(fd);
+    throw;
+  }
+  if (::close(fd) != 0) throw_errno(path, "closing", errno);
+}
+
 }  // namespace
 
 std::string input_file_problem(const std::string& path) {
@@ -213,9 +241,8 @@ void write_file_atomically(const std::string& path, std::string_view bytes) {
 PendingFile::PendingFile(std::string path, const WriteOptions& options)
     : path_(std::move(path)), temps_(options.temps) {
   options.cancel.check();
-  std::error_code ec;
-  if (fs::is_directory(path_, ec)) {
-    throw Error(ErrorKind::io, path_ + ": cannot write output: is a directory");
+  if (target_kind(path_) != TargetKind::file) {
+    throw Error(ErrorKind::io, path_ + ": cannot write output through a temporary file: not a regular file");
   }
   int fd = -1;
   temp_ = make_temp_file(path_, temps_, fd);
@@ -274,9 +301,9 @@ WriteOutcome write_file_atomically(const std::string& path, std::string_view byt
     return WriteOutcome::written;
   }
   if (options.keep_identical && file_holds(path, bytes)) return WriteOutcome::unchanged;
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) {
-    throw Error(ErrorKind::io, path + ": cannot write output: is a directory");
+  if (target_kind(path) == TargetKind::stream) {
+    write_stream(path, bytes);
+    return WriteOutcome::written;
   }
   int fd = -1;
   std::string name = make_temp_file(path, options.temps, fd);
@@ -298,6 +325,7 @@ std::vector<WriteOutcome> write_files_atomically(std::span<const OutputFile> fil
                                                  const WriteOptions& options) {
   std::vector<WriteOutcome> outcomes(files.size(), WriteOutcome::unchanged);
   std::vector<std::unique_ptr<PendingFile>> pending(files.size());
+  std::vector<char> stream(files.size(), 0);  // devices and FIFOs, written in place at the end
   for (std::size_t i = 0; i < files.size(); ++i) {
     const OutputFile& f = files[i];
     if (f.path == "-") {
@@ -305,6 +333,10 @@ std::vector<WriteOutcome> write_files_atomically(std::span<const OutputFile> fil
                   "<stdout>: a group of outputs cannot be written to standard output");
     }
     if (options.keep_identical && file_holds(f.path, f.bytes)) continue;
+    if (target_kind(f.path) == TargetKind::stream) {
+      stream[i] = 1;
+      continue;
+    }
     pending[i] = std::make_unique<PendingFile>(f.path, options);
     const int fd = ::open(pending[i]->temp_path().c_str(), O_WRONLY | O_TRUNC);
     if (fd < 0) throw_errno(f.path, "opening the temporary file", errno);
@@ -321,6 +353,11 @@ std::vector<WriteOutcome> write_files_atomically(std::span<const OutputFile> fil
   for (std::size_t i = 0; i < files.size(); ++i) {
     if (!pending[i]) continue;
     pending[i]->commit();
+    outcomes[i] = WriteOutcome::written;
+  }
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    if (!stream[i]) continue;
+    write_stream(files[i].path, files[i].bytes);
     outcomes[i] = WriteOutcome::written;
   }
   return outcomes;

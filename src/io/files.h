@@ -92,7 +92,10 @@ struct WriteOptions {
 /// and is renamed over `path`. On any failure the temporary file is removed and
 /// Error(io) names the path and the step that failed (a full disk or a file-size limit is
 /// "writing: ..."; the caller must ignore SIGXFSZ for the latter to be an error rather than
-/// the end of the process). path "-" writes to stdout.
+/// the end of the process). path "-" writes to stdout. An existing character device or
+/// FIFO (/dev/null) is written in place, as a shell redirection would: renaming over it
+/// would replace the device with a regular file. A directory, socket or block device is
+/// refused (Error io).
 void write_file_atomically(const std::string& path, std::string_view bytes);
 
 /// A uniquely named, initially empty temporary file in the folder of `path`, for writers

@@ -1,13 +1,17 @@
 // SPDX-License-Identifier: MIT
 #include <catch2/catch.hpp>
 
+#include <atomic>
+#include <csignal>
 #include <cstdint>
 #include <filesystem>
+#include <thread>
 
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "core/cancel.h"
 #include "core/error.h"
 #include "io/files.h"
 #include "support/maps.h"
@@ -144,4 +148,146 @@ TEST_CASE("a group of files is written together or not at all", "[io][files]") {
   CHECK(dir.entries() == std::vector<std::string>{"tex.exr", "tex.json"});
   const std::vector<OutputFile> to_stdout{{"-", "x"}};
   CHECK_THROWS_WITH(write_files_atomically(to_stdout, keep), Catch::Contains("standard output"));
+}
+
+namespace {
+
+// A character device to test with: /dev/null, unless a sandbox made it a regular file.
+std::string char_device() {
+  for (const char* path : {"/dev/null", "/dev/zero", "/dev/full"}) {
+    struct stat st {};
+    if (::stat(path, &st) == 0 && S_ISCHR(st.st_mode)) return path;
+  }
+  return {};
+}
+
+}  // namespace
+
+TEST_CASE("inputs must be regular files: FIFOs, directories and devices are refused unopened",
+          "[io][files]") {
+  shbake::test::TempDir dir;
+  using shbake::io::check_input_file;
+  using shbake::io::input_file_problem;
+  const std::string plain = dir.file("plain.txt"), fifo = dir.file("pipe"), link = dir.file("link");
+  shbake::test::write_bytes(plain, "{}");
+  REQUIRE(::mkfifo(fifo.c_str(), 0644) == 0);
+  std::filesystem::create_symlink(plain, link);
+  CHECK(input_file_problem(plain).empty());
+  CHECK(input_file_problem(link).empty());  // links are followed
+  CHECK(input_file_problem(fifo) == "is a FIFO (named pipe), expected a regular file");
+  CHECK(input_file_problem(dir.path().string()) == "is a directory, expected a regular file");
+  if (const std::string device = char_device(); !device.empty()) {
+    CHECK(input_file_problem(device) == "is a character device, expected a regular file");
+  } else {
+    WARN("SKIPPED: no character device among /dev/null, /dev/zero, /dev/full");
+  }
+  CHECK(input_file_problem(dir.file("missing")) == "no such file");
+  auto is_io = [](const shbake::Error& e) { return e.kind() == shbake::ErrorKind::io; };
+  CHECK_THROWS_MATCHES(check_input_file(fifo), shbake::Error, Catch::Predicate<shbake::Error>(is_io));
+  // Every reader of whole files checks first: none of these may block on the FIFO (a
+  // regression here hangs the test rather than failing it; ctest's timeout ends it).
+  CHECK_THROWS_WITH(shbake::io::read_text_file(fifo), Catch::Contains("pipe: cannot open input: is a FIFO"));
+  CHECK_THROWS_WITH(shbake::io::sha256_file(fifo), Catch::Contains("is a FIFO"));
+  CHECK_THROWS_WITH(shbake::io::file_looks_like_json(fifo), Catch::Contains("is a FIFO"));
+}
+
+TEST_CASE("same_file compares device and inode, through symbolic and hard links", "[io][files]") {
+  shbake::test::TempDir dir;
+  const std::string a = dir.file("a"), b = dir.file("b");
+  shbake::test::write_bytes(a, "x");
+  shbake::test::write_bytes(b, "x");  // same bytes, another file
+  std::filesystem::create_symlink(a, dir.file("sym"));
+  std::filesystem::create_hard_link(a, dir.file("hard"));
+  using shbake::io::same_file;
+  CHECK(same_file(a, a));
+  CHECK(same_file(a, dir.file("sym")));
+  CHECK(same_file(dir.file("hard"), a));
+  CHECK(same_file(a, dir.path().string() + "/./a"));
+  CHECK_FALSE(same_file(a, b));
+  CHECK_FALSE(same_file(a, dir.file("missing")));
+}
+
+TEST_CASE("the temporary-file registry knows every temporary file and removes them on demand",
+          "[io][files]") {
+  shbake::test::TempDir dir;
+  shbake::io::TempRegistry temps;
+  const std::string out = dir.file("out.json");
+  // A group written with the registry: while files are pending they are registered; once
+  // renamed into place, forgotten.
+  shbake::io::WriteOptions options;
+  options.temps = &temps;
+  {
+    shbake::io::PendingFile pending(out, options);
+    REQUIRE(temps.paths() == std::vector<std::string>{pending.temp_path()});
+    CHECK(std::filesystem::exists(pending.temp_path()));
+    pending.commit();
+    CHECK(temps.paths().empty());
+  }
+  {
+    shbake::io::PendingFile abandoned(dir.file("other.json"), options);
+    CHECK(temps.paths().size() == 1);
+  }
+  CHECK(temps.paths().empty());  // destroyed uncommitted: removed and forgotten
+  CHECK(dir.entries() == std::vector<std::string>{"out.json"});
+
+  // remove_all (what a second SIGINT does) unlinks what is pending and refuses new ones.
+  shbake::io::PendingFile left(dir.file("left.json"), options);
+  const std::string temp = left.temp_path();
+  temps.remove_all();
+  CHECK_FALSE(std::filesystem::exists(temp));
+  CHECK(temps.paths().empty());
+  CHECK_THROWS_WITH(left.commit(), Catch::Contains("left.json: "));
+  CHECK_THROWS_WITH(shbake::io::write_file_atomically(dir.file("new.json"), "x", options),
+                    Catch::Contains("new.json: creating a temporary file"));
+  CHECK(dir.entries() == std::vector<std::string>{"out.json"});
+}
+
+TEST_CASE("a cancelled write leaves the target as it was and no temporary file", "[io][files]") {
+  shbake::test::TempDir dir;
+  const std::string path = dir.file("out.json"), other = dir.file("side.bin");
+  shbake::test::write_bytes(path, "old");
+  std::atomic<int> signal{0};
+  shbake::io::TempRegistry temps;
+  shbake::io::WriteOptions options;
+  options.temps = &temps;
+  options.cancel = shbake::CancelToken(signal);
+  signal = SIGINT;
+  CHECK_THROWS_AS(write_file_atomically(path, "new", options), shbake::Cancelled);
+  const std::vector<shbake::io::OutputFile> group{{path, "new"}, {other, "new sidecar"}};
+  CHECK_THROWS_AS(write_files_atomically(group, options), shbake::Cancelled);
+  CHECK(shbake::test::read_bytes(path) == "old");
+  CHECK(dir.entries() == std::vector<std::string>{"out.json"});
+  CHECK(temps.paths().empty());
+  signal = 0;
+  write_files_atomically(group, options);
+  CHECK(shbake::test::read_bytes(other) == "new sidecar");
+}
+
+TEST_CASE("an output that is a FIFO or a character device is written in place, not replaced",
+          "[io][files]") {
+  shbake::test::TempDir dir;
+  const std::string fifo = dir.file("pipe");
+  REQUIRE(::mkfifo(fifo.c_str(), 0644) == 0);
+  std::string received;
+  std::thread reader([&] { received = shbake::test::read_bytes(fifo); });
+  write_file_atomically(fifo, "through the pipe");
+  reader.join();
+  CHECK(received == "through the pipe");
+  struct stat st {};
+  REQUIRE(::stat(fifo.c_str(), &st) == 0);
+  CHECK(S_ISFIFO(st.st_mode));
+  CHECK(dir.entries() == std::vector<std::string>{"pipe"});
+
+  // A device: written to, or failing to be (/dev/full), but never replaced by a file, which
+  // renaming a temporary over it as root would do.
+  if (const std::string device = char_device(); !device.empty()) {
+    try {
+      write_file_atomically(device, "discarded");
+    } catch (const shbake::Error& e) {
+      CHECK(e.kind() == shbake::ErrorKind::io);
+    }
+    REQUIRE(::stat(device.c_str(), &st) == 0);
+    CHECK(S_ISCHR(st.st_mode));
+  }
+  CHECK_THROWS_WITH(write_file_atomically(dir.path().string(), "x"), Catch::Contains("is a directory"));
 }
