@@ -73,11 +73,16 @@ void run_irradiance(const IrradianceArgs& args, const Diagnostics& diag) {
   const std::string primary = bake::output_text(result, options, request);
   std::string shader;
   if (args.shader) shader = bake::shader_text(result, options, request, *args.shader);
+  // The files as one group: a failure leaves every one of them as it was (standard output,
+  // which cannot be taken back, is written after them).
+  std::vector<io::OutputFile> files;
   if (!args.native_output.empty()) {
-    write_output(diag, args.native_output, io::format_irradiance_json(result.document));
+    files.push_back({args.native_output, io::format_irradiance_json(result.document)});
   }
-  write_output(diag, args.output, primary);
-  if (args.shader) write_output(diag, shader_path, shader);
+  if (args.output != "-") files.push_back({args.output, primary});
+  if (args.shader) files.push_back({shader_path, std::move(shader)});
+  if (!files.empty()) write_outputs(diag, files);
+  if (args.output == "-") write_output(diag, args.output, primary);
 }
 
 }  // namespace

@@ -149,9 +149,15 @@ void RunLog::check_start() const {
 }
 
 void RunLog::add_input(const std::string& path) {
+  // Recorded first, so that writers at the end of a refused run (the report) know it too.
+  if (std::find(inputs_.begin(), inputs_.end(), path) == inputs_.end()) inputs_.push_back(path);
   for (const std::string& out : planned_outputs_) check_distinct(path, out);
   if (!depfile_.empty()) io::escape_depfile_path(path);
-  if (std::find(inputs_.begin(), inputs_.end(), path) == inputs_.end()) inputs_.push_back(path);
+}
+
+bool RunLog::is_input(const std::string& path) const {
+  return std::any_of(inputs_.begin(), inputs_.end(),
+                     [&](const std::string& in) { return io::same_file(in, path); });
 }
 
 void RunLog::before_write(const std::string& path) {

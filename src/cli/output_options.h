@@ -87,6 +87,8 @@ class RunLog {
   /// and inode, through links) as an output named on the command line (-o, --native-output,
   /// --shader-output, --depfile, --report), before it is read.
   void add_input(const std::string& path);
+  /// Whether `path` is the same file as an input recorded so far (refused ones included).
+  bool is_input(const std::string& path) const;
   /// Checks made before an output is written: the same refusal against every input so far,
   /// and standard output / depfile constraints.
   void before_write(const std::string& path);

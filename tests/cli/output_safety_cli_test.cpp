@@ -1,0 +1,387 @@
+// SPDX-License-Identifier: MIT
+// Output safety through the real binary: outputs that cannot be written (a folder that is
+// a file, a folder nothing may be created in, a file-size limit standing in for a full
+// disk), outputs that are the very file an input is (also through links), and SIGINT /
+// SIGTERM during long runs. Each fails cleanly: the documented exit code, nothing partial
+// or temporary left, and existing files byte for byte as they were.
+#include <catch2/catch.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <csignal>
+#include <filesystem>
+#include <functional>
+#include <map>
+
+#include <fcntl.h>
+#include <linux/fs.h>
+#include <sys/ioctl.h>
+#include <unistd.h>
+
+#include "cli/exit_codes.h"
+#include "support/json_checks.h"
+#include "support/maps.h"
+#include "support/run.h"
+#include "support/schema.h"
+#include "support/temp_dir.h"
+
+namespace fs = std::filesystem;
+namespace t = shbake::test;
+using shbake::cli::ExitCode;
+using Json = nlohmann::json;
+
+namespace {
+
+int code(ExitCode c) { return static_cast<int>(c); }
+
+// The longest a run that is told to stop may take to do so: the work in progress stops at
+// its next check (a strip, a parallel part), which on these maps in a Debug or sanitizer
+// build is well under a second; the margin is for a loaded machine.
+constexpr double kStopSeconds = 20.0;
+// Any single run of this test: a hang shows as a failure instead of a stuck suite.
+constexpr double kRunLimitSeconds = 120.0;
+
+// File-size limit (RLIMIT_FSIZE, what `ulimit -f` sets) below the size of every output the
+// runs below write (the smallest, a lmax 2 coefficient file, is about 2 KiB).
+constexpr long long kFileSizeLimit = 1024;
+
+t::RunResult run(const std::vector<std::string>& args, long long file_size_limit = -1) {
+  t::RunOptions options;
+  options.timeout_seconds = kRunLimitSeconds;
+  options.file_size_limit = file_size_limit;
+  return t::run_shbake(args, options);
+}
+
+// Every file below `dir` (recursively) with its bytes.
+std::map<std::string, std::string> snapshot(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (e.is_regular_file()) files[fs::relative(e.path(), dir).string()] = t::read_bytes(e.path().string());
+  }
+  return files;
+}
+
+bool has_temporary(const fs::path& dir) {
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (e.path().filename().string().find(".tmp-") != std::string::npos) return true;
+  }
+  return false;
+}
+
+// A map with some structure (a vertical gradient per channel) so outputs are not trivial.
+void write_map(const std::string& path, int width, int height) {
+  std::vector<float> rgb(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 3);
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      const std::size_t i = 3 * (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x));
+      rgb[i] = 0.1f + static_cast<float>(y) / static_cast<float>(height);
+      rgb[i + 1] = 0.5f + 0.25f * static_cast<float>(x % 7);
+      rgb[i + 2] = 2.0f - static_cast<float>(y) / static_cast<float>(height);
+    }
+  }
+  t::WriteOptions options;
+  options.half = true;
+  t::write_image(path, width, height, rgb, options);
+}
+
+// FS_IMMUTABLE_FL on a folder: nothing, root included, may create, rename or remove
+// anything in it (what `chattr +i` sets). Root ignores permission bits, so a read-only
+// mode does not make a folder unwritable for it; this does. Needs CAP_LINUX_IMMUTABLE and a
+// file system that keeps the flag (ext4, xfs, btrfs; not tmpfs): false when it cannot be set.
+bool set_immutable(const std::string& path, bool on) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_DIRECTORY);
+  if (fd < 0) return false;
+  int flags = 0;  // the kernel reads and writes an int, whatever the macro's type says
+  bool ok = ::ioctl(fd, FS_IOC_GETFLAGS, &flags) == 0;
+  if (ok) {
+    flags = on ? (flags | FS_IMMUTABLE_FL) : (flags & ~FS_IMMUTABLE_FL);
+    ok = ::ioctl(fd, FS_IOC_SETFLAGS, &flags) == 0;
+  }
+  ::close(fd);
+  return ok;
+}
+
+// Makes `path` a folder in which files cannot be created: mode 0555 for a normal user,
+// the immutable flag for root. Undone on destruction (so the TempDir can be removed).
+class ReadOnlyFolder {
+ public:
+  explicit ReadOnlyFolder(std::string path) : path_(std::move(path)) {
+    if (::geteuid() == 0) {
+      immutable_ = set_immutable(path_, true);
+      ok_ = immutable_;
+    } else {
+      fs::permissions(path_, fs::perms::owner_read | fs::perms::owner_exec);
+      ok_ = true;
+    }
+  }
+  ~ReadOnlyFolder() {
+    if (immutable_) set_immutable(path_, false);
+    std::error_code ec;
+    fs::permissions(path_, fs::perms::owner_all, fs::perm_options::add, ec);
+  }
+  ReadOnlyFolder(const ReadOnlyFolder&) = delete;
+  ReadOnlyFolder& operator=(const ReadOnlyFolder&) = delete;
+  bool ok() const noexcept { return ok_; }
+
+ private:
+  std::string path_;
+  bool immutable_ = false;
+  bool ok_ = false;
+};
+
+void check_failed_cleanly(const t::RunResult& r, ExitCode expected, const std::string& named) {
+  INFO("exit " << r.exit_code << "\nstderr: " << r.err);
+  CHECK_FALSE(r.timed_out);
+  CHECK(r.exit_code == code(expected));
+  CHECK(r.err.find("error: ") != std::string::npos);
+  CHECK(r.err.find(named) != std::string::npos);
+}
+
+Json manifest(const std::vector<std::pair<std::string, std::string>>& environments, int lmax = 2,
+              const std::string& layout = "auto") {
+  Json envs = Json::array();
+  for (const auto& [name, path] : environments) {
+    envs.push_back(Json{{"name", name}, {"path", path}, {"lmax", lmax}, {"layout", layout}});
+  }
+  return Json{{"format", "shbake.manifest"}, {"schema_version", 1}, {"output", "out"}, {"environments", envs}};
+}
+
+}  // namespace
+
+TEST_CASE("an output whose folder is a regular file fails with an I/O error, writing nothing",
+          "[cli][output-safety]") {
+  // ENOTDIR whoever runs it, root included.
+  t::TempDir dir;
+  write_map(dir.file("sky.exr"), 32, 16);
+  t::write_bytes(dir.file("file.txt"), "a file, not a folder");
+  REQUIRE(run({"project", dir.file("sky.exr"), "-o", dir.file("c.json")}).exit_code == 0);
+  const auto before = snapshot(dir.path());
+  const std::string out = dir.file("file.txt/out.json");
+  const std::vector<std::vector<std::string>> commands{
+      {"project", dir.file("sky.exr"), "-o", out},
+      {"irradiance", dir.file("sky.exr"), "-o", out},
+      {"info", dir.file("sky.exr"), "-o", out},
+      {"verify", dir.file("sky.exr"), dir.file("c.json"), "-o", out, "--normals", "16"},
+      {"rotation-table", "--kind", "x90", "--lmax", "2", "-o", out},
+      {"brdf", "--model", "lambert", "--resolution", "4", "--lmax", "1", "-o", dir.file("file.txt/t.exr")},
+  };
+  for (const auto& args : commands) {
+    INFO(args[0]);
+    check_failed_cleanly(run(args), ExitCode::io, "file.txt/");
+  }
+  CHECK(snapshot(dir.path()) == before);
+}
+
+TEST_CASE("a folder nothing may be created in fails with an I/O error and keeps its files",
+          "[cli][output-safety]") {
+  t::TempDir dir;
+  write_map(dir.file("sky.exr"), 32, 16);
+  fs::create_directory(dir.file("locked"));
+  const std::string out = dir.file("locked/c.json");
+  REQUIRE(run({"project", dir.file("sky.exr"), "-o", out}).exit_code == 0);
+  const auto before = snapshot(dir.file("locked"));
+  const ReadOnlyFolder locked(dir.file("locked"));
+  if (!locked.ok()) {
+    WARN("SKIPPED: running as root on a file system without the immutable attribute (or without "
+         "CAP_LINUX_IMMUTABLE), there is no folder root cannot write in");
+    return;
+  }
+  // Another lmax: different bytes, so the file would be replaced.
+  check_failed_cleanly(run({"project", dir.file("sky.exr"), "-o", out, "--lmax", "4"}), ExitCode::io,
+                       "locked/c.json: creating a temporary file");
+  check_failed_cleanly(run({"irradiance", dir.file("sky.exr"), "-o", dir.file("locked/e.json"),
+                            "--native-output", dir.file("n.json")}),
+                       ExitCode::io, "locked/e.json");
+  CHECK_FALSE(fs::exists(dir.file("n.json")));  // one group with the output that failed
+  CHECK(snapshot(dir.file("locked")) == before);
+}
+
+TEST_CASE("a file-size limit (a full disk) fails with an I/O error and leaves existing files as they were",
+          "[cli][output-safety]") {
+  // RLIMIT_FSIZE makes write(2) fail with EFBIG once a file would grow beyond it, as a full
+  // disk fails with ENOSPC; without shbake ignoring SIGXFSZ the process would be killed.
+  t::TempDir dir;
+  write_map(dir.file("sky.exr"), 32, 16);
+  fs::create_directory(dir.file("maps"));
+  write_map(dir.file("maps/studio.exr"), 32, 16);
+  // Existing outputs from runs without the limit.
+  REQUIRE(run({"project", dir.file("sky.exr"), "-o", dir.file("c.json")}).exit_code == 0);
+  REQUIRE(run({"irradiance", dir.file("sky.exr"), "-o", dir.file("e.json"), "--native-output", dir.file("n.json"),
+               "--shader", "glsl"})
+              .exit_code == 0);
+  REQUIRE(run({"rotation-table", "--kind", "x90", "--lmax", "2", "-o", dir.file("x90.json")}).exit_code == 0);
+  REQUIRE(run({"brdf", "--model", "lambert", "--resolution", "4", "--lmax", "1", "-o", dir.file("t.exr")}).exit_code ==
+          0);
+  t::write_bytes(dir.file("scene.json"), manifest({{"studio", "maps/studio.exr"}}).dump());
+  REQUIRE(run({"bake", dir.file("scene.json")}).exit_code == 0);
+  const auto before = snapshot(dir.path());
+
+  // The same commands with other options: every output would change.
+  const std::vector<std::vector<std::string>> commands{
+      {"project", dir.file("sky.exr"), "-o", dir.file("c.json"), "--lmax", "6"},
+      {"irradiance", dir.file("sky.exr"), "-o", dir.file("e.json"), "--native-output", dir.file("n.json"), "--shader",
+       "glsl", "--divide-by-pi"},
+      // The sidecar (about 560 bytes) fits under the limit and the JSON does not: neither
+      // may change.
+      {"rotation-table", "--kind", "x90", "--lmax", "4", "-o", dir.file("x90.json")},
+      {"brdf", "--model", "lambert", "--resolution", "8", "--lmax", "2", "-o", dir.file("t.exr")},
+      {"project", dir.file("sky.exr"), "-o", dir.file("new.json")},
+  };
+  for (const auto& args : commands) {
+    INFO(args[0]);
+    const t::RunResult r = run(args, kFileSizeLimit);
+    check_failed_cleanly(r, ExitCode::io, "writing");
+  }
+  // The bake's map changes: the item must be baked again and cannot be written.
+  write_map(dir.file("maps/studio.exr"), 64, 32);
+  const auto with_new_map = snapshot(dir.path());
+  check_failed_cleanly(run({"bake", dir.file("scene.json")}, kFileSizeLimit), ExitCode::io, "writing");
+  CHECK(snapshot(dir.path()) == with_new_map);
+  std::map<std::string, std::string> expected = before;
+  expected["maps/studio.exr"] = with_new_map.at("maps/studio.exr");
+  CHECK(snapshot(dir.path()) == expected);
+  CHECK_FALSE(has_temporary(dir.path()));
+  CHECK_FALSE(fs::exists(dir.file("new.json")));
+}
+
+TEST_CASE("an output that is the same file as an input is refused before anything is read or written",
+          "[cli][output-safety]") {
+  t::TempDir dir;
+  write_map(dir.file("sky.exr"), 32, 16);
+  REQUIRE(run({"project", dir.file("sky.exr"), "-o", dir.file("c.json")}).exit_code == 0);
+  fs::create_symlink(dir.file("sky.exr"), dir.file("link.json"));
+  fs::create_hard_link(dir.file("sky.exr"), dir.file("hard.json"));
+  fs::create_symlink(dir.file("c.json"), dir.file("c-link.json"));
+  t::write_bytes(dir.file("scene.json"), manifest({{"sky", "sky.exr"}}).dump());
+  const auto before = snapshot(dir.path());
+  const std::string sky = dir.file("sky.exr");
+  struct SameCase {
+    std::string name;
+    std::vector<std::string> args;
+    std::string output;  // named in the message
+  };
+  const std::vector<SameCase> cases{
+      {"-o the map", {"project", sky, "-o", sky}, sky},
+      {"-o a symbolic link to the map", {"project", sky, "-o", dir.file("link.json")}, dir.file("link.json")},
+      {"-o a hard link to the map", {"project", sky, "-o", dir.file("hard.json")}, dir.file("hard.json")},
+      {"--report the map", {"project", sky, "-o", dir.file("x.json"), "--report", sky}, sky},
+      {"--depfile the map", {"project", sky, "-o", dir.file("x.json"), "--depfile", sky}, sky},
+      {"--native-output the map", {"irradiance", sky, "-o", dir.file("x.json"), "--native-output", sky}, sky},
+      {"irradiance of coefficients onto themselves", {"irradiance", dir.file("c.json"), "-o", dir.file("c-link.json")},
+       dir.file("c-link.json")},
+      {"verify -o its coefficient file", {"verify", sky, dir.file("c.json"), "-o", dir.file("c.json")},
+       dir.file("c.json")},
+      {"info -o the map", {"info", sky, "-o", dir.file("hard.json")}, dir.file("hard.json")},
+      {"rotate in place", {"rotate", dir.file("c.json"), "-o", dir.file("c.json"), "--rotation", "quat:1,0,0,0"},
+       dir.file("c.json")},
+      {"bake --report the manifest", {"bake", dir.file("scene.json"), "--report", dir.file("scene.json")},
+       dir.file("scene.json")},
+  };
+  for (const SameCase& c : cases) {
+    INFO(c.name);
+    const t::RunResult r = run(c.args);
+    check_failed_cleanly(r, ExitCode::usage, c.output + ": is the same file as the input");
+  }
+  CHECK(snapshot(dir.path()) == before);
+  CHECK_FALSE(fs::exists(dir.file("out")));  // the bake did nothing
+}
+
+namespace {
+
+// Maps that take long to project: cube strips (per-texel projection, no fast kernel) at
+// lmax 64, (lmax + 1)^2 = 4225 basis functions per texel; 512 x 3072 takes minutes in a
+// Debug build, so a signal always arrives in the middle.
+constexpr int kBigFace = 512;
+constexpr int kLongLmax = 64;
+
+}  // namespace
+
+TEST_CASE("SIGINT and SIGTERM stop a long project: exit 130 / 143, no output, no temporary file",
+          "[cli][output-safety][signals]") {
+  t::TempDir dir;
+  write_map(dir.file("big.exr"), kBigFace, 6 * kBigFace);
+  t::write_bytes(dir.file("out.json"), "previous output");
+  for (const auto& [sig, expected] : {std::pair{SIGINT, ExitCode::interrupted}, std::pair{SIGTERM, ExitCode::terminated}}) {
+    INFO("signal " << sig);
+    t::RunOptions options;
+    options.timeout_seconds = kRunLimitSeconds;
+    t::Child child(t::shbake_exe(),
+                   {"project", dir.file("big.exr"), "-o", dir.file("out.json"), "--lmax", std::to_string(kLongLmax),
+                    "--layout", "strip-v", "--progress", "always", "--report", dir.file("report.json")},
+                   options);
+    REQUIRE(child.wait_for_stderr("[1/1]", kStopSeconds));
+    child.send(sig);
+    const t::RunResult r = child.wait();
+    INFO(r.err);
+    CHECK_FALSE(r.timed_out);
+    CHECK(r.exit_code == code(expected));
+    CHECK(r.err.find(sig == SIGINT ? "error: interrupted by SIGINT" : "error: terminated by SIGTERM") !=
+          std::string::npos);
+    CHECK(t::read_bytes(dir.file("out.json")) == "previous output");
+    CHECK_FALSE(fs::exists(dir.file("report.json")));  // an interrupted run writes nothing more
+    CHECK(dir.entries().size() == 2);
+  }
+}
+
+TEST_CASE("a second SIGINT stops at once, still without temporary files", "[cli][output-safety][signals]") {
+  t::TempDir dir;
+  write_map(dir.file("big.exr"), kBigFace, 6 * kBigFace);
+  t::RunOptions options;
+  options.timeout_seconds = kRunLimitSeconds;
+  t::Child child(t::shbake_exe(),
+                 {"project", dir.file("big.exr"), "-o", dir.file("out.json"), "--lmax", std::to_string(kLongLmax),
+                  "--layout", "strip-v", "--progress", "always"},
+                 options);
+  REQUIRE(child.wait_for_stderr("[1/1]", kStopSeconds));
+  child.send(SIGINT);
+  child.send(SIGINT);
+  const t::RunResult r = child.wait();
+  INFO(r.err);
+  // Either the first request was honoured before the second arrived (exit 130), or the
+  // second ended the process by SIGINT's default action (which a parent also sees as 130).
+  CHECK(r.exit_code == code(ExitCode::interrupted));
+  CHECK(dir.entries() == std::vector<std::string>{"big.exr"});
+}
+
+TEST_CASE("SIGINT during a bake keeps the finished items, writes nothing of the others, leaves no temporary",
+          "[cli][output-safety][signals]") {
+  t::TempDir dir;
+  write_map(dir.file("small.exr"), 8, 48);
+  write_map(dir.file("big1.exr"), kBigFace, 6 * kBigFace);
+  write_map(dir.file("big2.exr"), kBigFace, 6 * kBigFace);
+  const Json m = manifest({{"small", "small.exr"}, {"big1", "big1.exr"}, {"big2", "big2.exr"}}, kLongLmax, "strip-v");
+  const std::string text = m.dump(2);
+  SHBAKE_CHECK_SCHEMA(text, "manifest.schema.json");
+  t::write_bytes(dir.file("scene.json"), text);
+  t::RunOptions options;
+  options.timeout_seconds = kRunLimitSeconds;
+  t::Child child(t::shbake_exe(), {"bake", dir.file("scene.json"), "--progress", "always"}, options);
+  // The first item is done once the second starts.
+  REQUIRE(child.wait_for_stderr("[2/3] environment big1", kRunLimitSeconds));
+  child.send(SIGINT);
+  const t::RunResult r = child.wait();
+  INFO(r.err);
+  CHECK_FALSE(r.timed_out);
+  CHECK(r.exit_code == code(ExitCode::interrupted));
+  CHECK(r.err.find("shbake bake: error: interrupted by SIGINT") != std::string::npos);
+  CHECK_FALSE(has_temporary(dir.path()));
+  // small: its outputs and records, complete and valid.
+  const std::string radiance = t::read_bytes(dir.file("out/small.radiance.json"));
+  SHBAKE_CHECK_SCHEMA(radiance, "sh-coefficients.schema.json");
+  CHECK(t::first_nonfinite(Json::parse(radiance)) == "");
+  CHECK(fs::exists(dir.file("out/.shbake/small.radiance.json.record.json")));
+  CHECK(fs::exists(dir.file("out/small.irradiance.json")));
+  // big1 (interrupted) and big2 (not started): nothing.
+  for (const auto& e : fs::recursive_directory_iterator(dir.file("out"))) {
+    INFO(e.path().string());
+    CHECK(e.path().filename().string().find("big") == std::string::npos);
+  }
+  // The next bake knows what is done: small is up to date, the others are not.
+  const t::RunResult plan = run({"bake", dir.file("scene.json"), "--dry-run", "--json"});
+  REQUIRE(plan.exit_code == 0);
+  const Json p = Json::parse(plan.out);
+  REQUIRE(p["items"].size() == 3);
+  CHECK(p["items"][0]["up_to_date"] == true);
+  CHECK(p["items"][1]["up_to_date"] == false);
+  CHECK(p["items"][2]["up_to_date"] == false);
+}
