@@ -45,6 +45,7 @@ add_executable(shbake_tests
   unit/envmap/layout_agreement_test.cpp
   unit/envmap/probe_test.cpp
   unit/envmap/project_test.cpp
+  unit/envmap/project_extremes_test.cpp
   unit/bake/irradiance_bruteforce_test.cpp
   unit/bake/irradiance_reference_test.cpp
   unit/bake/verify_test.cpp
@@ -83,6 +84,7 @@ add_executable(shbake_tests
   cli/preview_cli_test.cpp
   cli/malformed_cli_test.cpp
   cli/output_safety_cli_test.cpp
+  cli/extremes_cli_test.cpp
 )
 target_include_directories(shbake_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(shbake_tests PRIVATE
@@ -97,6 +99,9 @@ target_compile_definitions(shbake_tests PRIVATE
   SHBAKE_TEST_GLSLANG="${SHBAKE_GLSLANG_VALIDATOR}"
   SHBAKE_TEST_EXE="$<TARGET_FILE:shbake>"
   SHBAKE_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  # 1 in optimised builds: tests too slow for a Debug build (a 16384 x 8192 map through every
+  # command, lmax 2800 end to end) run there only, visibly skipped in Debug.
+  SHBAKE_TEST_OPTIMIZED=$<IF:$<CONFIG:Debug>,0,1>
   SHBAKE_TEST_HDRI_DIR="${PROJECT_SOURCE_DIR}/../shared/hdri")
 shbake_sanitize(shbake_tests)
 add_dependencies(shbake_tests shbake)

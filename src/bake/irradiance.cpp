@@ -302,7 +302,12 @@ std::string shader_text(const IrradianceBake& bake, const IrradianceOptions& opt
   description += "frame: " + std::string(info.frame) + "; from shbake's frame by --axes " + data.frame_axes + "\n";
   description += "window " + bake.document.window.name + ", " + std::to_string(bake.document.lights.size()) +
                  " analytic light(s)";
-  return io::format_shader(targets::shader_data(data), language, description);
+  try {
+    return io::format_shader(targets::shader_data(data), language, description);
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::invalid_input) throw;
+    throw Error(e.kind(), source + ": " + e.what());
+  }
 }
 
 }  // namespace shbake::bake

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <sstream>
 
 #include "core/error.h"
@@ -11,10 +12,18 @@ namespace shbake::io {
 namespace {
 
 // A float literal valid in GLSL and HLSL: 9 significant digits, always with '.' or 'e'.
+// A value beyond the float range (a map brighter than about 1e38 / pi) has no literal: it
+// is refused as invalid input, before the conversion (which would be undefined behaviour).
 std::string lit(double v) {
   if (!std::isfinite(v)) throw Error(ErrorKind::internal, "format_shader: a number is not finite");
+  if (std::fabs(v) > static_cast<double>(std::numeric_limits<float>::max())) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.3g", v);
+    throw Error(ErrorKind::invalid_input,
+                std::string("writing the shader: the value ") + buf +
+                    " exceeds the float range of GLSL and HLSL (3.4e38); scale the map down");
+  }
   const float f = static_cast<float>(v);
-  if (!std::isfinite(f)) throw Error(ErrorKind::internal, "format_shader: a number exceeds float");
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.9g", static_cast<double>(f));
   std::string s = buf;

@@ -17,7 +17,8 @@ namespace shbake::io {
 
 enum class ShaderLanguage { glsl, hlsl };
 
-/// `description` lines go into the leading comment (target, source, quantity).
+/// `description` lines go into the leading comment (target, source, quantity). Throws
+/// Error(invalid_input) when a value is beyond the float range (no GLSL/HLSL literal holds it).
 std::string format_shader(const targets::ShaderData& data, ShaderLanguage language,
                           const std::string& description);
 

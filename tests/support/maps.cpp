@@ -57,6 +57,30 @@ void write_image(const std::string& path, int width, int height, const std::vect
   }
 }
 
+void write_image_rows(const std::string& path, int width, int height,
+                      const std::function<void(int y, std::vector<float>& row)>& fill,
+                      const WriteOptions& options) {
+  if (options.tile > 0) throw std::runtime_error("write_image_rows writes scanline files only");
+  auto out = OIIO::ImageOutput::create(path);
+  if (!out) throw std::runtime_error("cannot create a writer for " + path);
+  const int nch = static_cast<int>(options.channels.size());
+  OIIO::ImageSpec spec(width, height, nch, options.half ? OIIO::TypeHalf : OIIO::TypeFloat);
+  spec.channelnames = options.channels;
+  spec.alpha_channel = -1;
+  spec.attribute("compression", options.compression);
+  if (options.envmap == "latlong") spec.attribute("textureformat", "LatLong Environment");
+  if (options.envmap == "cube") spec.attribute("textureformat", "CubeFace Environment");
+  if (!out->open(path, spec)) throw std::runtime_error("writing " + path + ": " + out->geterror());
+  std::vector<float> row(static_cast<std::size_t>(width) * static_cast<std::size_t>(nch));
+  for (int y = 0; y < height; ++y) {
+    fill(y, row);
+    if (!out->write_scanline(y, 0, OIIO::TypeFloat, row.data())) {
+      throw std::runtime_error("writing " + path + ": " + out->geterror());
+    }
+  }
+  if (!out->close()) throw std::runtime_error("writing " + path + ": " + out->geterror());
+}
+
 std::vector<float> read_image_rgb(const std::string& path, int& width, int& height) {
   auto in = OIIO::ImageInput::open(path);
   if (!in) throw std::runtime_error("cannot open " + path);

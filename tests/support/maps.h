@@ -34,6 +34,13 @@ struct WriteOptions {
 void write_image(const std::string& path, int width, int height, const std::vector<float>& data,
                  const WriteOptions& options = {});
 
+/// Writes a width x height image one row at a time, fill(y, row) filling row y
+/// (channels.size() floats per texel): maps too large to hold in memory (16384 x 8192).
+/// Scanline files only (options.tile must be 0). Throws std::runtime_error on failure.
+void write_image_rows(const std::string& path, int width, int height,
+                      const std::function<void(int y, std::vector<float>& row)>& fill,
+                      const WriteOptions& options = {});
+
 /// Reads a whole R,G,B image with OpenImageIO's read_image (independent of the library's
 /// strip reader). Throws std::runtime_error on failure.
 std::vector<float> read_image_rgb(const std::string& path, int& width, int& height);
