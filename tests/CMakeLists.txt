@@ -85,6 +85,7 @@ add_executable(shbake_tests
   cli/malformed_cli_test.cpp
   cli/output_safety_cli_test.cpp
   cli/extremes_cli_test.cpp
+  cli/no_shell_cli_test.cpp
 )
 target_include_directories(shbake_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(shbake_tests PRIVATE

@@ -30,6 +30,7 @@ using Clock = std::chrono::steady_clock;
   ::dup2(devnull, 0);
   ::dup2(out_fd, 1);
   ::dup2(err_fd, 2);
+  if (!options.cwd.empty() && ::chdir(options.cwd.c_str()) != 0) ::_exit(126);
   if (options.file_size_limit >= 0) {
     const auto limit = static_cast<rlim_t>(options.file_size_limit);
     const rlimit r{limit, limit};

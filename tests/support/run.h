@@ -27,6 +27,8 @@ struct RunOptions {
   /// keeps the test's own.
   int uid = -1;
   int gid = -1;
+  /// The child's working folder; empty keeps the test's.
+  std::string cwd;
 };
 
 /// A program started in the background (no shell), stdin from /dev/null, stdout and stderr
