@@ -13,7 +13,8 @@ namespace {
 
 // A float literal valid in GLSL and HLSL: 9 significant digits, always with '.' or 'e'.
 // A value beyond the float range (a map brighter than about 1e38 / pi) has no literal: it
-// is refused as invalid input, before the conversion (which would be undefined behaviour).
+// is refused as invalid input (it used to surface as an internal error after the
+// conversion had turned it into infinity).
 std::string lit(double v) {
   if (!std::isfinite(v)) throw Error(ErrorKind::internal, "format_shader: a number is not finite");
   if (std::fabs(v) > static_cast<double>(std::numeric_limits<float>::max())) {
