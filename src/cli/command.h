@@ -29,7 +29,7 @@ struct Diagnostics {
   RunLog* log = nullptr;  ///< the record of this run; null outside a run
   /// Set when the run is asked to stop (SIGINT, SIGTERM: cli/signals.h). Commands copy it
   /// into the Exec of their options so that long loops stop; outputs are written with it.
-  CancelToken cancel;
+  CancelToken cancel{};
   io::TempRegistry* temps = nullptr;  ///< where output writers register temporary files
   void warn(const std::string& message) const;
   /// Information such as the chosen layout ("shbake <verb>: note: ").

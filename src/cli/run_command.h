@@ -30,7 +30,7 @@ int fail(const std::string& command, const std::string& message, ExitCode code);
 
 /// What main gives a run so that it can be stopped (cli/signals.h).
 struct RunControl {
-  CancelToken cancel;
+  CancelToken cancel{};
   io::TempRegistry* temps = nullptr;
 };
 

@@ -162,9 +162,16 @@ int TempRegistry::make_temp(std::vector<char>& name) {
     errno = ECANCELED;
     return -1;
   }
-  temps_.reserve(temps_.size() + 1);  // so that registering cannot throw after mkstemp
+  // Room first, so that nothing can throw between creating the file and registering it.
+  temps_.emplace_back(name.size(), '\0');
   const int fd = ::mkstemp(name.data());
-  if (fd >= 0) temps_.emplace_back(name.data());
+  if (fd < 0) {
+    const int err = errno;
+    temps_.pop_back();
+    errno = err;
+    return -1;
+  }
+  temps_.back().assign(name.data());  // no longer than the reserved size: no allocation
   return fd;
 }
 

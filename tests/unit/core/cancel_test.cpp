@@ -9,7 +9,7 @@
 #include "core/cancel.h"
 #include "core/parallel.h"
 
-TEST_CASE("a cancel token reads its owner's flag; check throws Cancelled with the signal",
+TEST_CASE("a cancel token reads its owner's flag, and check throws Cancelled with the signal",
           "[core][cancel]") {
   const shbake::CancelToken never;
   CHECK_FALSE(never.cancelled());
