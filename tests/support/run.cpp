@@ -79,8 +79,13 @@ struct Child::State {
       const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - now).count();
       timeout = static_cast<int>(std::clamp<long long>(left, 0, wait_ms < 0 ? left : wait_ms));
     }
-    const int ready = ::poll(fds, 2, timeout);
+    // A local array: GCC 12 at -O2 with sanitizers misreads poll() on a member array as an
+    // overflow (-Wstringop-overflow).
+    pollfd polled[2] = {fds[0], fds[1]};
+    const int ready = ::poll(polled, 2, timeout);
     if (ready < 0) return errno == EINTR;
+    fds[0].revents = polled[0].revents;
+    fds[1].revents = polled[1].revents;
     char buf[65536];
     std::string* sinks[2] = {&result.out, &result.err};
     for (int i = 0; i < 2; ++i) {
