@@ -6,6 +6,7 @@ configure_file(core/version.h.in "${CMAKE_CURRENT_BINARY_DIR}/generated/core/ver
 # (io/oiio_module.h), so that a process does not pay OpenImageIO's start-up.
 add_library(shbake_core STATIC
   core/axes.cpp
+  core/cancel.cpp
   core/colorimetry.cpp
   core/error.cpp
   core/gauss_legendre.cpp
@@ -128,6 +129,7 @@ add_executable(shbake
   cli/completion.cpp
   cli/output_options.cpp
   cli/run_command.cpp
+  cli/signals.cpp
   cli/cmd_verify.cpp
   cli/cmd_preview.cpp
 )

@@ -6,6 +6,7 @@ add_executable(shbake_tests
   support/hdri.cpp
   support/layout_dirs.cpp
   support/hemisphere.cpp
+  support/json_checks.cpp
   support/maps.cpp
   support/merl_writer.cpp
   support/run.cpp
@@ -15,6 +16,7 @@ add_executable(shbake_tests
   support/zonal.cpp
   support/tools.cpp
   unit/core/axes_test.cpp
+  unit/core/cancel_test.cpp
   unit/core/colorimetry_test.cpp
   unit/core/gauss_legendre_test.cpp
   unit/core/parallel_test.cpp
@@ -44,6 +46,7 @@ add_executable(shbake_tests
   unit/envmap/probe_test.cpp
   unit/envmap/project_test.cpp
   unit/envmap/downsample_test.cpp
+  unit/envmap/project_extremes_test.cpp
   unit/bake/irradiance_bruteforce_test.cpp
   unit/bake/irradiance_reference_test.cpp
   unit/bake/verify_test.cpp
@@ -84,6 +87,10 @@ add_executable(shbake_tests
   cli/shader_cli_test.cpp
   cli/verify_cli_test.cpp
   cli/preview_cli_test.cpp
+  cli/malformed_cli_test.cpp
+  cli/output_safety_cli_test.cpp
+  cli/extremes_cli_test.cpp
+  cli/no_shell_cli_test.cpp
 )
 target_include_directories(shbake_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(shbake_tests PRIVATE
@@ -98,6 +105,9 @@ target_compile_definitions(shbake_tests PRIVATE
   SHBAKE_TEST_GLSLANG="${SHBAKE_GLSLANG_VALIDATOR}"
   SHBAKE_TEST_EXE="$<TARGET_FILE:shbake>"
   SHBAKE_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  # 1 in optimised builds: tests too slow for a Debug build (a 16384 x 8192 map through every
+  # command, lmax 2800 end to end) run there only, visibly skipped in Debug.
+  SHBAKE_TEST_OPTIMIZED=$<IF:$<CONFIG:Debug>,0,1>
   SHBAKE_TEST_HDRI_DIR="${PROJECT_SOURCE_DIR}/../shared/hdri")
 shbake_sanitize(shbake_tests)
 add_dependencies(shbake_tests shbake)

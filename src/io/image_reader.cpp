@@ -7,35 +7,20 @@
 #include <algorithm>
 #include <array>
 #include <cstring>
-#include <filesystem>
-#include <system_error>
 #include <tuple>
 #include <utility>
 
 #include "core/error.h"
+#include "io/files.h"
 #include "io/image_source.h"
 #include "io/oiio_module.h"
 
 namespace shbake::io {
 namespace {
 
-namespace fs = std::filesystem;
-
-// Refuses paths that cannot be an image before any decoder sees them: missing or
-// unreadable is an I/O problem.
-void check_readable(const std::string& path) {
-  std::error_code ec;
-  const auto status = fs::status(path, ec);
-  if (ec || !fs::exists(status)) {
-    throw Error(ErrorKind::io, path + ": cannot open input: no such file");
-  }
-  if (fs::is_directory(status)) {
-    throw Error(ErrorKind::io, path + ": cannot open input: is a directory, expected an image file");
-  }
-  if (::access(path.c_str(), R_OK) != 0) {
-    throw Error(ErrorKind::io, path + ": cannot open input: permission denied");
-  }
-}
+// Missing, unreadable or not a regular file is an I/O problem, found before any decoder
+// opens the file (opening a FIFO would block until someone writes to it).
+void check_readable(const std::string& path) { check_input_file(path); }
 
 constexpr int kStripRows = 64;
 
