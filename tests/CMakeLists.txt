@@ -1,7 +1,7 @@
 find_package(Catch2 REQUIRED)
 include(Catch)
 
-add_executable(shbake_tests
+set(SHBAKE_TEST_SUPPORT_SOURCES
   support/main.cpp
   support/hdri.cpp
   support/layout_dirs.cpp
@@ -15,6 +15,8 @@ add_executable(shbake_tests
   support/temp_dir.cpp
   support/zonal.cpp
   support/tools.cpp
+)
+set(SHBAKE_TEST_SOURCES
   unit/core/axes_test.cpp
   unit/core/cancel_test.cpp
   unit/core/colorimetry_test.cpp
@@ -91,7 +93,41 @@ add_executable(shbake_tests
   cli/output_safety_cli_test.cpp
   cli/extremes_cli_test.cpp
   cli/no_shell_cli_test.cpp
+  cli/load_cli_test.cpp
 )
+# The tests of threaded code: parallel_for and cancellation, the kernels that split work
+# over threads (row kernel, separable transform, per-texel projection, downsampling,
+# irradiance reference, verify, BRDF textures, SH windowing), the strip queue that
+# overlaps decoding with projection, and CLI runs with --threads, signals and bakes.
+# SHBAKE_TEST_SUBSET=threads builds only these (the tsan preset: ThreadSanitizer slows
+# everything down 5-15x, and the rest of the suite starts no thread of its own).
+set(SHBAKE_THREAD_TEST_SOURCES
+  unit/core/parallel_test.cpp
+  unit/core/cancel_test.cpp
+  unit/sh/window_test.cpp
+  unit/envmap/latlong_rows_test.cpp
+  unit/envmap/latlong_transform_test.cpp
+  unit/envmap/project_test.cpp
+  unit/envmap/downsample_test.cpp
+  unit/envmap/project_extremes_test.cpp
+  unit/bake/irradiance_reference_test.cpp
+  unit/bake/verify_test.cpp
+  unit/bake/projection_method_test.cpp
+  unit/bake/strip_queue_test.cpp
+  unit/brdf/sh_texture_test.cpp
+  cli/project_cli_test.cpp
+  cli/output_safety_cli_test.cpp
+  cli/load_cli_test.cpp
+)
+set(SHBAKE_TEST_SUBSET "" CACHE STRING "Tests to build: empty for all, threads for the threaded subset (tsan)")
+if(SHBAKE_TEST_SUBSET STREQUAL "threads")
+  set(shbake_test_sources ${SHBAKE_THREAD_TEST_SOURCES})
+elseif(SHBAKE_TEST_SUBSET STREQUAL "")
+  set(shbake_test_sources ${SHBAKE_TEST_SOURCES})
+else()
+  message(FATAL_ERROR "SHBAKE_TEST_SUBSET must be empty or threads, not ${SHBAKE_TEST_SUBSET}")
+endif()
+add_executable(shbake_tests ${SHBAKE_TEST_SUPPORT_SOURCES} ${shbake_test_sources})
 target_include_directories(shbake_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(shbake_tests PRIVATE
   shbake_core shbake_test_warnings shbake_fp Catch2::Catch2

@@ -252,6 +252,22 @@ void measure_plan(Plan& plan) {
 }
 
 void prepare_output_folder(const Plan& plan) {
+  if (plan.allow_outside) {
+    // Wherever the folder is, through links or not; only the record folder inside it is
+    // checked like the files (a link there would redirect the records).
+    std::error_code ec;
+    fs::create_directories(plan.output_folder, ec);
+    std::error_code st;
+    if (fs::is_directory(plan.output_folder, st)) {
+      check_folder(fs::path(plan.output_folder) / io::kRecordFolder);
+      return;
+    }
+    if (fs::exists(plan.output_folder, st)) {
+      throw Error(ErrorKind::invalid_input, plan.output_folder + ": exists and is not a folder");
+    }
+    throw Error(ErrorKind::io, plan.output_folder + ": cannot create the output folder: " +
+                                   (ec ? ec.message() : std::string("unknown error")));
+  }
   fs::path cur = fs::path(plan.manifest).parent_path();
   for (const fs::path& part : fs::path(plan.output_relative)) {
     if (part == "." || part.empty()) continue;

@@ -15,7 +15,10 @@
 // Path safety: the output folder must lie inside the manifest's folder (parse_manifest
 // refuses absolute paths and `..`), and no existing part of it below the manifest's folder,
 // nor any output file or record, may be a symbolic link or something other than a folder
-// or regular file: writing through a link could put files anywhere.
+// or regular file: writing through a link could put files anywhere. Plan::allow_outside
+// (`--allow-outside`) lifts the rules for the output folder only: it may be anywhere and
+// reached through links. Output files, records and the record folder are still never
+// links (a rename would replace the link, not write where it points).
 #pragma once
 
 #include <cstddef>

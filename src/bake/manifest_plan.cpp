@@ -203,6 +203,7 @@ Plan make_plan(const io::ManifestDocument& doc, const PlanContext& context) {
   plan.manifest = context.manifest_path;
   plan.output_folder = join_path(base, doc.output);
   plan.output_relative = fs::path(doc.output).lexically_normal().string();
+  plan.allow_outside = context.allow_outside;
   // The command line's default when the manifest names none (envmap::kDefaultQuality).
   plan.quality = doc.quality.value_or(std::string(envmap::quality_name(envmap::kDefaultQuality)));
   const envmap::Quality quality = pick(p, "quality", plan.quality, quality_choices());

@@ -103,6 +103,7 @@ struct Plan {
   std::string manifest;                ///< the manifest's path, as given
   std::string output_folder;           ///< joined to the manifest's folder
   std::string output_relative;         ///< as the manifest writes it, normalised
+  bool allow_outside = false;          ///< PlanContext::allow_outside
   std::string quality;                 ///< as the manifest names it, else the default ("auto")
   std::vector<PlannedEnvironment> environments;   ///< in manifest order
   std::vector<PlannedMaterial> materials;          ///< those that need a texture
@@ -122,6 +123,9 @@ struct PlanContext {
   std::string ocio_env;                ///< $OCIO, read by the CLI
   Exec exec;                           ///< for the degree choices and the bake
   ChoiceLookup cached_choice;          ///< optional (bake::recorded_degree_choice)
+  /// The output folder may lie outside the manifest's folder and be reached through
+  /// symbolic links (`shbake bake --allow-outside`; see prepare_output_folder).
+  bool allow_outside = false;
 };
 
 /// The qualities this version knows: auto, draft, balanced and reference (envmap/quality.h;

@@ -25,6 +25,7 @@ struct BakeArgs {
   bool dry_run = false;
   bool json = false;
   bool force = false;
+  bool allow_outside = false;
   bool keep_going = true;
   ProgressMode progress = ProgressMode::automatic;
   Exec exec;
@@ -95,13 +96,16 @@ void run_bake(const CLI::App& app, const BakeArgs& args, const Diagnostics& diag
     throw Error(ErrorKind::invalid_argument, "--dry-run prints the plan on standard output; give --report a file");
   }
   record_input(diag, args.manifest);
-  const io::ManifestDocument doc = io::parse_manifest(io::read_text_file(args.manifest), args.manifest);
+  io::ManifestParseOptions parse;
+  parse.allow_outside = args.allow_outside;
+  const io::ManifestDocument doc = io::parse_manifest(io::read_text_file(args.manifest), args.manifest, parse);
   bake::PlanContext context;
   context.manifest_path = args.manifest;
   if (const char* ocio = std::getenv("OCIO")) context.ocio_env = ocio;
   context.exec = args.exec;
   context.exec.cancel = diag.cancel;
   if (!args.force) context.cached_choice = bake::recorded_degree_choice;
+  context.allow_outside = args.allow_outside;
   bake::Plan plan = bake::make_plan(doc, context);
   bake::measure_plan(plan);
   int lmax = 0;
@@ -160,6 +164,8 @@ Command setup_bake(CLI::App& parent) {
                 "not) on stdout and write nothing");
   app->add_flag("--json", args->json, "With --dry-run: print the plan as JSON (formats/bake-plan.schema.json)");
   app->add_flag("--force", args->force, "Bake every item even when its outputs are up to date");
+  app->add_flag("--allow-outside", args->allow_outside,
+                "Let the manifest's output folder lie outside its folder (absolute, '..', or through symbolic links)");
   CLI::Option* keep = app->add_flag("--keep-going", args->keep_going,
                                     "After an item fails, still bake the others (the default; the exit "
                                     "code is non-zero)");

@@ -203,7 +203,8 @@ bool valid_item_name(std::string_view name) noexcept {
   return true;
 }
 
-ManifestDocument parse_manifest(std::string_view text, const std::string& name) {
+ManifestDocument parse_manifest(std::string_view text, const std::string& name,
+                                const ManifestParseOptions& options) {
   Json j;
   try {
     j = Json::parse(text);
@@ -223,11 +224,16 @@ ManifestDocument parse_manifest(std::string_view text, const std::string& name) 
   }
   ManifestDocument doc;
   doc.output = f.required_string("output");
-  check_relative(f, "output", doc.output);
-  for (const auto& part : std::filesystem::path(doc.output)) {
-    if (part == "..") {
-      f.fail("output", "'" + doc.output + "' leaves the manifest's folder ('..'); the output "
-                       "folder must lie inside it");
+  if (!options.allow_outside) {
+    if (std::filesystem::path(doc.output).is_absolute()) {
+      f.fail("output", "'" + doc.output + "' is an absolute path; the output folder must lie inside the "
+                       "manifest's folder (--allow-outside permits it)");
+    }
+    for (const auto& part : std::filesystem::path(doc.output)) {
+      if (part == "..") {
+        f.fail("output", "'" + doc.output + "' leaves the manifest's folder ('..'); the output "
+                         "folder must lie inside it (--allow-outside permits it)");
+      }
     }
   }
   doc.quality = f.string("quality");

@@ -85,10 +85,18 @@ struct ManifestDocument {
 };
 
 /// Parses a manifest. `name` (the file, as given) starts every error message. Throws
+struct ManifestParseOptions {
+  /// Accept an output folder outside the manifest's folder (absolute, or with `..`): what
+  /// `shbake bake --allow-outside` asks for. Input paths stay relative either way.
+  bool allow_outside = false;
+};
+
 /// Error(invalid_input) "NAME: reading the manifest: WHERE: WHAT" for invalid JSON, a
 /// wrong `format` or `schema_version`, a missing or mistyped field, an unknown key, an
 /// absolute path, an output folder with `..`, or a name that is not a plain file-name stem.
-ManifestDocument parse_manifest(std::string_view text, const std::string& name);
+/// With options.allow_outside the output folder may be absolute or contain `..`.
+ManifestDocument parse_manifest(std::string_view text, const std::string& name,
+                                const ManifestParseOptions& options = {});
 
 /// True for names environments and materials may have: [A-Za-z0-9][A-Za-z0-9._-]*, at most
 /// 100 characters (they become file names in the output folder).

@@ -2,6 +2,9 @@
 #include "io/run_report.h"
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
 
 #include <sys/resource.h>
 
@@ -88,6 +91,18 @@ ReportInput describe_input(const std::string& path) {
 }
 
 std::int64_t peak_memory_bytes() {
+  // VmHWM is the peak of this program's own address space. ru_maxrss is not: Linux folds
+  // the peak of the address space replaced by exec into it, so a shbake started by a large
+  // process (a build tool, a test runner) would report that process's size.
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("VmHWM:", 0) == 0) {
+      std::istringstream fields(line.substr(6));
+      std::int64_t kib = 0;
+      if (fields >> kib) return kib * 1024;
+    }
+  }
   rusage usage{};
   if (::getrusage(RUSAGE_SELF, &usage) != 0) return 0;
   return static_cast<std::int64_t>(usage.ru_maxrss) * 1024;  // Linux reports KiB

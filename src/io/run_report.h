@@ -70,7 +70,9 @@ std::string format_run_report(const RunReport& report);
 /// Size and SHA-256 of a file, or a record with nullopt size when it cannot be read.
 ReportInput describe_input(const std::string& path);
 
-/// Peak resident set size of this process so far, in bytes (getrusage ru_maxrss).
+/// Peak resident set size of this program so far, in bytes: VmHWM of /proc/self/status
+/// (getrusage's ru_maxrss where that is unavailable; it also counts the process that
+/// exec'ed shbake).
 std::int64_t peak_memory_bytes();
 
 }  // namespace shbake::io

@@ -569,6 +569,65 @@ TEST_CASE("bake refuses manifests whose paths leave their folders, and links", "
   }
 }
 
+TEST_CASE("bake --allow-outside writes to an output folder outside the manifest's folder, never through file links",
+          "[cli][bake]") {
+  t::TempDir dir;
+  fs::create_directory(dir.file("scene"));
+  fs::copy_file(sample_map(), dir.file("scene/studio.exr"));
+  // What `shbake project` writes for the same map and lmax: the bake must write the same.
+  const t::RunResult single = t::run_shbake({"project", dir.file("scene/studio.exr"), "-o", dir.file("single.json")});
+  REQUIRE(single.exit_code == 0);
+  const std::string expected = t::read_bytes(dir.file("single.json"));
+  const auto bake = [&](const std::string& output, bool allow) {
+    Json m = base_manifest();
+    m["output"] = output;
+    m["environments"] = Json::array({Json{{"name", "studio"}, {"path", "studio.exr"}}});
+    t::write_bytes(dir.file("scene/scene.json"), m.dump());
+    std::vector<std::string> args{"bake", dir.file("scene/scene.json")};
+    if (allow) args.push_back("--allow-outside");
+    return t::run_shbake(args);
+  };
+  SECTION("an output folder with ..") {
+    CHECK(bake("../elsewhere", false).exit_code == code(ExitCode::invalid_input));
+    CHECK_FALSE(fs::exists(dir.file("elsewhere")));
+    const t::RunResult r = bake("../elsewhere", true);
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    CHECK(t::read_bytes(dir.file("elsewhere/studio.radiance.json")) == expected);
+  }
+  SECTION("an absolute output folder") {
+    const std::string abs = fs::absolute(dir.path() / "abs" / "out").string();
+    const t::RunResult refused = bake(abs, false);
+    CHECK(refused.exit_code == code(ExitCode::invalid_input));
+    CHECK_THAT(refused.err, Catch::Contains("absolute") && Catch::Contains("--allow-outside"));
+    const t::RunResult r = bake(abs, true);
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    CHECK(t::read_bytes(abs + "/studio.radiance.json") == expected);
+  }
+  SECTION("an output folder that is a link to a folder elsewhere") {
+    fs::create_directory(dir.file("cache"));
+    fs::create_directory_symlink(dir.file("cache"), dir.file("scene/out"));
+    CHECK(bake("out", false).exit_code == code(ExitCode::invalid_input));
+    CHECK(fs::is_empty(dir.file("cache")));
+    const t::RunResult r = bake("out", true);
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    CHECK(t::read_bytes(dir.file("cache/studio.radiance.json")) == expected);
+    CHECK(fs::is_symlink(dir.file("scene/out")));
+  }
+  SECTION("an output file that is a link is still refused") {
+    fs::create_directory(dir.file("scene/out"));
+    t::write_bytes(dir.file("victim.json"), "keep");
+    fs::create_symlink(dir.file("victim.json"), dir.file("scene/out/studio.radiance.json"));
+    const t::RunResult r = bake("out", true);
+    CHECK(r.exit_code == code(ExitCode::invalid_input));
+    CHECK_THAT(r.err, Catch::Contains("studio.radiance.json") && Catch::Contains("symbolic link"));
+    CHECK(t::read_bytes(dir.file("victim.json")) == "keep");
+    CHECK(fs::is_symlink(dir.file("scene/out/studio.radiance.json")));
+  }
+}
+
 TEST_CASE("bake refuses option mixes that make no sense, before reading the manifest", "[cli][bake]") {
   t::TempDir dir;
   write_scene(dir);

@@ -78,6 +78,23 @@ TEST_CASE("parse_manifest reads every field the schema describes", "[io][manifes
   CHECK(!e.settings.layout);  // taken from defaults by the plan, not here
 }
 
+TEST_CASE("parse_manifest with allow_outside accepts an output folder outside the manifest's folder only",
+          "[io][manifest]") {
+  io::ManifestParseOptions outside;
+  outside.allow_outside = true;
+  for (const std::string output : {"/tmp/out", "out/../..", "../shared"}) {
+    INFO(output);
+    Json m = minimal();
+    m["output"] = output;
+    CHECK(io::parse_manifest(m.dump(), "scene.json", outside).output == output);
+    CHECK_THROWS_WITH(io::parse_manifest(m.dump(), "scene.json"), Catch::Contains("--allow-outside"));
+  }
+  // Input paths stay relative: the option is about where outputs go.
+  Json m = minimal();
+  m["environments"][0]["path"] = "/maps/sky.exr";
+  CHECK_THROWS_WITH(io::parse_manifest(m.dump(), "scene.json", outside), Catch::Contains("is an absolute path"));
+}
+
 TEST_CASE("parse_manifest refuses what the schema refuses, naming the field", "[io][manifest]") {
   struct Case {
     std::string pointer;  // where to change the minimal manifest (JSON pointer)
