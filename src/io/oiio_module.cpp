@@ -2,8 +2,12 @@
 #include "io/oiio_module.h"
 
 #include <dlfcn.h>
+#include <unistd.h>
 
 #include <cstring>
+#include <filesystem>
+#include <system_error>
+#include <vector>
 
 #include "core/error.h"
 #include "core/version.h"
@@ -16,12 +20,38 @@ struct Loaded {
   std::string error;
 };
 
+// Where the module is looked for, in order: beside the running executable (lib/shbake/
+// of an installation, lib/ of the build), then the bare name, which dlopen resolves through
+// the run path of the calling object and LD_LIBRARY_PATH. The explicit paths come first
+// because the calling object is not always the executable: AddressSanitizer intercepts
+// dlopen, so the run path consulted becomes libasan's, which has none.
+std::vector<std::string> candidates() {
+  std::vector<std::string> out;
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const std::filesystem::path base = exe.parent_path().parent_path() / "lib";
+    for (const auto& dir : {base / "shbake", base}) {
+      const std::filesystem::path file = dir / kOiioModuleFile;
+      if (std::filesystem::is_regular_file(file, ec)) out.push_back(file.string());
+    }
+  }
+  out.emplace_back(kOiioModuleFile);
+  return out;
+}
+
 Loaded load() {
   Loaded r;
-  void* handle = ::dlopen(kOiioModuleFile, RTLD_NOW | RTLD_LOCAL);
+  void* handle = nullptr;
+  std::string why;  // the first failure: a module that exists but does not load says why
+  for (const std::string& file : candidates()) {
+    handle = ::dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (handle) break;
+    const char* e = ::dlerror();
+    if (why.empty()) why = e ? e : "unknown";
+  }
   if (!handle) {
-    const char* why = ::dlerror();
-    r.error = std::string("cannot load ") + kOiioModuleFile + " (" + (why ? why : "unknown") + ")";
+    r.error = std::string("cannot load ") + kOiioModuleFile + " (" + why + ")";
     return r;
   }
   using Entry = const OiioModuleApi* (*)();

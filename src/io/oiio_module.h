@@ -5,8 +5,9 @@
 // main on a typical machine, as long as the whole projection of a 1k map). shbake links
 // only OpenEXR and OpenColorIO; what needs OpenImageIO (decoding formats other than OpenEXR
 // and Radiance HDR, encoding PNG and EXR outputs) lives in libshbake-oiio.so, which is
-// dlopen()ed on first use. It is found through the executable's run path: the build's
-// lib/ folder, or lib/shbake/ beside the installed bin/ (CMake sets both).
+// dlopen()ed on first use. It is looked for beside the executable (lib/shbake/ of the
+// installation, next to bin/; lib/ of the build), then through the run path (CMake sets
+// both folders there too) and LD_LIBRARY_PATH.
 #pragma once
 
 #include <memory>
