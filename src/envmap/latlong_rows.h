@@ -27,13 +27,19 @@
 //
 // Arithmetic: double throughout; each float texel is converted once (exactly); sums and
 // products are IEEE double operations in a fixed order: units are summed into 8
-// interleaved partial sums (unit u into partial u mod 8), added in a fixed tree at the end
-// of each row. No fused multiply-add is formed (the build uses -ffp-contract=off).
+// interleaved partial sums (unit u into partial u mod 8, in increasing u), added in a
+// fixed tree at the end of each row. No product is fused into a sum (the build uses
+// -ffp-contract=off); the AVX builds issue some additions as the fused multiply-add
+// x * 1 + y, which rounds exactly like x + y.
 //
-// SIMD: the unit loop is written with GCC/Clang vector extensions of 8 doubles and built
-// for AVX-512, AVX2 and the x86-64 baseline, picked at run time. Every build performs the
-// same operations on the same lanes in the same order, so the results are identical byte
-// for byte (tests/unit/envmap/latlong_rows_test.cpp checks the baseline against the best).
+// SIMD: the unit loop (latlong_rows_units.inc) is written with GCC vector extensions and
+// compiled three times: AVX-512F+VL (vectors of 8 doubles), AVX2+FMA (4) and the x86-64
+// baseline (SSE2, 2), the widest the CPU supports picked at run time. Each build handles
+// the 8 partial sums in slices of its width, one channel at a time, with the same
+// operations on each partial sum in the same order, so the results are identical byte
+// for byte (tests/unit/envmap/latlong_rows_test.cpp checks the baseline against the
+// others). The memory access pattern and why the next row is prefetched are described in
+// latlong_rows_units.inc.
 #pragma once
 
 #include <span>
@@ -56,7 +62,7 @@ inline constexpr int kMaxRowKernelLmax = 4;
 /// Which build of the SIMD unit loop to run.
 enum class RowIsa {
   best,      ///< the widest the CPU supports (default)
-  avx2,      ///< the AVX2 build if the CPU has AVX2, else the baseline
+  avx2,      ///< the AVX2 build if the CPU has AVX2 and FMA, else the baseline
   baseline,  ///< the portable build (SSE2 on x86-64)
 };
 
@@ -108,7 +114,6 @@ class LatLongRowKernel {
   bool identity_frame_ = false;
   UnitLoop loop_;
   int isa_;                     // index into the names of isa_name()
-  int table_stride_;            // padded number of units
   std::vector<double> tables_;  // cos(m phi), sin(m phi) for m = 1..lmax, per unit
 };
 

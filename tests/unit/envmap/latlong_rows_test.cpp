@@ -111,10 +111,12 @@ std::vector<Frame> frames() {
 TEST_CASE("row kernel equals the per-texel projection for lmax 0..4, any frame and size",
           "[envmap][latlong_rows]") {
   // Widths: odd (pairs, all staged), W % 4 == 2 (a unit without its second pair), below
-  // and above one 16-unit vector group (W = 64), and with vector groups plus a tail.
-  const std::vector<std::pair<int, int>> sizes{{1, 1},   {2, 1},   {3, 2},    {4, 2},
-                                               {7, 4},   {62, 31}, {64, 32},  {66, 33},
-                                               {98, 49}, {127, 64}, {130, 65}, {260, 130}};
+  // and above one 16-unit vector group (W = 64), with vector groups plus a tail, and with
+  // several blocks of 4 groups plus a partial block (1030: quads; 2049: pairs).
+  const std::vector<std::pair<int, int>> sizes{{1, 1},   {2, 1},    {3, 2},    {4, 2},
+                                               {7, 4},   {62, 31},  {64, 32},  {66, 33},
+                                               {98, 49}, {127, 64}, {130, 65}, {260, 130},
+                                               {1030, 9}, {2049, 5}};
   double worst_ratio = 0.0;  // largest |difference| / T over all cases, for the report
   for (const Frame& f : frames()) {
     for (auto [w, h] : sizes) {
@@ -185,8 +187,11 @@ TEST_CASE("every instruction-set build of the row kernel gives the same bytes",
           "[envmap][latlong_rows]") {
   // The portable build against the AVX2 and the default build of this CPU (the same
   // build when the CPU lacks the instructions; the names are in the failure message).
+  // The builds walk the 8 partial sums in slices of 2, 4 and 8 lanes, one channel at a
+  // time, over blocks of 4 groups of 16 units: the widths cover pairs and quads, partial
+  // blocks, several blocks and the staged tail.
   const Mat3 frame = shbake::parse_rotation("zyz-deg:10,80,45").matrix;
-  for (int w : {1, 2, 3, 63, 64, 66, 127, 130, 1000, 4096}) {
+  for (int w : {1, 2, 3, 63, 64, 66, 127, 130, 1000, 1030, 2049, 4096}) {
     const int h = 3;
     const std::vector<float> img = test_map(w, h);
     for (int lmax = 0; lmax <= shbake::envmap::kMaxRowKernelLmax; ++lmax) {

@@ -1,0 +1,275 @@
+// SPDX-License-Identifier: MIT
+// The unit loop of the lat-long row kernel (latlong_rows.h), included by latlong_rows.cpp
+// once per instruction set, each time in its own namespace and under its own
+// `#pragma GCC target`, with SHBAKE_UNITS_ISA = 0 (baseline), 1 (AVX2 + FMA) or 2
+// (AVX-512F + VL). Every copy performs the same IEEE double operations on the same lanes
+// in the same order; only the instructions that carry them out differ.
+//
+// Work order (latlong_rows.cpp has the unit layout and the tables): the units of a row go
+// in blocks of kBlock groups of 16 units; each block is summed one channel at a time, so
+// that a channel's 2 L + 1 accumulators stay in registers (those of three channels at
+// lmax 4 would not fit), while the block's texels and tables, read from L2 or memory for
+// the first channel, are in L1 for the next two. Each of the 8 partial sums (lanes) of a
+// term receives its units (those u with u mod 8 = lane) in increasing order.
+
+// Vectors of kN doubles, the width of the instruction set: the 8 partial sums (lanes) of a
+// term are handled kN at a time, in kLanes / kN slices, so that one channel's
+// accumulators fit in the registers of each build (AVX2: 16 of 4 doubles; SSE2: 16 of 2).
+#if SHBAKE_UNITS_ISA == 2
+constexpr int kN = 8;
+typedef double VD __attribute__((vector_size(64)));
+typedef float VF __attribute__((vector_size(32)));
+#elif SHBAKE_UNITS_ISA == 1
+constexpr int kN = 4;
+typedef double VD __attribute__((vector_size(32)));
+typedef float VF __attribute__((vector_size(16)));
+#else
+constexpr int kN = 2;
+typedef double VD __attribute__((vector_size(16)));
+#endif
+constexpr int kSlices = kLanes / kN;
+
+// out = x + y and out = x - y: one IEEE double addition each. The AVX copies issue them
+// as the fused multiply-adds x * 1 + y and x * 1 - y, which round the exact result once,
+// as the addition does, so the bits are the same; they run on the multiply-add pipes,
+// which the loop leaves partly idle while its additions queue on the add pipes (AMD
+// Zen 4 has separate pipes for each; measured: 3 to 6 % less time at lmax 2 to 4).
+[[gnu::always_inline]] inline void add_fma_unit(const VD& x, const VD& y, VD& out) noexcept {
+#if SHBAKE_UNITS_ISA == 2
+  out = _mm512_fmadd_pd(x, _mm512_set1_pd(1.0), y);
+#elif SHBAKE_UNITS_ISA == 1
+  out = _mm256_fmadd_pd(x, _mm256_set1_pd(1.0), y);
+#else
+  out = x + y;
+#endif
+}
+[[gnu::always_inline]] inline void sub_fma_unit(const VD& x, const VD& y, VD& out) noexcept {
+#if SHBAKE_UNITS_ISA == 2
+  out = _mm512_fmsub_pd(x, _mm512_set1_pd(1.0), y);
+#elif SHBAKE_UNITS_ISA == 1
+  out = _mm256_fmsub_pd(x, _mm256_set1_pd(1.0), y);
+#else
+  out = x - y;
+#endif
+}
+
+// Where lane j of channel CH of kN texels (3 kN floats y0, y1, y2 of kN each) comes
+// from: float e = 3 j + CH, or 3 (kN - 1 - j) + CH if reversed. A first shuffle picks
+// the floats of y0 and y1 (e < 2 kN), a second the rest from y2.
+constexpr int lane_float(int j, int ch, bool reversed) noexcept {
+  return 3 * (reversed ? kN - 1 - j : j) + ch;
+}
+constexpr int pick01(int j, int ch, bool reversed) noexcept {
+  return lane_float(j, ch, reversed) < 2 * kN ? lane_float(j, ch, reversed) : 0;
+}
+constexpr int pick2(int j, int ch, bool reversed) noexcept {
+  return lane_float(j, ch, reversed) < 2 * kN ? j : kN + lane_float(j, ch, reversed) - 2 * kN;
+}
+
+// Channel CH of the kN texels at p (R, G, B interleaved) as doubles (exact), lane j
+// holding texel j, or texel kN - 1 - j if Reversed.
+template <int CH, bool Reversed, int... J>
+[[gnu::always_inline]] inline void load_texels(const float* p, VD* out,
+                                               std::integer_sequence<int, J...>) noexcept {
+#if SHBAKE_UNITS_ISA == 0
+  *out = VD{static_cast<double>(p[lane_float(J, CH, Reversed)])...};
+#else
+  VF y0, y1, y2;
+  std::memcpy(&y0, p, sizeof y0);
+  std::memcpy(&y1, p + kN, sizeof y1);
+  std::memcpy(&y2, p + 2 * kN, sizeof y2);
+  const VF t = __builtin_shufflevector(y0, y1, pick01(J, CH, Reversed)...);
+  const VF r = __builtin_shufflevector(t, y2, pick2(J, CH, Reversed)...);
+#if SHBAKE_UNITS_ISA == 2
+  // The builtin behind _mm512_cvtps_pd with a defined pass-through operand (the
+  // intrinsic's undefined one trips -Wmaybe-uninitialized in GCC 12); GCC 12 lowers the
+  // generic __builtin_convertvector of 8 lanes to four 128-bit conversions here.
+  *out = __builtin_ia32_cvtps2pd512_mask(r, VD{}, static_cast<char>(-1),
+                                         _MM_FROUND_CUR_DIRECTION);
+#else
+  *out = __builtin_convertvector(r, VD);
+#endif
+#endif
+}
+template <int CH, bool Reversed>
+[[gnu::always_inline]] inline void load_texels(const float* p, VD* out) noexcept {
+  load_texels<CH, Reversed>(p, out, std::make_integer_sequence<int, kN>{});
+}
+
+// Stages unit u (any unit, including those with absent texels, and padding past the end).
+inline void stage_unit(const float* rgb, int width, const Units& units, int u, double* stage,
+                       int i) noexcept {
+  for (int ch = 0; ch < 3; ++ch) {
+    double a = 0.0, b = 0.0, c = 0.0, d = 0.0;
+    if (u < units.count) {
+      a = static_cast<double>(rgb[3 * u + ch]);
+      if (u < width / 2) b = static_cast<double>(rgb[3 * (width - 1 - u) + ch]);
+      const int h = width / 2;
+      if (units.quads && u < h / 2) {
+        c = static_cast<double>(rgb[3 * (h - 1 - u) + ch]);
+        d = static_cast<double>(rgb[3 * (h + u) + ch]);
+      }
+    }
+    SHBAKE_UNIT_COMBOS(double, a, b, c, d, ce, co, se, so);
+    double* out = stage + ch * kGroup + i;
+    out[0] = ce;
+    out[3 * kGroup] = co;
+    out[6 * kGroup] = se;
+    out[9 * kGroup] = so;
+  }
+}
+
+// Adds the staged units [0, padded) to the sums: for m = 0 the sum of Ce, else
+// cos(m phi) Ce|Co and sin(m phi) Se|So (even|odd m). sums holds kLanes partials per
+// (k, channel) at (3 k + channel) * kLanes, with k = 0, 2m-1 (cos), 2m (sin); tables as
+// group_tables gives them.
+template <int L>
+[[gnu::always_inline]] inline void accumulate_staged(const double* stage, int padded,
+                                                     const double* tables, double* sums) noexcept {
+  V8d acc[kTerms<L>][3];
+  std::memcpy(acc, sums, sizeof acc);
+  for (int i = 0; i < padded; i += kLanes) {
+    V8d in[kCombos][3];
+#pragma GCC unroll 12
+    for (int q = 0; q < kCombos * 3; ++q) {
+      std::memcpy(&in[q / 3][q % 3], stage + q * kGroup + i, sizeof(V8d));
+    }
+#pragma GCC unroll 3
+    for (int ch = 0; ch < 3; ++ch) acc[0][ch] += in[0][ch];
+#pragma GCC unroll 8
+    for (int m = 1; m <= L; ++m) {
+      V8d tc, ts;
+      std::memcpy(&tc, tables + (2 * m - 2) * kGroup + i, sizeof tc);
+      std::memcpy(&ts, tables + (2 * m - 1) * kGroup + i, sizeof ts);
+      const int odd = m % 2;
+#pragma GCC unroll 3
+      for (int ch = 0; ch < 3; ++ch) {
+        acc[2 * m - 1][ch] += in[odd][ch] * tc;
+        acc[2 * m][ch] += in[2 + odd][ch] * ts;
+      }
+    }
+  }
+  std::memcpy(sums, acc, sizeof acc);
+}
+
+// One channel of kN units (a, b, c, d their texels): the combinations of
+// SHBAKE_UNIT_COMBOS (the same additions in the same order; three of them and the m = 0
+// term go to the multiply-add pipes), then their terms with the tables of these units.
+template <int L>
+[[gnu::always_inline]] inline void add_terms(const VD& a, const VD& b, const VD& c,
+                                             const VD& d, const double* tables,
+                                             VD* acc) noexcept {
+  VD p1, p2, d1, d2, ce, co, se, so;
+  add_fma_unit(a, b, p1);
+  p2 = c + d;
+  sub_fma_unit(a, b, d1);
+  d2 = d - c;
+  ce = p1 + p2;
+  sub_fma_unit(p1, p2, co);
+  se = d1 + d2;
+  so = d1 - d2;
+  add_fma_unit(acc[0], ce, acc[0]);
+#pragma GCC unroll 8
+  for (int m = 1; m <= L; ++m) {
+    VD tc, ts;
+    std::memcpy(&tc, tables + (2 * m - 2) * kGroup, sizeof tc);
+    std::memcpy(&ts, tables + (2 * m - 1) * kGroup, sizeof ts);
+    acc[2 * m - 1] += (m % 2 ? co : ce) * tc;
+    acc[2 * m] += (m % 2 ? so : se) * ts;
+  }
+}
+
+// Channel CH of the groups [g0, g1) (whole groups, all texels present), one slice of kN
+// lanes at a time: per group, units g..g+7 and then g+8..g+15 go to partials 0..7.
+// Q: quads (even W); otherwise pairs, c = d = 0. Each group step also prefetches its part
+// of the next row's share of this group (see fused_groups).
+template <int L, int CH, bool Q>
+[[gnu::always_inline]] inline void channel_block(const UnitArgs& u, int g0, int g1) noexcept {
+  const int h = u.width / 2;
+  for (int slice = 0; slice < kSlices; ++slice) {
+    const int o = slice * kN;  // the slice's first lane
+    VD acc[kTerms<L>];
+    for (std::size_t k = 0; k < kTerms<L>; ++k) {
+      std::memcpy(&acc[k], u.sums + (3 * k + CH) * kLanes + static_cast<std::size_t>(o), sizeof(VD));
+    }
+    for (int g = g0; g < g1; g += kGroup) {
+      if (u.next != nullptr) {
+        // Part CH kSlices + slice of 3 kSlices of the next row's floats [F g, F (g + 16)),
+        // F = 12 floats per quad and 6 per pair: over all groups, channels and slices,
+        // the whole next row once, spread evenly, one cache line of 16 floats at a time.
+        constexpr int kShare = (Q ? 12 : 6) * kGroup, kParts = 3 * kSlices;
+        const int part = CH * kSlices + slice;
+        const float* next = u.next + (Q ? 12 : 6) * g;
+        for (int f = kShare * part / kParts; f < kShare * (part + 1) / kParts; f += 16) {
+          __builtin_prefetch(next + f, 0, 1);
+        }
+      }
+      const double* t = group_tables<L>(u.tables, g) + o;
+#pragma GCC unroll 2
+      for (int half = 0; half < 2; ++half) {
+        const int v = g + half * kLanes + o;  // units v .. v + kN - 1
+        VD a, b, c = {}, d = {};
+        load_texels<CH, false>(u.rgb + 3 * v, &a);
+        load_texels<CH, true>(u.rgb + 3 * (u.width - kN - v), &b);
+        if constexpr (Q) {
+          load_texels<CH, true>(u.rgb + 3 * (h - kN - v), &c);
+          load_texels<CH, false>(u.rgb + 3 * (h + v), &d);
+        }
+        add_terms<L>(a, b, c, d, t + half * kLanes, acc);
+      }
+    }
+    for (std::size_t k = 0; k < kTerms<L>; ++k) {
+      std::memcpy(u.sums + (3 * k + CH) * kLanes + static_cast<std::size_t>(o), &acc[k], sizeof(VD));
+    }
+  }
+}
+
+// Units [0, end) in whole groups, read from the row and added straight to the sums, in
+// blocks of kBlock groups, one channel at a time. While a row runs, the next row
+// (u.next) is prefetched a cache line at a time with a low-locality hint (prefetcht2),
+// spread over the whole row. Reading a row's four streams (two of them descending) from
+// memory overlaps poorly with the arithmetic (measured, one thread, 4096-wide rows on
+// AMD Zen 4: a row from memory took 1.8 (lmax 4) to 2.7 (lmax 0) times as long as the
+// same row from L2 without the prefetch, 1.6 to 2 times with it; prefetcht0 or
+// prefetchnta, prefetching in bursts per block or the current row a few groups ahead
+// were slower, and so was copying the row to a buffer in one linear pass first).
+template <int L, bool Q>
+[[gnu::always_inline]] inline void fused_groups(const UnitArgs& u, int end) noexcept {
+  for (int g0 = 0; g0 < end; g0 += kBlock * kGroup) {
+    const int g1 = std::min(end, g0 + kBlock * kGroup);
+    channel_block<L, 0, Q>(u, g0, g1);
+    channel_block<L, 1, Q>(u, g0, g1);
+    channel_block<L, 2, Q>(u, g0, g1);
+  }
+}
+
+// The unit loop for one lmax.
+template <int L>
+[[gnu::always_inline]] inline void unit_loop(const UnitArgs& u) noexcept {
+  std::fill(u.sums, u.sums + 3 * (2 * L + 1) * kLanes, 0.0);
+  const Units units = units_of(u.width);
+  if (units.quads) {
+    fused_groups<L, true>(u, units.groups);
+  } else {
+    fused_groups<L, false>(u, units.groups);
+  }
+  // The remaining units (fewer than kGroup), staged zero-padded to the lanes and added.
+  const int rest = units.count - units.groups;
+  if (rest > 0) {
+    const int padded = (rest + kLanes - 1) / kLanes * kLanes;
+    for (int i = 0; i < padded; ++i) {
+      stage_unit(u.rgb, u.width, units, units.groups + i, u.stage, i);
+    }
+    accumulate_staged<L>(u.stage, padded, group_tables<L>(u.tables, units.groups), u.sums);
+  }
+}
+
+void units(const UnitArgs& u) noexcept {
+  switch (u.lmax) {
+    case 0: unit_loop<0>(u); break;
+    case 1: unit_loop<1>(u); break;
+    case 2: unit_loop<2>(u); break;
+    case 3: unit_loop<3>(u); break;
+    default: unit_loop<4>(u); break;
+  }
+}
