@@ -21,15 +21,16 @@
 
 namespace shbake::envmap {
 
-// Everything the unit loop reads and writes.
+// Everything the unit loop reads and writes, for 1 or 2 rows.
 struct detail::RowUnitArgs {
-  const float* rgb;
-  const float* next;  // the row to prefetch while this one runs, or null
+  int rows;                // 1 or 2
+  const float* rgb[2];     // the rows
+  const float* next[2];    // the rows to prefetch while these run, or null
+  double* sums[2];         // each row's partial sums
   int width;
   int lmax;
-  const double* tables;  // see group_tables
-  double* stage;
-  double* sums;
+  const double* tables;    // see group_tables
+  double* stage;           // the staged tail of one row
 };
 
 namespace {
@@ -186,18 +187,39 @@ double LatLongRowKernel::row_solid_angle(int y) const noexcept {
 
 void LatLongRowKernel::add_row(int y, std::span<const float> rgb, std::span<double> out,
                                Scratch& s, std::span<const float> next) const {
-  const auto kc = static_cast<std::size_t>(2 * lmax_ + 1);
-  s.stage.resize(static_cast<std::size_t>(kCombos * 3 * kGroup));
-  s.sums.resize(3 * kc * kLanes);
-  s.legendre.resize(static_cast<std::size_t>(sh::num_coeffs(lmax_)));
-  const UnitArgs args{rgb.data(), next.empty() ? nullptr : next.data(), width_, lmax_,
-                      tables_.data(), s.stage.data(), s.sums.data()};
-  loop_(args);
+  const Row row{y, rgb, out, next};
+  add_rows({&row, 1}, s);
+}
 
+void LatLongRowKernel::add_rows(std::span<const Row> rows, Scratch& s) const {
+  const auto kc = static_cast<std::size_t>(2 * lmax_ + 1);
+  const std::size_t row_sums = 3 * kc * kLanes;
+  s.stage.resize(static_cast<std::size_t>(kCombos * 3 * kGroup));
+  s.sums.resize(2 * row_sums);
+  s.legendre.resize(static_cast<std::size_t>(sh::num_coeffs(lmax_)));
+  for (std::size_t first = 0; first < rows.size(); first += 2) {
+    const std::size_t count = std::min<std::size_t>(2, rows.size() - first);
+    UnitArgs args{static_cast<int>(count), {}, {}, {}, width_, lmax_, tables_.data(), s.stage.data()};
+    for (std::size_t r = 0; r < count; ++r) {
+      const Row& row = rows[first + r];
+      args.rgb[r] = row.rgb.data();
+      args.next[r] = row.next.empty() ? nullptr : row.next.data();
+      args.sums[r] = s.sums.data() + r * row_sums;
+    }
+    loop_(args);
+    for (std::size_t r = 0; r < count; ++r) {
+      finish_row(rows[first + r].y, {args.sums[r], row_sums}, rows[first + r].out, s);
+    }
+  }
+}
+
+void LatLongRowKernel::finish_row(int y, std::span<const double> sums, std::span<double> out,
+                                  Scratch& s) const {
+  const auto kc = static_cast<std::size_t>(2 * lmax_ + 1);
   // S_k,c: the 8 partial sums added in a fixed tree.
   double sum[3 * (2 * kMaxRowKernelLmax + 1)];
   for (std::size_t q = 0; q < 3 * kc; ++q) {
-    const double* p = s.sums.data() + q * kLanes;
+    const double* p = sums.data() + q * kLanes;
     sum[q] = ((p[0] + p[1]) + (p[2] + p[3])) + ((p[4] + p[5]) + (p[6] + p[7]));
   }
 

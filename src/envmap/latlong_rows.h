@@ -71,7 +71,7 @@ class LatLongRowKernel {
   /// Scratch space for one thread; reusable across rows.
   struct Scratch {
     std::vector<double> stage;     // unit combinations of one block of units
-    std::vector<double> sums;      // 8 partial sums per (Fourier term, channel)
+    std::vector<double> sums;      // 8 partial sums per (Fourier term, channel), 2 rows
     std::vector<double> legendre;  // the row's basis values at azimuth 0
   };
 
@@ -98,6 +98,19 @@ class LatLongRowKernel {
   void add_row(int y, std::span<const float> rgb, std::span<double> out, Scratch& scratch,
                std::span<const float> next = {}) const;
 
+  /// One row of add_rows: add_row's arguments.
+  struct Row {
+    int y;
+    std::span<const float> rgb;
+    std::span<double> out;
+    std::span<const float> next = {};
+  };
+
+  /// add_row for each of `rows` in turn, with the same result byte for byte. At lmax <= 2
+  /// the AVX-512 build takes the rows in pairs through one pass over the cos/sin tables,
+  /// loading each table vector once for both rows (latlong_rows_units.inc).
+  void add_rows(std::span<const Row> rows, Scratch& scratch) const;
+
   /// out = the coefficients of `grid` (a sum of add_row results) in the target frame.
   /// grid and out hold 3 * (lmax + 1)^2 values and do not overlap.
   void to_frame(std::span<const double> grid, std::span<double> out) const;
@@ -106,6 +119,10 @@ class LatLongRowKernel {
   using UnitLoop = void (*)(const detail::RowUnitArgs&);
 
  private:
+  // Adds row y's coefficients, from its 8 partial sums per (term, channel), to out.
+  void finish_row(int y, std::span<const double> sums, std::span<double> out,
+                  Scratch& scratch) const;
+
   int width_;
   int height_;
   int lmax_;

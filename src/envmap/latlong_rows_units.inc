@@ -152,54 +152,68 @@ template <int L>
   std::memcpy(sums, acc, sizeof acc);
 }
 
-// One channel of kN units (a, b, c, d their texels): the combinations of
-// SHBAKE_UNIT_COMBOS (the same additions in the same order; three of them and the m = 0
-// term go to the multiply-add pipes), then their terms with the tables of these units.
-template <int L>
-[[gnu::always_inline]] inline void add_terms(const VD& a, const VD& b, const VD& c,
-                                             const VD& d, const double* tables,
-                                             VD* acc) noexcept {
-  VD p1, p2, d1, d2, ce, co, se, so;
-  add_fma_unit(a, b, p1);
-  p2 = c + d;
-  sub_fma_unit(a, b, d1);
-  d2 = d - c;
-  ce = p1 + p2;
-  sub_fma_unit(p1, p2, co);
-  se = d1 + d2;
-  so = d1 - d2;
-  add_fma_unit(acc[0], ce, acc[0]);
+// One channel of kN units of R rows (a[r], b[r], c[r], d[r] the texels of row r): per
+// row the combinations of SHBAKE_UNIT_COMBOS (the same additions in the same order; three
+// of them and the m = 0 term go to the multiply-add pipes), then their terms with the
+// tables of these units, each table vector loaded once for all R rows. Row r's
+// operations and their order do not depend on R.
+template <int L, std::size_t R>
+[[gnu::always_inline]] inline void add_terms(const VD (&a)[R], const VD (&b)[R],
+                                             const VD (&c)[R], const VD (&d)[R],
+                                             const double* tables, VD (&acc)[R][kTerms<L>]) noexcept {
+  VD ce[R], co[R], se[R], so[R];
+#pragma GCC unroll 2
+  for (std::size_t r = 0; r < R; ++r) {
+    VD p1, p2, d1, d2;
+    add_fma_unit(a[r], b[r], p1);
+    p2 = c[r] + d[r];
+    sub_fma_unit(a[r], b[r], d1);
+    d2 = d[r] - c[r];
+    ce[r] = p1 + p2;
+    sub_fma_unit(p1, p2, co[r]);
+    se[r] = d1 + d2;
+    so[r] = d1 - d2;
+    add_fma_unit(acc[r][0], ce[r], acc[r][0]);
+  }
 #pragma GCC unroll 8
   for (int m = 1; m <= L; ++m) {
     VD tc, ts;
     std::memcpy(&tc, tables + (2 * m - 2) * kGroup, sizeof tc);
     std::memcpy(&ts, tables + (2 * m - 1) * kGroup, sizeof ts);
-    acc[2 * m - 1] += (m % 2 ? co : ce) * tc;
-    acc[2 * m] += (m % 2 ? so : se) * ts;
+#pragma GCC unroll 2
+    for (std::size_t r = 0; r < R; ++r) {
+      acc[r][2 * m - 1] += (m % 2 ? co[r] : ce[r]) * tc;
+      acc[r][2 * m] += (m % 2 ? so[r] : se[r]) * ts;
+    }
   }
 }
 
-// Channel CH of the groups [g0, g1) (whole groups, all texels present), one slice of kN
-// lanes at a time: per group, units g..g+7 and then g+8..g+15 go to partials 0..7.
-// Q: quads (even W); otherwise pairs, c = d = 0. Each group step also prefetches its part
-// of the next row's share of this group (see fused_groups).
-template <int L, int CH, bool Q>
+// Channel CH of the groups [g0, g1) (whole groups, all texels present) of rows
+// u.rgb[0 .. R), one slice of kN lanes at a time: per group, units g..g+7 and then
+// g+8..g+15 go to partials 0..7. Q: quads (even W); otherwise pairs, c = d = 0. Each
+// group step also prefetches its part of the next rows' share of this group (see
+// fused_groups).
+template <int L, int CH, bool Q, std::size_t R>
 [[gnu::always_inline]] inline void channel_block(const UnitArgs& u, int g0, int g1) noexcept {
   const int h = u.width / 2;
   for (int slice = 0; slice < kSlices; ++slice) {
     const int o = slice * kN;  // the slice's first lane
-    VD acc[kTerms<L>];
-    for (std::size_t k = 0; k < kTerms<L>; ++k) {
-      std::memcpy(&acc[k], u.sums + (3 * k + CH) * kLanes + static_cast<std::size_t>(o), sizeof(VD));
+    VD acc[R][kTerms<L>];
+    for (std::size_t r = 0; r < R; ++r) {
+      for (std::size_t k = 0; k < kTerms<L>; ++k) {
+        std::memcpy(&acc[r][k], u.sums[r] + (3 * k + CH) * kLanes + static_cast<std::size_t>(o),
+                    sizeof(VD));
+      }
     }
     for (int g = g0; g < g1; g += kGroup) {
-      if (u.next != nullptr) {
-        // Part CH kSlices + slice of 3 kSlices of the next row's floats [F g, F (g + 16)),
-        // F = 12 floats per quad and 6 per pair: over all groups, channels and slices,
-        // the whole next row once, spread evenly, one cache line of 16 floats at a time.
-        constexpr int kShare = (Q ? 12 : 6) * kGroup, kParts = 3 * kSlices;
-        const int part = CH * kSlices + slice;
-        const float* next = u.next + (Q ? 12 : 6) * g;
+      // Part CH kSlices + slice of 3 kSlices of each next row's floats [F g, F (g + 16)),
+      // F = 12 floats per quad and 6 per pair: over all groups, channels and slices,
+      // the whole next row once, spread evenly, one cache line of 16 floats at a time.
+      constexpr int kShare = (Q ? 12 : 6) * kGroup, kParts = 3 * kSlices;
+      const int part = CH * kSlices + slice;
+      for (std::size_t r = 0; r < R; ++r) {
+        if (u.next[r] == nullptr) continue;
+        const float* next = u.next[r] + (Q ? 12 : 6) * g;
         for (int f = kShare * part / kParts; f < kShare * (part + 1) / kParts; f += 16) {
           __builtin_prefetch(next + f, 0, 1);
         }
@@ -208,59 +222,96 @@ template <int L, int CH, bool Q>
 #pragma GCC unroll 2
       for (int half = 0; half < 2; ++half) {
         const int v = g + half * kLanes + o;  // units v .. v + kN - 1
-        VD a, b, c = {}, d = {};
-        load_texels<CH, false>(u.rgb + 3 * v, &a);
-        load_texels<CH, true>(u.rgb + 3 * (u.width - kN - v), &b);
-        if constexpr (Q) {
-          load_texels<CH, true>(u.rgb + 3 * (h - kN - v), &c);
-          load_texels<CH, false>(u.rgb + 3 * (h + v), &d);
+        VD a[R], b[R], c[R], d[R];
+        for (std::size_t r = 0; r < R; ++r) {
+          const float* rgb = u.rgb[r];
+          load_texels<CH, false>(rgb + 3 * v, &a[r]);
+          load_texels<CH, true>(rgb + 3 * (u.width - kN - v), &b[r]);
+          if constexpr (Q) {
+            load_texels<CH, true>(rgb + 3 * (h - kN - v), &c[r]);
+            load_texels<CH, false>(rgb + 3 * (h + v), &d[r]);
+          } else {
+            c[r] = VD{};
+            d[r] = VD{};
+          }
         }
-        add_terms<L>(a, b, c, d, t + half * kLanes, acc);
+        add_terms<L, R>(a, b, c, d, t + half * kLanes, acc);
       }
     }
-    for (std::size_t k = 0; k < kTerms<L>; ++k) {
-      std::memcpy(u.sums + (3 * k + CH) * kLanes + static_cast<std::size_t>(o), &acc[k], sizeof(VD));
+    for (std::size_t r = 0; r < R; ++r) {
+      for (std::size_t k = 0; k < kTerms<L>; ++k) {
+        std::memcpy(u.sums[r] + (3 * k + CH) * kLanes + static_cast<std::size_t>(o), &acc[r][k],
+                    sizeof(VD));
+      }
     }
   }
 }
 
-// Units [0, end) in whole groups, read from the row and added straight to the sums, in
-// blocks of kBlock groups, one channel at a time. While a row runs, the next row
-// (u.next) is prefetched a cache line at a time with a low-locality hint (prefetcht2),
-// spread over the whole row. Reading a row's four streams (two of them descending) from
-// memory overlaps poorly with the arithmetic (measured, one thread, 4096-wide rows on
-// AMD Zen 4: a row from memory took 1.8 (lmax 4) to 2.7 (lmax 0) times as long as the
-// same row from L2 without the prefetch, 1.6 to 2 times with it; prefetcht0 or
-// prefetchnta, prefetching in bursts per block or the current row a few groups ahead
-// were slower, and so was copying the row to a buffer in one linear pass first).
-template <int L, bool Q>
+// Units [0, end) in whole groups of R rows, read from the rows and added straight to the
+// sums, in blocks of kBlock groups, one channel at a time. While the rows run, the next
+// rows (u.next) are prefetched a cache line at a time with a low-locality hint
+// (prefetcht2), spread over the whole block loop. Reading a row's four streams (two of
+// them descending) from memory overlaps poorly with the arithmetic (measured, one
+// thread, 4096-wide rows on AMD Zen 4: a row from memory took 1.8 (lmax 4) to 2.7
+// (lmax 0) times as long as the same row from L2 without the prefetch, 1.6 to 2 times
+// with it; prefetcht0 or prefetchnta, prefetching every second or fourth line, in bursts
+// per block or the current row a few groups ahead were slower, and so were copying the
+// row to a buffer in one linear pass first or copying the next row while this one runs).
+template <int L, bool Q, std::size_t R>
 [[gnu::always_inline]] inline void fused_groups(const UnitArgs& u, int end) noexcept {
   for (int g0 = 0; g0 < end; g0 += kBlock * kGroup) {
     const int g1 = std::min(end, g0 + kBlock * kGroup);
-    channel_block<L, 0, Q>(u, g0, g1);
-    channel_block<L, 1, Q>(u, g0, g1);
-    channel_block<L, 2, Q>(u, g0, g1);
+    channel_block<L, 0, Q, R>(u, g0, g1);
+    channel_block<L, 1, Q, R>(u, g0, g1);
+    channel_block<L, 2, Q, R>(u, g0, g1);
   }
 }
 
-// The unit loop for one lmax.
+// The unit loop for one lmax and u.rows rows. Two rows go through the vector loop
+// together when one channel's accumulators of both rows, their combinations and the
+// shuffle indices fit in the registers without spills (AVX-512, 32 registers of 8
+// doubles, at lmax <= 2), so that each table vector is loaded once for both rows
+// (measured, AVX-512, one and two threads: 10 to 14% less time at lmax 0, 5 to 8% at
+// lmax 1, 2 to 5% at lmax 2; at lmax 3 and 4 the pairs spill and were 5 to 10% slower).
+// Otherwise the rows go one after the other. Either way each row gets the same
+// operations in the same order, so the result does not depend on the pairing.
+template <int L>
+constexpr bool kPairRows = kN == 8 && L <= 2;
+
 template <int L>
 [[gnu::always_inline]] inline void unit_loop(const UnitArgs& u) noexcept {
-  std::fill(u.sums, u.sums + 3 * (2 * L + 1) * kLanes, 0.0);
+  for (int r = 0; r < u.rows; ++r) std::fill(u.sums[r], u.sums[r] + 3 * (2 * L + 1) * kLanes, 0.0);
   const Units units = units_of(u.width);
-  if (units.quads) {
-    fused_groups<L, true>(u, units.groups);
+  if (u.rows == 2 && kPairRows<L>) {
+    if (units.quads) {
+      fused_groups<L, true, 2>(u, units.groups);
+    } else {
+      fused_groups<L, false, 2>(u, units.groups);
+    }
   } else {
-    fused_groups<L, false>(u, units.groups);
+    for (int r = 0; r < u.rows; ++r) {
+      UnitArgs one = u;
+      one.rgb[0] = u.rgb[r];
+      one.next[0] = u.next[r];
+      one.sums[0] = u.sums[r];
+      if (units.quads) {
+        fused_groups<L, true, 1>(one, units.groups);
+      } else {
+        fused_groups<L, false, 1>(one, units.groups);
+      }
+    }
   }
-  // The remaining units (fewer than kGroup), staged zero-padded to the lanes and added.
+  // The remaining units (fewer than kGroup) of each row, staged zero-padded to the lanes
+  // and added.
   const int rest = units.count - units.groups;
   if (rest > 0) {
     const int padded = (rest + kLanes - 1) / kLanes * kLanes;
-    for (int i = 0; i < padded; ++i) {
-      stage_unit(u.rgb, u.width, units, units.groups + i, u.stage, i);
+    for (int r = 0; r < u.rows; ++r) {
+      for (int i = 0; i < padded; ++i) {
+        stage_unit(u.rgb[r], u.width, units, units.groups + i, u.stage, i);
+      }
+      accumulate_staged<L>(u.stage, padded, group_tables<L>(u.tables, units.groups), u.sums[r]);
     }
-    accumulate_staged<L>(u.stage, padded, group_tables<L>(u.tables, units.groups), u.sums);
   }
 }
 

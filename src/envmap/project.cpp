@@ -73,20 +73,35 @@ void Projector::add_rows(int y0, int rows, std::span<const float> rgb) {
     const int first = y0 + static_cast<int>((static_cast<int>(k) - y0 % p + p) % p);
     if (row_kernel_) {
       // Same lanes and row order as below, in the kernel's grid frame (see result());
-      // the solid angle is counted per row (W dOmega). The lane's next row of the strip is
-      // prefetched while a row runs.
+      // the solid angle is counted per row (W dOmega).
       LatLongRowKernel::Scratch scratch;
       std::vector<double> row(n * 3);
       const auto strip_row = [&](int r) {
         return rgb.subspan(static_cast<std::size_t>(r - y0) * w * 3, w * 3);
       };
-      for (int yy = first; yy < y0 + rows; yy += p) {
+      // The lane's rows go to the kernel two at a time (add_rows), each pair prefetching
+      // the next pair; each row's result is added to the lane on its own, in row order.
+      std::vector<double> second(n * 3);
+      const int end = y0 + rows;
+      const auto next_of = [&](int r) {
+        return r < end ? strip_row(r) : std::span<const float>{};
+      };
+      for (int yy = first; yy < end; yy += 2 * p) {
         std::fill(row.begin(), row.end(), 0.0);
-        row_kernel_->add_row(yy, strip_row(yy), row, scratch,
-                             yy + p < y0 + rows ? strip_row(yy + p) : std::span<const float>{});
-        lane.texels += width;
-        lane.solid_angle += static_cast<double>(width) * row_kernel_->row_solid_angle(yy);
-        for (std::size_t i = 0; i < row.size(); ++i) lane.acc[i] += row[i];
+        std::fill(second.begin(), second.end(), 0.0);
+        const bool pair = yy + p < end;
+        const LatLongRowKernel::Row pending[2] = {
+            {yy, strip_row(yy), row, next_of(yy + 2 * p)},
+            {yy + p, pair ? strip_row(yy + p) : std::span<const float>{}, second,
+             next_of(yy + 3 * p)}};
+        row_kernel_->add_rows({pending, pair ? std::size_t{2} : std::size_t{1}}, scratch);
+        for (int r = 0; r < (pair ? 2 : 1); ++r) {
+          const int y = yy + r * p;
+          lane.texels += width;
+          lane.solid_angle += static_cast<double>(width) * row_kernel_->row_solid_angle(y);
+          const std::vector<double>& result = r == 0 ? row : second;
+          for (std::size_t i = 0; i < result.size(); ++i) lane.acc[i] += result[i];
+        }
       }
       return;
     }

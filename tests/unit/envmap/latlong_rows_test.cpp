@@ -225,6 +225,44 @@ TEST_CASE("every instruction-set build of the row kernel gives the same bytes",
   }
 }
 
+TEST_CASE("row kernel add_rows gives the bytes of add_row row by row, in every build",
+          "[envmap][latlong_rows]") {
+  // add_rows takes rows in pairs (AVX-512 at lmax <= 2: one pass over the tables for
+  // both); the independent expectation is add_row called once per row, and the baseline
+  // build's add_rows must match too. An odd row count leaves a single last row; the
+  // widths cover pairs and quads, partial blocks and the staged tail.
+  const Mat3 frame = shbake::parse_rotation("zyz-deg:30,20,70").matrix;
+  for (int w : {3, 64, 130, 1030, 2049}) {
+    const int h = 5;
+    const std::vector<float> img = test_map(w, h);
+    const auto row_of = [&](int y) {
+      const auto offset = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) * 3;
+      return std::span<const float>(img.data() + offset, static_cast<std::size_t>(w) * 3);
+    };
+    for (int lmax = 0; lmax <= shbake::envmap::kMaxRowKernelLmax; ++lmax) {
+      const auto n = static_cast<std::size_t>(3 * (lmax + 1) * (lmax + 1));
+      for (RowIsa isa : {RowIsa::best, RowIsa::avx2, RowIsa::baseline}) {
+        const LatLongRowKernel k(w, h, lmax, frame, isa);
+        LatLongRowKernel::Scratch scratch;
+        std::vector<std::vector<double>> single(h, std::vector<double>(n, 0.0));
+        std::vector<std::vector<double>> paired(h, std::vector<double>(n, 0.0));
+        std::vector<LatLongRowKernel::Row> rows;
+        for (int y = 0; y < h; ++y) {
+          k.add_row(y, row_of(y), single[static_cast<std::size_t>(y)], scratch);
+          rows.push_back({y, row_of(y), paired[static_cast<std::size_t>(y)],
+                          y + 2 < h ? row_of(y + 2) : std::span<const float>{}});
+        }
+        k.add_rows(rows, scratch);
+        INFO("width " << w << " lmax " << lmax << " build " << k.isa_name());
+        for (int y = 0; y < h; ++y) {
+          const auto i = static_cast<std::size_t>(y);
+          CHECK(std::memcmp(single[i].data(), paired[i].data(), n * sizeof(double)) == 0);
+        }
+      }
+    }
+  }
+}
+
 TEST_CASE("projector uses the row kernel for lat-long maps at lmax <= 4 only",
           "[envmap][latlong_rows]") {
   const LatLongLayout latlong(16, 8);
