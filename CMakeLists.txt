@@ -7,6 +7,8 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(SHBAKE_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(SHBAKE_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(SHBAKE_BUILD_BENCH "Build the benchmarks (run by hand)" ON)
+option(SHBAKE_BUILD_FUZZ "Build the libFuzzer targets (Clang; the fuzz preset)" OFF)
+set(SHBAKE_FUZZ_SECONDS 30 CACHE STRING "How long each fuzz target runs as a ctest test")
 set(SHBAKE_SANITIZE "" CACHE STRING "Sanitizers to enable, e.g. address,undefined or thread")
 
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
@@ -24,6 +26,10 @@ pkg_check_modules(OCIO REQUIRED IMPORTED_TARGET OpenColorIO)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 
+# libshbake-oiio.so goes here; every executable of the build finds it through its run path.
+set(SHBAKE_MODULE_DIR "${CMAKE_BINARY_DIR}/lib")
+list(APPEND CMAKE_BUILD_RPATH "${SHBAKE_MODULE_DIR}")
+
 add_subdirectory(src)
 
 if(SHBAKE_BUILD_TESTS)
@@ -32,4 +38,8 @@ if(SHBAKE_BUILD_TESTS)
 endif()
 if(SHBAKE_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(SHBAKE_BUILD_FUZZ)
+  enable_testing()
+  add_subdirectory(fuzz)
 endif()

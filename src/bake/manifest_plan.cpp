@@ -12,6 +12,7 @@
 
 #include "core/constants.h"
 #include "core/error.h"
+#include "envmap/quality.h"
 #include "io/coeff_json.h"
 
 namespace shbake::bake {
@@ -48,6 +49,15 @@ T pick(const Problems& p, const std::string& at, const std::string& value,
     list += (list.empty() ? "" : ", ") + name;
   }
   p.fail(at, "'" + value + "' is not one of " + list);
+}
+
+std::vector<std::pair<std::string, envmap::Quality>> quality_choices() {
+  std::vector<std::pair<std::string, envmap::Quality>> out;
+  for (const envmap::Quality q : {envmap::Quality::automatic, envmap::Quality::draft,
+                                  envmap::Quality::balanced, envmap::Quality::reference}) {
+    out.emplace_back(envmap::quality_name(q), q);
+  }
+  return out;
 }
 
 std::vector<std::pair<std::string, LayoutChoice>> layout_choices() {
@@ -180,7 +190,11 @@ std::string material_options(const PlannedMaterial& pm, const std::string& quali
 
 }  // namespace
 
-std::vector<std::string> known_qualities() { return {"reference"}; }
+std::vector<std::string> known_qualities() {
+  std::vector<std::string> out;
+  for (const auto& [name, q] : quality_choices()) out.push_back(name);
+  return out;
+}
 
 Plan make_plan(const io::ManifestDocument& doc, const PlanContext& context) {
   const Problems p(context.manifest_path);
@@ -189,12 +203,9 @@ Plan make_plan(const io::ManifestDocument& doc, const PlanContext& context) {
   plan.manifest = context.manifest_path;
   plan.output_folder = join_path(base, doc.output);
   plan.output_relative = fs::path(doc.output).lexically_normal().string();
-  const std::vector<std::string> qualities = known_qualities();
-  if (std::find(qualities.begin(), qualities.end(), doc.quality) == qualities.end()) {
-    p.fail("quality", "'" + doc.quality + "' is not one this version knows (" + joined(qualities, ", ") +
-                          "; draft and balanced arrive with `project --quality`)");
-  }
-  plan.quality = doc.quality;
+  // The command line's default when the manifest names none (envmap::kDefaultQuality).
+  plan.quality = doc.quality.value_or(std::string(envmap::quality_name(envmap::kDefaultQuality)));
+  const envmap::Quality quality = pick(p, "quality", plan.quality, quality_choices());
 
   io::ColorOptions color;
   if (doc.working_color_space) color.working_space = *doc.working_color_space;
@@ -255,6 +266,8 @@ Plan make_plan(const io::ManifestDocument& doc, const PlanContext& context) {
         p, at + ".negative", negative,
         {{"keep", envmap::NegativePolicy::keep}, {"clamp", envmap::NegativePolicy::clamp}});
     if (const auto& mp = setting(s.max_pixels, d.max_pixels)) in.read.max_pixels = *mp;
+    in.quality.quality = quality;
+    if (const auto& mr = setting(s.max_resolution, d.max_resolution)) in.quality.max_resolution = *mr;
     if (e.subimage) in.read.subimage = *e.subimage;
     if (e.layer) in.read.layer = *e.layer;
     in.color = color;
@@ -307,6 +320,7 @@ Plan make_plan(const io::ManifestDocument& doc, const PlanContext& context) {
     l.add("subimage", std::to_string(in.read.subimage));
     l.add("layer", in.read.layer);
     l.add("max_pixels", std::to_string(in.read.max_pixels));
+    l.add("max_resolution", in.quality.max_resolution > 0 ? std::to_string(in.quality.max_resolution) : "none");
     l.add("nonfinite", nonfinite);
     l.add("negative", negative);
     l.add("input_colorspace", in.color.input_space.empty() ? "from the file" : in.color.input_space);

@@ -8,6 +8,7 @@
 #include <future>
 #include <memory>
 
+#include "bake/quality_projection.h"
 #include "bake/rotate_coeffs.h"
 #include "bake/strip_queue.h"
 #include "core/error.h"
@@ -155,6 +156,7 @@ std::int64_t stream_map(OpenedMap& m, const MapInput& input, const Exec& exec, P
   std::int64_t saturated = 0;  // values the colour conversion took beyond the float range
   std::size_t bad_file = 0;
   while (const std::optional<StripQueue::Strip> s = queue.next()) {
+    exec.cancel.check();
     const int width = readers[s->file]->header().width;
     const std::int64_t negative_before = out.texels.negative;
     if (!poisoned &&
@@ -197,9 +199,10 @@ ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& ba
   const std::vector<std::string>& files = m.files;
   const io::ImageHeader& h = m.readers.front()->header();
   const ChosenLayout& chosen = m.chosen;
-  const ProjectionMethod method =
-      resolve_projection_method(pipeline.method, *chosen.layout, options, files.front());
-  const std::unique_ptr<MapIntegrator> integrator = make_integrator(method, *chosen.layout, options);
+  // The method (resolve_projection_method, with its errors) and the quality's grid
+  // (bake/quality_projection.h): reference is make_integrator's integrator unchanged.
+  const auto integrator = std::make_unique<QualityIntegrator>(pipeline.method, *chosen.layout,
+                                                              options, input.quality, files.front());
   // The SHA-256 of every file only reads the files: with threads to spare it runs beside
   // the decoding and projection instead of after them.
   std::future<std::vector<std::string>> hashes = std::async(
@@ -251,7 +254,7 @@ ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& ba
   doc.source = src;
 
   io::ProjectionRecord pr;
-  pr.method = std::string(projection_method_name(integrator->method()));
+  integrator->record(pr);  // method, quality, grid, exact_lmax, max_resolution
   pr.texels = integrator->texel_count();
   pr.solid_angle_sum = integrator->solid_angle_sum();
   pr.negative_values = out.texels.negative;

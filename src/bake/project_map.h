@@ -5,7 +5,9 @@
 //      previous strip when --threads allows, bake/strip_queue.h),
 //   2. condition: texel policy and colour conversion (io/color.h),
 //   3. observe (the caller's StripObserver),
-//   4. integrate (bake/projection_method.h: per-texel or separable),
+//   4. integrate (bake/projection_method.h: per-texel, row kernel or separable; at a
+//      reduced quality, with a reduced grid beside it for the degrees above
+//      envmap::kExactLmax, bake/quality_projection.h),
 // then the coefficients and every record. Stages 2-4 run on the calling thread in strip
 // order, so the result is identical whether or not decoding overlaps. A stage that changes
 // the texels' layout (such as resampling to a lower resolution) belongs between 3 and 4: it
@@ -29,6 +31,7 @@
 #include "core/parallel.h"
 #include "core/rotation.h"
 #include "envmap/project.h"
+#include "envmap/quality.h"
 #include "envmap/texel_policy.h"
 #include "io/coeff_json.h"
 #include "io/color.h"
@@ -47,6 +50,7 @@ struct MapInput {
   io::ReadOptions read;
   envmap::TexelPolicy texels;
   io::ColorOptions color;
+  envmap::QualityOptions quality;  ///< integration grid (envmap/quality.h); reference by default
 };
 
 /// The files `input` names: one, or six for the faces layout. Throws

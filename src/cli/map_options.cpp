@@ -2,6 +2,7 @@
 #include "cli/map_options.h"
 
 #include <cstdlib>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -22,7 +23,7 @@ CLI::Option* add_map_input_argument(CLI::App& app, bake::MapInput& input) {
             input.face_paths.clear();
             if (files.size() == 6) input.face_paths = files;
           },
-          "Environment map (any format OpenImageIO reads), or six face images; a name "
+          "Environment map (OpenEXR, Radiance HDR or any format OpenImageIO reads), or six face images; a name "
           "holding {face} stands for the six files with px, nx, py, ny, pz, nz in its place")
       ->required()
       ->expected(1, 6)
@@ -49,6 +50,12 @@ void add_map_input_options(CLI::App& app, bake::MapInput& input) {
                  "Refuse images with more pixels than this, before reading them")
       ->check(CLI::PositiveNumber)
       ->default_str(std::to_string(input.read.max_pixels));
+  add_choice(app, "--decoder", input.read.decoder,
+             {{"auto", io::Decoder::automatic},
+              {"oiio", io::Decoder::openimageio},
+              {"native", io::Decoder::native}},
+             "auto: OpenEXR and Radiance HDR natively, others through OpenImageIO; oiio: "
+             "every file through OpenImageIO; native: never OpenImageIO");
   add_choice(app, "--nonfinite", input.texels.nonfinite,
              {{"error", envmap::NonFinitePolicy::error},
               {"zero", envmap::NonFinitePolicy::zero},
@@ -71,6 +78,31 @@ void add_color_options(CLI::App& app, io::ColorOptions& color) {
                  "OpenColorIO config file (default: $OCIO, else the built-in config)")
       ->type_name("FILE");
   if (const char* env = std::getenv("OCIO")) color.config_env = env;
+}
+
+void add_quality_options(CLI::App& app, envmap::QualityOptions& quality) {
+  quality.quality = envmap::kDefaultQuality;
+  add_choice(app, "--quality", quality.quality,
+             {{"auto", envmap::Quality::automatic},
+              {"draft", envmap::Quality::draft},
+              {"balanced", envmap::Quality::balanced},
+              {"reference", envmap::Quality::reference}},
+             "Integration grid of the degrees above " + std::to_string(envmap::kExactLmax) +
+                 " (those up to it always use every texel): auto (the default) is reference for "
+                 "lat-long maps and balanced for other layouts; reference uses every texel; balanced "
+                 "and draft a lat-long of max(" +
+                 std::to_string(envmap::kBalancedRowsPerDegree) + " (lmax+1), " +
+                 std::to_string(envmap::kBalancedMinRows) + ") or max(" +
+                 std::to_string(envmap::kDraftRowsPerDegree) + " (lmax+1), " +
+                 std::to_string(envmap::kDraftMinRows) + ") rows when the map has " +
+                 std::to_string(envmap::kMinReduction) +
+                 " texels per cell, keeping the flux exactly and bright sources where they are");
+  app.add_option("--max-resolution", quality.max_resolution,
+                 "Integrate the degrees above " + std::to_string(envmap::kExactLmax) +
+                     " on at most N rows (a 2N x N lat-long) when the map has enough texels, "
+                     "whatever --quality says")
+      ->check(CLI::Range(1, 1 << 20))
+      ->type_name("N");
 }
 
 void add_exec_options(CLI::App& app, Exec& exec) {

@@ -102,24 +102,40 @@ namespace baseline {
 #undef SHBAKE_UNITS_ISA
 }  // namespace baseline
 
+// Each copy is compiled for its instruction set by a pragma over its namespace: GCC's
+// target pragma (with prefer-vector-width so that GCC uses 512-bit registers), or Clang's
+// attribute pragma (Clang has neither GCC's target pragma nor that option, and needs no
+// hint).
 #ifdef SHBAKE_ROW_KERNEL_X86
+#if defined(__clang__)
+#pragma clang attribute push(__attribute__((target("avx2,fma"))), apply_to = function)
+#else
 #pragma GCC push_options
 #pragma GCC target("avx2,fma")
+#endif
 namespace avx2 {
 #define SHBAKE_UNITS_ISA 1
 #include "envmap/latlong_rows_units.inc"
 #undef SHBAKE_UNITS_ISA
 }  // namespace avx2
+#if defined(__clang__)
+#pragma clang attribute pop
+#pragma clang attribute push(__attribute__((target("avx512f,avx512vl"))), apply_to = function)
+#else
 #pragma GCC pop_options
-
 #pragma GCC push_options
 #pragma GCC target("avx512f,avx512vl,prefer-vector-width=512")
+#endif
 namespace avx512 {
 #define SHBAKE_UNITS_ISA 2
 #include "envmap/latlong_rows_units.inc"
 #undef SHBAKE_UNITS_ISA
 }  // namespace avx512
+#if defined(__clang__)
+#pragma clang attribute pop
+#else
 #pragma GCC pop_options
+#endif
 #endif
 
 constexpr const char* kIsaNames[] = {"baseline", "avx2", "avx512"};

@@ -59,9 +59,17 @@ struct ProjectionRecord {
   std::string negative_policy = "keep";
   std::string nonfinite_policy = "error";
   std::int64_t nonfinite_values = 0;
-  /// How the quadrature was summed: "per-texel" or "separable"; empty (not written) in
-  /// files from before the field existed.
+  /// How the quadrature was summed (of the degrees <= exact_lmax when grid is "latlong"):
+  /// "per-texel", "separable" or "row-kernel"; empty (not written) in files from before the
+  /// field existed.
   std::string method;
+  // Optional (quality settings, envmap/quality.h); empty / 0 when not recorded.
+  std::string quality{};       ///< "draft", "balanced" or "reference"
+  std::string grid{};          ///< "source" (the layout's own texels) or "latlong" (reduced)
+  int grid_width = 0;          ///< size of the grid integrated
+  int grid_height = 0;
+  int max_resolution = 0;      ///< --max-resolution when given
+  int exact_lmax = -1;         ///< degrees <= this integrated from every texel; -1 unrecorded
 };
 
 /// One rotation of the frame: applied to texel directions after --axes (`project

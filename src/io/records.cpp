@@ -108,8 +108,22 @@ Json source_json(const SourceRecord& s) {
 
 Json projection_json(const ProjectionRecord& p) {
   Json pr;
-  pr["quadrature"] = "texel centres, exact texel solid angles, double accumulation";
+  pr["quadrature"] = p.grid == "latlong"
+                        ? "degrees <= exact_lmax: texel centres, exact texel solid angles; above: "
+                          "source texels summed into lat-long cells, each a point at its "
+                          "flux-weighted centroid with its spread; double accumulation"
+                        : "texel centres, exact texel solid angles, double accumulation";
   if (!p.method.empty()) pr["method"] = p.method;
+  if (!p.quality.empty()) pr["quality"] = p.quality;
+  if (!p.grid.empty()) {
+    Json grid;
+    grid["kind"] = p.grid;
+    grid["width"] = p.grid_width;
+    grid["height"] = p.grid_height;
+    pr["grid"] = std::move(grid);
+  }
+  if (p.exact_lmax >= 0) pr["exact_lmax"] = p.exact_lmax;
+  if (p.max_resolution > 0) pr["max_resolution"] = p.max_resolution;
   pr["texels"] = p.texels;
   pr["solid_angle_sum"] = p.solid_angle_sum;
   pr["negative_values"] = p.negative_values;

@@ -439,6 +439,58 @@ TEST_CASE("an environment's rotation, colour space and layout are those of proje
   }
 }
 
+TEST_CASE("the manifest's quality and max_resolution are project's, recorded and in the options hash",
+          "[cli][bake][quality]") {
+  t::TempDir dir;
+  // 256 x 128 texels: a 16 x 8 grid has 256 texels per cell, enough for it to be used
+  // (formats/conventions.md, "Quality": at least 8).
+  t::write_image(dir.file("sky.exr"), 256, 128, t::render_latlong(256, 128, [](shbake::Vec3 d) {
+                   return t::Rgb{1.5 + d.y + (d.x > 0.9 ? 50.0 : 0.0), 1.0 + 0.5 * d.x, 0.8 + 0.3 * d.z};
+                 }));
+  Json m = base_manifest();
+  m["quality"] = "draft";
+  m["defaults"] = Json{{"max_resolution", 8}};
+  m["environments"] = Json::array({Json{{"name", "sky"}, {"path", "sky.exr"}, {"lmax", 8}}});
+  write_manifest(dir.file("scene.json"), m);
+  CHECK(dry_run_json(dir.file("scene.json"))["quality"] == "draft");
+  Json report = bake_report({}, dir);
+  CHECK(statuses(report) == std::vector<std::string>{"environment sky ok"});
+  const Json radiance = Json::parse(t::read_bytes(dir.file("out/sky.radiance.json")));
+  const Json& p = radiance["projection"];
+  CHECK(p["quality"] == "draft");
+  CHECK(p["grid"] == Json{{"kind", "latlong"}, {"width", 16}, {"height", 8}});
+  CHECK(p["max_resolution"] == 8);
+  CHECK(p["exact_lmax"] == 4);
+  // The same numbers as `shbake project` at those options, byte for byte.
+  REQUIRE(t::run_shbake({"project", dir.file("sky.exr"), "--lmax", "8", "--quality", "draft", "--max-resolution",
+                         "8", "-o", dir.file("p.json")}).exit_code == 0);
+  const Json direct = Json::parse(t::read_bytes(dir.file("p.json")));
+  SHBAKE_CHECK_SCHEMA(direct.dump(), "sh-coefficients.schema.json");
+  CHECK(coefficient_values(radiance) == coefficient_values(direct));
+  CHECK(radiance["projection"] == direct["projection"]);
+  const Json record = Json::parse(t::read_bytes(dir.file("out/.shbake/sky.radiance.json.record.json")));
+  CHECK_THAT(record["options"].get<std::string>(),
+             Catch::Contains("quality = draft\n") && Catch::Contains("max_resolution = 8\n"));
+
+  // Either setting changed: the environment is out of date and baked at the new setting.
+  m["defaults"] = Json{{"max_resolution", 4}};
+  write_manifest(dir.file("scene.json"), m);
+  CHECK_THAT(dry_run_json(dir.file("scene.json"))["items"][0]["state"].get<std::string>(),
+             Catch::Contains("options changed"));
+  m.erase("defaults");
+  m.erase("quality");  // the default: auto, which is reference for a lat-long map
+  write_manifest(dir.file("scene.json"), m);
+  const Json plan = dry_run_json(dir.file("scene.json"));
+  CHECK(plan["quality"] == "auto");
+  CHECK_THAT(plan["items"][0]["state"].get<std::string>(), Catch::Contains("options changed"));
+  report = bake_report({}, dir);
+  CHECK(statuses(report) == std::vector<std::string>{"environment sky ok"});
+  const Json plain = Json::parse(t::read_bytes(dir.file("out/sky.radiance.json")));
+  CHECK(plain["projection"]["quality"] == "reference");
+  CHECK(plain["projection"]["grid"]["kind"] == "source");
+  CHECK(!plain["projection"].contains("max_resolution"));
+}
+
 TEST_CASE("a failing item does not stop the others, the exit code and the report say it failed",
           "[cli][bake]") {
   t::TempDir dir;
@@ -512,8 +564,8 @@ TEST_CASE("bake refuses manifests whose paths leave their folders, and links", "
     m["environments"][0]["targets"] = Json::array({"quake"});
     CHECK_THAT(attempt(m).err, Catch::Contains("'quake' is not one of three, unity"));
     m["environments"][0].erase("targets");
-    m["quality"] = "draft";
-    CHECK_THAT(attempt(m).err, Catch::Contains("quality") && Catch::Contains("reference"));
+    m["quality"] = "fast";
+    CHECK_THAT(attempt(m).err, Catch::Contains("quality: 'fast' is not one of auto, draft, balanced, reference"));
   }
 }
 
