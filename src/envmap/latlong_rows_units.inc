@@ -271,8 +271,9 @@ template <int L, bool Q, std::size_t R>
 // together when one channel's accumulators of both rows, their combinations and the
 // shuffle indices fit in the registers without spills (AVX-512, 32 registers of 8
 // doubles, at lmax <= 2), so that each table vector is loaded once for both rows
-// (measured, AVX-512, one and two threads: 10 to 14% less time at lmax 0, 5 to 8% at
-// lmax 1, 2 to 5% at lmax 2; at lmax 3 and 4 the pairs spill and were 5 to 10% slower).
+// (measured, AVX-512, one and two threads, same run: 11 to 20% less time at lmax 0, 6 to
+// 12% at lmax 1, 2 to 9% at lmax 2; at lmax 3 and 4 the pairs spill and were 2 to 10%
+// slower).
 // Otherwise the rows go one after the other. Either way each row gets the same
 // operations in the same order, so the result does not depend on the pairing.
 template <int L>
