@@ -58,6 +58,7 @@ add_library(shbake_core STATIC
   io/run_report.cpp
   io/image_reader.cpp
   io/exr_source.cpp
+  io/exr_header_scan.cpp
   io/rgbe_source.cpp
   io/oiio_module.cpp
   io/info_report.cpp

@@ -17,6 +17,10 @@ set(SHBAKE_TEST_SUPPORT_SOURCES
   support/tools.cpp
 )
 set(SHBAKE_TEST_SOURCES
+  # First: ctest numbers the tests in this order and, before it has timings of its own (a
+  # fresh CI clone), starts them in that order; the extremes (lmax 2800, a 16384 x 8192
+  # map) are the longest and should run beside the others rather than last, alone.
+  cli/extremes_cli_test.cpp
   unit/core/axes_test.cpp
   unit/core/cancel_test.cpp
   unit/core/colorimetry_test.cpp
@@ -69,6 +73,7 @@ set(SHBAKE_TEST_SOURCES
   unit/io/manifest_json_test.cpp
   unit/io/image_reader_test.cpp
   unit/io/image_decoder_test.cpp
+  unit/io/exr_header_scan_test.cpp
   cli/bake_cli_test.cpp
   cli/bake_examples_test.cpp
   cli/brdf_cli_test.cpp
@@ -91,7 +96,6 @@ set(SHBAKE_TEST_SOURCES
   cli/preview_cli_test.cpp
   cli/malformed_cli_test.cpp
   cli/output_safety_cli_test.cpp
-  cli/extremes_cli_test.cpp
   cli/no_shell_cli_test.cpp
   cli/load_cli_test.cpp
 )
@@ -146,6 +150,12 @@ target_compile_definitions(shbake_tests PRIVATE
   SHBAKE_TEST_OPTIMIZED=$<IF:$<CONFIG:Debug>,0,1>
   SHBAKE_TEST_HDRI_DIR="${PROJECT_SOURCE_DIR}/../shared/hdri")
 shbake_sanitize(shbake_tests)
+# Under sanitizers the test code (assertions and the tests' own reference computations) is
+# compiled at -O1, which halves its build time under ASan+UBSan (bake_cli_test.cpp: 62 s at
+# -O2 -g, 29 s at -O1 -g1); the library and the executable under test keep -O2.
+if(SHBAKE_SANITIZE)
+  target_compile_options(shbake_tests PRIVATE -O1)
+endif()
 add_dependencies(shbake_tests shbake)
 
 # A developer's own $OCIO must not change what the tests see; tests that want it set it.

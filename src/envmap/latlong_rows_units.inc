@@ -84,8 +84,13 @@ template <int CH, bool Reversed, int... J>
   // The builtin behind _mm512_cvtps_pd with a defined pass-through operand (the
   // intrinsic's undefined one trips -Wmaybe-uninitialized in GCC 12); GCC 12 lowers the
   // generic __builtin_convertvector of 8 lanes to four 128-bit conversions here.
-  *out = __builtin_ia32_cvtps2pd512_mask(r, VD{}, static_cast<char>(-1),
-                                         _MM_FROUND_CUR_DIRECTION);
+  // All 8 lanes: the mask parameter is a char in GCC's builtin, an unsigned char in Clang's.
+#ifdef __clang__
+  constexpr unsigned char kAllLanes = 0xFF;
+#else
+  constexpr char kAllLanes = -1;
+#endif
+  *out = __builtin_ia32_cvtps2pd512_mask(r, VD{}, kAllLanes, _MM_FROUND_CUR_DIRECTION);
 #else
   *out = __builtin_convertvector(r, VD);
 #endif
@@ -257,6 +262,15 @@ template <int L, int CH, bool Q, std::size_t R>
 // with it; prefetcht0 or prefetchnta, prefetching every second or fourth line, in bursts
 // per block or the current row a few groups ahead were slower, and so were copying the
 // row to a buffer in one linear pass first or copying the next row while this one runs).
+// Also slower (AVX-512, 4096-wide rows, one and two threads, A/B against this loop in
+// one process, round-robin, best of 21, on a loaded machine): pairing each unit u with
+// its mirror W/4 - 1 - u when W % 8 == 0 (longitude 3 pi/2 - phi, so one table vector
+// serves both and even-m combinations are added before the multiply: a quarter fewer
+// products, half the table loads), 27 to 35% more time at lmax 0 to 2 and within -1 to
+// +6% at lmax 3 and 4 (3% less from L2 at lmax 4); forming cos and sin of 3 phi and 4 phi
+// in registers from the m = 1, 2 tables instead of loading them, 8 to 24% more at lmax 3
+// and 4 in the quietest run (mixed in noisier ones); blocks of 2 or 8 groups instead of
+// 4, -2 to +5% at lmax 2 to 4.
 template <int L, bool Q, std::size_t R>
 [[gnu::always_inline]] inline void fused_groups(const UnitArgs& u, int end) noexcept {
   for (int g0 = 0; g0 < end; g0 += kBlock * kGroup) {

@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "core/error.h"
+#include "io/exr_header_scan.h"
 #include "io/files.h"
 #include "io/image_source.h"
 #include "io/oiio_module.h"
@@ -46,8 +47,11 @@ std::pair<std::unique_ptr<ImageSource>, std::string> open_source(const std::stri
                                                                  Decoder decoder) {
   std::unique_ptr<ImageSource> source;
   std::string name;
+  const FileKind kind = sniff(path);
+  // Before any decoder: OpenEXR (also inside OpenImageIO) allocates what attributes declare.
+  if (kind == FileKind::openexr) check_exr_attribute_sizes(path);
   if (decoder != Decoder::openimageio) {
-    switch (sniff(path)) {
+    switch (kind) {
       case FileKind::openexr:
         source = open_exr_source(path);
         name = "openexr";
