@@ -46,15 +46,6 @@ void write_sky(const std::string& path, int i) {
                  }));
 }
 
-// Every regular file under `dir` with its bytes, paths relative to `dir`.
-std::map<std::string, std::string> snapshot(const fs::path& dir) {
-  std::map<std::string, std::string> files;
-  for (const auto& e : fs::recursive_directory_iterator(dir)) {
-    if (e.is_regular_file()) files[fs::relative(e.path(), dir).string()] = t::read_bytes(e.path().string());
-  }
-  return files;
-}
-
 struct BakeRun {
   t::RunResult result;
   Json report;
@@ -107,7 +98,7 @@ TEST_CASE("200 environments baked twice with 2 threads: same bytes, no growth in
   REQUIRE(first.result.exit_code == 0);
   CHECK(first.result.err.find("LeakSanitizer") == std::string::npos);
   CHECK(baked_items(first.report) == kEnvironments);
-  const auto after_first = snapshot(dir.path() / "out");
+  const auto after_first = t::snapshot(dir.path() / "out");
   // Every environment's radiance file exists and is valid.
   int radiance = 0;
   for (const auto& [path, bytes] : after_first) {
@@ -124,7 +115,7 @@ TEST_CASE("200 environments baked twice with 2 threads: same bytes, no growth in
   REQUIRE(second.result.exit_code == 0);
   CHECK(second.result.err.find("LeakSanitizer") == std::string::npos);
   CHECK(baked_items(second.report) == kEnvironments);
-  CHECK(snapshot(dir.path() / "out") == after_first);
+  CHECK(t::snapshot(dir.path() / "out") == after_first);
 
   const auto peak1 = first.report.at("peak_memory_bytes").get<long long>();
   const auto peak2 = second.report.at("peak_memory_bytes").get<long long>();

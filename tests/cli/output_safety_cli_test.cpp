@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <memory>
 
 #include <fcntl.h>
 #include <linux/fs.h>
@@ -51,15 +52,6 @@ t::RunResult run(const std::vector<std::string>& args, long long file_size_limit
   options.timeout_seconds = kRunLimitSeconds;
   options.file_size_limit = file_size_limit;
   return t::run_shbake(args, options);
-}
-
-// Every file below `dir` (recursively) with its bytes.
-std::map<std::string, std::string> snapshot(const fs::path& dir) {
-  std::map<std::string, std::string> files;
-  for (const auto& e : fs::recursive_directory_iterator(dir)) {
-    if (e.is_regular_file()) files[fs::relative(e.path(), dir).string()] = t::read_bytes(e.path().string());
-  }
-  return files;
 }
 
 bool has_temporary(const fs::path& dir) {
@@ -156,7 +148,7 @@ TEST_CASE("an output whose folder is a regular file fails with an I/O error, wri
   write_map(dir.file("sky.exr"), 32, 16);
   t::write_bytes(dir.file("file.txt"), "a file, not a folder");
   REQUIRE(run({"project", dir.file("sky.exr"), "-o", dir.file("c.json")}).exit_code == 0);
-  const auto before = snapshot(dir.path());
+  const auto before = t::snapshot(dir.path());
   const std::string out = dir.file("file.txt/out.json");
   const std::vector<std::vector<std::string>> commands{
       {"project", dir.file("sky.exr"), "-o", out},
@@ -170,7 +162,7 @@ TEST_CASE("an output whose folder is a regular file fails with an I/O error, wri
     INFO(args[0]);
     check_failed_cleanly(run(args), ExitCode::io, "file.txt/");
   }
-  CHECK(snapshot(dir.path()) == before);
+  CHECK(t::snapshot(dir.path()) == before);
 }
 
 TEST_CASE("a folder nothing may be created in fails with an I/O error and keeps its files",
@@ -180,7 +172,7 @@ TEST_CASE("a folder nothing may be created in fails with an I/O error and keeps 
   fs::create_directory(dir.file("locked"));
   const std::string out = dir.file("locked/c.json");
   REQUIRE(run({"project", dir.file("sky.exr"), "-o", out}).exit_code == 0);
-  const auto before = snapshot(dir.file("locked"));
+  const auto before = t::snapshot(dir.file("locked"));
   const ReadOnlyFolder locked(dir.file("locked"));
   if (!locked.ok()) {
     WARN("SKIPPED: running as root on a file system without the immutable attribute (or without "
@@ -194,7 +186,7 @@ TEST_CASE("a folder nothing may be created in fails with an I/O error and keeps 
                             "--native-output", dir.file("n.json")}),
                        ExitCode::io, "locked/e.json");
   CHECK_FALSE(fs::exists(dir.file("n.json")));  // one group with the output that failed
-  CHECK(snapshot(dir.file("locked")) == before);
+  CHECK(t::snapshot(dir.file("locked")) == before);
 }
 
 TEST_CASE("a file-size limit (a full disk) fails with an I/O error and leaves existing files as they were",
@@ -215,7 +207,7 @@ TEST_CASE("a file-size limit (a full disk) fails with an I/O error and leaves ex
           0);
   t::write_bytes(dir.file("scene.json"), manifest({{"studio", "maps/studio.exr"}}).dump());
   REQUIRE(run({"bake", dir.file("scene.json")}).exit_code == 0);
-  const auto before = snapshot(dir.path());
+  const auto before = t::snapshot(dir.path());
 
   // The same commands with other options: every output would change.
   const std::vector<std::vector<std::string>> commands{
@@ -235,12 +227,12 @@ TEST_CASE("a file-size limit (a full disk) fails with an I/O error and leaves ex
   }
   // The bake's map changes: the item must be baked again and cannot be written.
   write_map(dir.file("maps/studio.exr"), 64, 32);
-  const auto with_new_map = snapshot(dir.path());
+  const auto with_new_map = t::snapshot(dir.path());
   check_failed_cleanly(run({"bake", dir.file("scene.json")}, kFileSizeLimit), ExitCode::io, "writing");
-  CHECK(snapshot(dir.path()) == with_new_map);
+  CHECK(t::snapshot(dir.path()) == with_new_map);
   std::map<std::string, std::string> expected = before;
   expected["maps/studio.exr"] = with_new_map.at("maps/studio.exr");
-  CHECK(snapshot(dir.path()) == expected);
+  CHECK(t::snapshot(dir.path()) == expected);
   CHECK_FALSE(has_temporary(dir.path()));
   CHECK_FALSE(fs::exists(dir.file("new.json")));
 }
@@ -254,7 +246,7 @@ TEST_CASE("an output that is the same file as an input is refused before anythin
   fs::create_hard_link(dir.file("sky.exr"), dir.file("hard.json"));
   fs::create_symlink(dir.file("c.json"), dir.file("c-link.json"));
   t::write_bytes(dir.file("scene.json"), manifest({{"sky", "sky.exr"}}).dump());
-  const auto before = snapshot(dir.path());
+  const auto before = t::snapshot(dir.path());
   const std::string sky = dir.file("sky.exr");
   struct SameCase {
     std::string name;
@@ -283,7 +275,7 @@ TEST_CASE("an output that is the same file as an input is refused before anythin
     const t::RunResult r = run(c.args);
     check_failed_cleanly(r, ExitCode::usage, c.output + ": is the same file as the input");
   }
-  CHECK(snapshot(dir.path()) == before);
+  CHECK(t::snapshot(dir.path()) == before);
   CHECK_FALSE(fs::exists(dir.file("out")));  // the bake did nothing
 }
 
@@ -294,6 +286,19 @@ namespace {
 // Debug build, so a signal always arrives in the middle.
 constexpr int kBigFace = 512;
 constexpr int kLongLmax = 64;
+
+// Starts `project` of dir/big.exr at kLongLmax (far longer than any test waits) and waits
+// until its progress line shows that it is projecting. `options` gets kRunLimitSeconds.
+std::unique_ptr<t::Child> start_long_project(const t::TempDir& dir, t::RunOptions options) {
+  options.timeout_seconds = kRunLimitSeconds;
+  auto child = std::make_unique<t::Child>(
+      t::shbake_exe(),
+      std::vector<std::string>{"project", dir.file("big.exr"), "-o", dir.file("out.json"), "--lmax",
+                               std::to_string(kLongLmax), "--layout", "strip-v", "--progress", "always"},
+      options);
+  REQUIRE(child->wait_for_stderr("[1/1]", kStopSeconds));
+  return child;
+}
 
 }  // namespace
 
@@ -327,16 +332,10 @@ TEST_CASE("SIGINT and SIGTERM stop a long project: exit 130 / 143, no output, no
 TEST_CASE("a second SIGINT stops at once, still without temporary files", "[cli][output-safety][signals]") {
   t::TempDir dir;
   write_map(dir.file("big.exr"), kBigFace, 6 * kBigFace);
-  t::RunOptions options;
-  options.timeout_seconds = kRunLimitSeconds;
-  t::Child child(t::shbake_exe(),
-                 {"project", dir.file("big.exr"), "-o", dir.file("out.json"), "--lmax", std::to_string(kLongLmax),
-                  "--layout", "strip-v", "--progress", "always"},
-                 options);
-  REQUIRE(child.wait_for_stderr("[1/1]", kStopSeconds));
-  child.send(SIGINT);
-  child.send(SIGINT);
-  const t::RunResult r = child.wait();
+  const auto child = start_long_project(dir, {});
+  child->send(SIGINT);
+  child->send(SIGINT);
+  const t::RunResult r = child->wait();
   INFO(r.err);
   // Either the first request was honoured before the second arrived (exit 130), or the
   // second ended the process by SIGINT's default action (which a parent also sees as 130).
@@ -351,22 +350,17 @@ TEST_CASE("a SIGINT that was ignored when shbake started stays ignored", "[cli][
   t::TempDir dir;
   write_map(dir.file("big.exr"), kBigFace, 6 * kBigFace);
   t::RunOptions options;
-  options.timeout_seconds = kRunLimitSeconds;
   options.ignore_sigint = true;
-  t::Child child(t::shbake_exe(),
-                 {"project", dir.file("big.exr"), "-o", dir.file("out.json"), "--lmax", std::to_string(kLongLmax),
-                  "--layout", "strip-v", "--progress", "always"},
-                 options);
-  REQUIRE(child.wait_for_stderr("[1/1]", kStopSeconds));
-  child.send(SIGINT);
+  const auto child = start_long_project(dir, options);
+  child->send(SIGINT);
   // Still running a second later: not stopped by the SIGINT. (The whole run takes far
   // longer than that in every build type.)
   ::usleep(1000 * 1000);
   siginfo_t info{};
-  REQUIRE(::waitid(P_PID, static_cast<id_t>(child.pid()), &info, WEXITED | WNOHANG | WNOWAIT) == 0);
+  REQUIRE(::waitid(P_PID, static_cast<id_t>(child->pid()), &info, WEXITED | WNOHANG | WNOWAIT) == 0);
   CHECK(info.si_pid == 0);
-  child.send(SIGTERM);
-  const t::RunResult r = child.wait();
+  child->send(SIGTERM);
+  const t::RunResult r = child->wait();
   INFO(r.err);
   CHECK(r.exit_code == code(ExitCode::terminated));
   CHECK(r.err.find("interrupted") == std::string::npos);

@@ -33,24 +33,34 @@ std::vector<float> render_latlong(int width, int height, const std::function<Rgb
   return img;
 }
 
-void write_image(const std::string& path, int width, int height, const std::vector<float>& data,
-                 const WriteOptions& options) {
-  auto out = OIIO::ImageOutput::create(path);
-  if (!out) throw std::runtime_error("cannot create a writer for " + path);
+namespace {
+
+// The spec both writers use: channels, pixel type, compression and the envmap attribute.
+OIIO::ImageSpec make_spec(int width, int height, const WriteOptions& options) {
   const int nch = static_cast<int>(options.channels.size());
   OIIO::ImageSpec spec(width, height, nch, options.half ? OIIO::TypeHalf : OIIO::TypeFloat);
   spec.channelnames = options.channels;
   spec.alpha_channel = -1;
-  for (int c = 0; c < nch; ++c) {
+  spec.attribute("compression", options.compression);
+  if (options.envmap == "latlong") spec.attribute("textureformat", "LatLong Environment");
+  if (options.envmap == "cube") spec.attribute("textureformat", "CubeFace Environment");
+  return spec;
+}
+
+}  // namespace
+
+void write_image(const std::string& path, int width, int height, const std::vector<float>& data,
+                 const WriteOptions& options) {
+  auto out = OIIO::ImageOutput::create(path);
+  if (!out) throw std::runtime_error("cannot create a writer for " + path);
+  OIIO::ImageSpec spec = make_spec(width, height, options);
+  for (int c = 0; c < spec.nchannels; ++c) {
     if (options.channels[static_cast<std::size_t>(c)] == "A") spec.alpha_channel = c;
   }
   if (options.tile > 0) {
     spec.tile_width = options.tile;
     spec.tile_height = options.tile;
   }
-  spec.attribute("compression", options.compression);
-  if (options.envmap == "latlong") spec.attribute("textureformat", "LatLong Environment");
-  if (options.envmap == "cube") spec.attribute("textureformat", "CubeFace Environment");
   if (!out->open(path, spec) ||
       !out->write_image(OIIO::TypeFloat, data.data()) || !out->close()) {
     throw std::runtime_error("writing " + path + ": " + out->geterror());
@@ -64,12 +74,7 @@ void write_image_rows(const std::string& path, int width, int height,
   auto out = OIIO::ImageOutput::create(path);
   if (!out) throw std::runtime_error("cannot create a writer for " + path);
   const int nch = static_cast<int>(options.channels.size());
-  OIIO::ImageSpec spec(width, height, nch, options.half ? OIIO::TypeHalf : OIIO::TypeFloat);
-  spec.channelnames = options.channels;
-  spec.alpha_channel = -1;
-  spec.attribute("compression", options.compression);
-  if (options.envmap == "latlong") spec.attribute("textureformat", "LatLong Environment");
-  if (options.envmap == "cube") spec.attribute("textureformat", "CubeFace Environment");
+  const OIIO::ImageSpec spec = make_spec(width, height, options);
   if (!out->open(path, spec)) throw std::runtime_error("writing " + path + ": " + out->geterror());
   std::vector<float> row(static_cast<std::size_t>(width) * static_cast<std::size_t>(nch));
   for (int y = 0; y < height; ++y) {

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "support/temp_dir.h"
 
+#include <fstream>
+#include <iterator>
 #include <stdexcept>
 #include <system_error>
 
@@ -27,6 +29,17 @@ std::vector<std::string> TempDir::entries() const {
     names.push_back(e.path().filename().string());
   }
   return names;
+}
+
+std::map<std::string, std::string> snapshot(const std::filesystem::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
+    if (!e.is_regular_file()) continue;
+    std::ifstream in(e.path(), std::ios::binary);
+    files[std::filesystem::relative(e.path(), dir).string()] =
+        std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  return files;
 }
 
 }  // namespace shbake::test

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -22,5 +23,9 @@ class TempDir {
  private:
   std::filesystem::path path_;
 };
+
+/// Every regular file below `dir` (recursively) with its bytes, by path relative to `dir`:
+/// to check that a failed or repeated run left files exactly as they were.
+std::map<std::string, std::string> snapshot(const std::filesystem::path& dir);
 
 }  // namespace shbake::test
