@@ -30,10 +30,13 @@ constexpr int kWidth = 64;
 constexpr int kHeight = 32;
 // Peak resident memory differs between two runs of the same work: glibc gives each thread
 // its own malloc arena and how much of it is touched varies (measured: 15.2 to 16.3 MiB over
-// identical runs of this scene). 2 MiB covers that and is far below what keeping per-item
-// data would add: one item's map is 24 KiB of floats, so keeping the maps of 200 items
-// alone would add 4.7 MiB.
+// identical runs of this scene); under AddressSanitizer the peak is about 490 MiB and
+// varies by a few MiB with the order in which freed blocks leave its quarantine. The slack,
+// 2 MiB plus 1 % of the first peak, is 2.2 MiB in a plain build: half of what keeping each
+// item's map (24 KiB of floats) for 200 items would add. Under AddressSanitizer it is 7 MiB,
+// and LeakSanitizer, not the peak, is the check for memory kept.
 constexpr long kRssSlackKib = 2048;
+constexpr double kRssSlackFraction = 0.01;
 // A run of 200 tiny items takes about a second; the limit turns a hang into a failure.
 constexpr double kRunLimitSeconds = 300.0;
 
@@ -121,7 +124,8 @@ TEST_CASE("200 environments baked twice with 2 threads: same bytes, no growth in
   const auto peak2 = second.report.at("peak_memory_bytes").get<long long>();
   INFO("peak memory: first " << peak1 / 1024 << " KiB, second " << peak2 / 1024 << " KiB");
   CHECK(peak1 > 0);
-  CHECK(peak2 <= peak1 + kRssSlackKib * 1024);
+  CHECK(static_cast<double>(peak2) <=
+        static_cast<double>(peak1) * (1.0 + kRssSlackFraction) + static_cast<double>(kRssSlackKib) * 1024.0);
 }
 
 TEST_CASE("a run report's peak memory is shbake's own, not that of the process that started it",
