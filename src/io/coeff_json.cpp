@@ -163,7 +163,7 @@ CoeffDocument parse_checked(std::string_view text, const std::string& name) {
   Json j;
   try {
     j = Json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
     bad(name, std::string("not valid JSON (") + e.what() + ")");
   }
   if (!j.is_object()) bad(name, "expected a JSON object");

@@ -158,7 +158,7 @@ IrradianceDocument parse_irradiance_checked(std::string_view text, const std::st
   Json j;
   try {
     j = Json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
     bad_irradiance(name, std::string("not valid JSON (") + e.what() + ")");
   }
   if (!j.is_object()) bad_irradiance(name, "expected a JSON object");

@@ -208,7 +208,7 @@ ManifestDocument parse_manifest(std::string_view text, const std::string& name,
   Json j;
   try {
     j = Json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
     throw Error(ErrorKind::invalid_input,
                 name + ": reading the manifest: not valid JSON (" + e.what() + ")");
   }

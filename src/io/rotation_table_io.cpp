@@ -172,7 +172,7 @@ std::vector<RotationListEntry> parse_rotation_list(std::string_view text, const 
   Json j;
   try {
     j = Json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
     bad_list(name, std::string("not valid JSON (") + e.what() + ")");
   }
   if (!j.is_object()) bad_list(name, "expected a JSON object");

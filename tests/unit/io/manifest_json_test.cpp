@@ -78,6 +78,16 @@ TEST_CASE("parse_manifest reads every field the schema describes", "[io][manifes
   CHECK(!e.settings.layout);  // taken from defaults by the plan, not here
 }
 
+TEST_CASE("JSON numbers beyond double's range are invalid input in every JSON reader, not a crash",
+          "[io][manifest][json]") {
+  // nlohmann-json reports them as out_of_range, not parse_error; the readers caught only
+  // the latter, so the exception escaped (fuzz/regressions/fuzz_json/json-number-overflow).
+  const std::string text = R"({"format": "shbake.manifest", "schema_version": 1, "output": 777777E77777})";
+  CHECK_THROWS_WITH(io::parse_manifest(text, "scene.json"),
+                    Catch::StartsWith("scene.json: reading the manifest: not valid JSON"));
+  CHECK_THROWS_AS(io::parse_manifest(text, "scene.json"), shbake::Error);
+}
+
 TEST_CASE("parse_manifest with allow_outside accepts an output folder outside the manifest's folder only",
           "[io][manifest]") {
   io::ManifestParseOptions outside;
