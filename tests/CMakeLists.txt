@@ -104,7 +104,8 @@ set(SHBAKE_TEST_SOURCES
 # irradiance reference, verify, BRDF textures, SH windowing), the strip queue that
 # overlaps decoding with projection, and CLI runs with --threads, signals and bakes.
 # SHBAKE_TEST_SUBSET=threads builds only these (the tsan preset: ThreadSanitizer slows
-# everything down 5-15x, and the rest of the suite starts no thread of its own).
+# everything down 5-15x; the other tests run the same threaded code less directly and are
+# covered under ASan+UBSan).
 set(SHBAKE_THREAD_TEST_SOURCES
   unit/core/parallel_test.cpp
   unit/core/cancel_test.cpp
