@@ -28,9 +28,9 @@
 // Arithmetic: double throughout; each float texel is converted once (exactly); sums and
 // products are IEEE double operations in a fixed order: units are summed into 8
 // interleaved partial sums (unit u into partial u mod 8, in increasing u), added in a
-// fixed tree at the end of each row. No product is fused into a sum (the build uses
-// -ffp-contract=off); the AVX builds issue some additions as the fused multiply-add
-// x * 1 + y, which rounds exactly like x + y.
+// fixed tree at the end of each row. Each table product is added to its partial sum by an
+// explicit fused multiply-add (one rounding; std::fma in the baseline build, so every
+// build gives the same bits); the compiler fuses nothing on its own (-ffp-contract=off).
 //
 // SIMD: the unit loop (latlong_rows_units.inc) is written with GCC vector extensions and
 // compiled three times: AVX-512F+VL (vectors of 8 doubles), AVX2+FMA (4) and the x86-64

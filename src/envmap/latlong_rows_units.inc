@@ -29,27 +29,30 @@ typedef double VD __attribute__((vector_size(16)));
 #endif
 constexpr int kSlices = kLanes / kN;
 
-// out = x + y and out = x - y: one IEEE double addition each. The AVX copies issue them
-// as the fused multiply-adds x * 1 + y and x * 1 - y, which round the exact result once,
-// as the addition does, so the bits are the same; they run on the multiply-add pipes,
-// which the loop leaves partly idle while its additions queue on the add pipes (AMD
-// Zen 4 has separate pipes for each; measured: 3 to 6 % less time at lmax 2 to 4).
-[[gnu::always_inline]] inline void add_fma_unit(const VD& x, const VD& y, VD& out) noexcept {
+// acc = x * y + acc rounded once (a fused multiply-add) on every lane: the AVX copies
+// with their FMA instructions, the baseline with std::fma (correctly rounded everywhere,
+// the hardware instruction where the CPU has one), so all copies give the same bits.
+// Against a separate multiply and add: one instruction instead of two in the loop's
+// busiest part, and one rounding fewer. The cost is in the baseline build on x86-64,
+// where SSE2 has no fused multiply-add: there std::fma is a call into libm and the loop
+// runs about 7 times slower (61 against 433 Mtexel/s at lmax 4); it is picked only on
+// CPUs without AVX2 and FMA (x86 from before 2013). AArch64 has the instruction.
+[[gnu::always_inline]] inline void fma_unit(const VD& x, const VD& y, VD& acc) noexcept {
 #if SHBAKE_UNITS_ISA == 2
-  out = _mm512_fmadd_pd(x, _mm512_set1_pd(1.0), y);
+  acc = _mm512_fmadd_pd(x, y, acc);
 #elif SHBAKE_UNITS_ISA == 1
-  out = _mm256_fmadd_pd(x, _mm256_set1_pd(1.0), y);
+  acc = _mm256_fmadd_pd(x, y, acc);
 #else
-  out = x + y;
+  acc = VD{std::fma(x[0], y[0], acc[0]), std::fma(x[1], y[1], acc[1])};
 #endif
 }
-[[gnu::always_inline]] inline void sub_fma_unit(const VD& x, const VD& y, VD& out) noexcept {
+
+// The same for the 8 lanes of the staged tail.
+[[gnu::always_inline]] inline void fma_lanes(const V8d& x, const V8d& y, V8d& acc) noexcept {
 #if SHBAKE_UNITS_ISA == 2
-  out = _mm512_fmsub_pd(x, _mm512_set1_pd(1.0), y);
-#elif SHBAKE_UNITS_ISA == 1
-  out = _mm256_fmsub_pd(x, _mm256_set1_pd(1.0), y);
+  acc = _mm512_fmadd_pd(x, y, acc);
 #else
-  out = x - y;
+  for (int j = 0; j < kLanes; ++j) acc[j] = std::fma(x[j], y[j], acc[j]);
 #endif
 }
 
@@ -149,8 +152,8 @@ template <int L>
       const int odd = m % 2;
 #pragma GCC unroll 3
       for (int ch = 0; ch < 3; ++ch) {
-        acc[2 * m - 1][ch] += in[odd][ch] * tc;
-        acc[2 * m][ch] += in[2 + odd][ch] * ts;
+        fma_lanes(in[odd][ch], tc, acc[2 * m - 1][ch]);
+        fma_lanes(in[2 + odd][ch], ts, acc[2 * m][ch]);
       }
     }
   }
@@ -158,10 +161,14 @@ template <int L>
 }
 
 // One channel of kN units of R rows (a[r], b[r], c[r], d[r] the texels of row r): per
-// row the combinations of SHBAKE_UNIT_COMBOS (the same additions in the same order; three
-// of them and the m = 0 term go to the multiply-add pipes), then their terms with the
-// tables of these units, each table vector loaded once for all R rows. Row r's
-// operations and their order do not depend on R.
+// row the combinations of SHBAKE_UNIT_COMBOS (the staged tail's additions, in the same
+// order), then their terms with the tables of these units by fused multiply-adds, each
+// table vector loaded once for all R rows. Row r's operations and their order do not
+// depend on R. Earlier builds multiplied and added separately and issued some of these
+// additions as x * 1 + y on the multiply-add pipes to balance the two; with the products
+// fused, plain additions are faster (AVX-512, one thread, 4096x2048 at lmax 4, three runs
+// each: 878 to 914 Mtexel/s against 844 to 902 with the additions on the multiply-add
+// pipes and 827 to 870 before the products were fused).
 template <int L, std::size_t R>
 [[gnu::always_inline]] inline void add_terms(const VD (&a)[R], const VD (&b)[R],
                                              const VD (&c)[R], const VD (&d)[R],
@@ -169,16 +176,12 @@ template <int L, std::size_t R>
   VD ce[R], co[R], se[R], so[R];
 #pragma GCC unroll 2
   for (std::size_t r = 0; r < R; ++r) {
-    VD p1, p2, d1, d2;
-    add_fma_unit(a[r], b[r], p1);
-    p2 = c[r] + d[r];
-    sub_fma_unit(a[r], b[r], d1);
-    d2 = d[r] - c[r];
-    ce[r] = p1 + p2;
-    sub_fma_unit(p1, p2, co[r]);
-    se[r] = d1 + d2;
-    so[r] = d1 - d2;
-    add_fma_unit(acc[r][0], ce[r], acc[r][0]);
+    SHBAKE_UNIT_COMBOS(VD, a[r], b[r], c[r], d[r], e_cos, o_cos, e_sin, o_sin);
+    ce[r] = e_cos;
+    co[r] = o_cos;
+    se[r] = e_sin;
+    so[r] = o_sin;
+    acc[r][0] += e_cos;
   }
 #pragma GCC unroll 8
   for (int m = 1; m <= L; ++m) {
@@ -187,8 +190,8 @@ template <int L, std::size_t R>
     std::memcpy(&ts, tables + (2 * m - 1) * kGroup, sizeof ts);
 #pragma GCC unroll 2
     for (std::size_t r = 0; r < R; ++r) {
-      acc[r][2 * m - 1] += (m % 2 ? co[r] : ce[r]) * tc;
-      acc[r][2 * m] += (m % 2 ? so[r] : se[r]) * ts;
+      fma_unit(m % 2 ? co[r] : ce[r], tc, acc[r][2 * m - 1]);
+      fma_unit(m % 2 ? so[r] : se[r], ts, acc[r][2 * m]);
     }
   }
 }
