@@ -273,7 +273,12 @@ template <int L, int CH, bool Q, std::size_t R>
 // +6% at lmax 3 and 4 (3% less from L2 at lmax 4); forming cos and sin of 3 phi and 4 phi
 // in registers from the m = 1, 2 tables instead of loading them, 8 to 24% more at lmax 3
 // and 4 in the quietest run (mixed in noisier ones); blocks of 2 or 8 groups instead of
-// 4, -2 to +5% at lmax 2 to 4.
+// 4, -2 to +5% at lmax 2 to 4. Also slower (quiet machine, two runs each): taking each
+// block by phases of the interleaved floats instead of by channels (lane j of phase K =
+// float 8 K + j of 8 units: the forward texels need no shuffle, the reversed two instead
+// of six per channel, a third of the texel loads, the same sums bit for bit) with the
+// tables spread to the floats (three times as large, 192 KiB per 4096-wide row at lmax 4,
+// read from L2): 8 to 10% less throughput at lmax 2 to 4.
 template <int L, bool Q, std::size_t R>
 [[gnu::always_inline]] inline void fused_groups(const UnitArgs& u, int end) noexcept {
   for (int g0 = 0; g0 < end; g0 += kBlock * kGroup) {
