@@ -158,6 +158,11 @@ if(SHBAKE_SANITIZE)
   target_compile_options(shbake_tests PRIVATE -O1)
 endif()
 add_dependencies(shbake_tests shbake)
+# Catch2 and nlohmann/json are parsed once for all test files (precompiled), not once per
+# file. support/main.cpp defines CATCH_CONFIG_MAIN before it includes Catch2, so it is
+# compiled without the precompiled header.
+target_precompile_headers(shbake_tests PRIVATE <catch2/catch.hpp> <nlohmann/json.hpp>)
+set_source_files_properties(support/main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 
 # A developer's own $OCIO must not change what the tests see; tests that want it set it.
 # -w NoTests: a test whose name ctest split (CMake lists split at ';') matches nothing and
