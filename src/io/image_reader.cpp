@@ -44,12 +44,13 @@ FileKind sniff(const std::string& path) {
 
 // The source and the decoder's name (ImageHeader::decoder).
 std::pair<std::unique_ptr<ImageSource>, std::string> open_source(const std::string& path,
-                                                                 Decoder decoder) {
+                                                                 const ReadOptions& options) {
+  const Decoder decoder = options.decoder;
   std::unique_ptr<ImageSource> source;
   std::string name;
   const FileKind kind = sniff(path);
   // Before any decoder: OpenEXR (also inside OpenImageIO) allocates what attributes declare.
-  if (kind == FileKind::openexr) check_exr_attribute_sizes(path);
+  if (kind == FileKind::openexr) check_exr_attribute_sizes(path, options.max_pixels);
   if (decoder != Decoder::openimageio) {
     switch (kind) {
       case FileKind::openexr:
@@ -187,7 +188,7 @@ ImageReader::ImageReader(const std::string& path, const ReadOptions& options)
   s.path = path;
   check_readable(path);
   std::string decoder;
-  std::tie(s.source, decoder) = open_source(path, options.decoder);
+  std::tie(s.source, decoder) = open_source(path, options);
   const std::vector<SourcePart>& parts = s.source->parts();
   const int count = static_cast<int>(parts.size());
   std::vector<std::string> part_names;

@@ -4,7 +4,8 @@
 // file (found by patching the size field of the standard "compression" attribute, located
 // by its bytes, not by the scanner), and leaves other damage to OpenEXR. The fuzzing input
 // that found the problem (an attribute declaring 1.6 GB in a 345-byte file) is refused
-// before OpenEXR allocates anything.
+// before OpenEXR allocates anything, and so are two later ones whose over-long names made
+// OpenEXR read a size field that a looser scan skipped.
 #include <catch2/catch.hpp>
 
 #include <ImfChannelList.h>
@@ -145,4 +146,50 @@ TEST_CASE("the fuzzing input with a 1.6 GB attribute in 345 bytes is refused bef
     CHECK(e.kind() == shbake::ErrorKind::invalid_input);
     CHECK_THAT(std::string(e.what()), Catch::Contains("attribute 'Software' of header 0 declares 1634692198 bytes"));
   }
+}
+
+TEST_CASE("fuzzing inputs that made OpenEXR allocate up to 1.9 GB are refused at that very attribute", "[io][exr]") {
+  // fuzz/regressions/fuzz_image/, found by CI's fuzzing. The sizes are those libFuzzer's
+  // malloc limit caught OpenEXR allocating for an opaque attribute. The scan used to skip
+  // every value by its declared size; OpenEXR reads a known type's value by the type (a
+  // channel list to its empty name, a box2i as 16 bytes), so the two walks parted and
+  // OpenEXR reached a size field the scan never saw. Finding the same field shows that the
+  // scan now walks as OpenEXR does.
+  struct Case {
+    std::string file;
+    std::string declared;
+  };
+  for (const Case& c : {Case{"exr-long-name-declares-1.9GB", "1868759040"}, Case{"exr-long-name-declares-1GB", "1006632960"},
+                        Case{"exr-declares-402MB", "402718464"}, Case{"exr-declares-1.8GB", "1818361856"}}) {
+    INFO(c.file);
+    const std::string path = t::source_dir() + "/fuzz/regressions/fuzz_image/" + c.file;
+    REQUIRE(fs::file_size(path) < 1024);
+    try {
+      shbake::io::ImageReader reader(path, {});
+      FAIL("the file was accepted");
+    } catch (const shbake::Error& e) {
+      CHECK(e.kind() == shbake::ErrorKind::invalid_input);
+      CHECK_THAT(std::string(e.what()), Catch::Contains("reading header: not a readable OpenEXR file") &&
+                                            Catch::Contains("declares " + c.declared + " bytes"));
+    }
+  }
+}
+
+TEST_CASE("an EXR whose tiles exceed --max-pixels is refused before OpenEXR allocates a tile", "[io][exr]") {
+  // fuzz/regressions/fuzz_image/exr-tile-1.6GB, found by fuzzing: a 2x2 image in tiles of
+  // 16384 x 16384 (its tiledesc bytes read 9, 16384, 16384: size, x, y), for which OpenEXR
+  // allocated 1.6 GB of tile buffers when the file was opened, before --max-pixels.
+  const std::string path = t::source_dir() + "/fuzz/regressions/fuzz_image/exr-tile-1.6GB";
+  shbake::io::ReadOptions options;
+  options.max_pixels = 65536;
+  try {
+    shbake::io::ImageReader reader(path, options);
+    FAIL("the file was accepted");
+  } catch (const shbake::Error& e) {
+    CHECK(e.kind() == shbake::ErrorKind::limit);
+    CHECK_THAT(std::string(e.what()),
+               Catch::Contains("tiles of 16384x16384 are 268435456 pixels each, more than --max-pixels 65536"));
+  }
+  // The same limit as the image's own: a file within it in both respects is not refused.
+  CHECK_NOTHROW(check_exr_attribute_sizes(path, std::int64_t{1} << 28));
 }
