@@ -6,13 +6,16 @@
 // much address space (and, under AddressSanitizer, 200 MB of shadow written and seconds of
 // time). This walks the attribute list of every header (file layout: magic, version
 // field, then per header name\0 type\0 int32 size, value..., ending in \0; multi-part files
-// have several headers ending in an empty one) and refuses a declared size larger than the
-// rest of the file, and a name longer than 31 bytes in a file without the long-names flag
-// (version bit 10): OpenEXR reads such a name only in part and the rest as what follows,
-// so the walk would no longer see the size fields OpenEXR reads (fuzzing found two files
-// of under 1 KB that made OpenEXR allocate 1 and 1.9 GB that way; writers set the flag for
-// longer names). It refuses nothing else: any other irregularity ends the walk and is
-// left to OpenEXR to report.
+// have several headers ending in an empty one) the way Imf::Header::readFrom does: names
+// of up to 255 bytes; a value of a type OpenEXR knows read as that type reads it (a
+// channel list up to its empty name, box2i as 16 bytes, ..., whatever its declared size
+// says), any other by its declared size. It refuses a declared size larger than the rest of
+// the file, a preview or stringvector whose lengths (allocated before they are read) exceed
+// it, and a data window or tile of more than max_pixels pixels (OpenEXR sizes its line and
+// tile buffers by them when the file is opened). Fuzzing found files of under 1 KB that made
+// OpenEXR allocate 0.4 to 1.9 GB in each of these ways while a looser walk (every value
+// skipped by its declared size) saw nothing. It refuses nothing else: any other
+// irregularity ends the walk and is left to OpenEXR to report.
 #pragma once
 
 #include <cstdint>

@@ -4,8 +4,8 @@
 // file (found by patching the size field of the standard "compression" attribute, located
 // by its bytes, not by the scanner), and leaves other damage to OpenEXR. The fuzzing input
 // that found the problem (an attribute declaring 1.6 GB in a 345-byte file) is refused
-// before OpenEXR allocates anything, and so are two later ones whose over-long names made
-// OpenEXR read a size field that a looser scan skipped.
+// before OpenEXR allocates anything, and so are later ones that a walk skipping every
+// value by its declared size let through (the sizes OpenEXR allocated are asserted).
 #include <catch2/catch.hpp>
 
 #include <ImfChannelList.h>
@@ -149,8 +149,8 @@ TEST_CASE("the fuzzing input with a 1.6 GB attribute in 345 bytes is refused bef
 }
 
 TEST_CASE("fuzzing inputs that made OpenEXR allocate up to 1.9 GB are refused at that very attribute", "[io][exr]") {
-  // fuzz/regressions/fuzz_image/, found by CI's fuzzing. The sizes are those libFuzzer's
-  // malloc limit caught OpenEXR allocating for an opaque attribute. The scan used to skip
+  // fuzz/regressions/fuzz_image/, found by fuzzing (the first by CI). The sizes are libFuzzer's:
+  // its malloc limit caught OpenEXR allocating them for an opaque attribute. The scan skipped
   // every value by its declared size; OpenEXR reads a known type's value by the type (a
   // channel list to its empty name, a box2i as 16 bytes), so the two walks parted and
   // OpenEXR reached a size field the scan never saw. Finding the same field shows that the
@@ -159,7 +159,7 @@ TEST_CASE("fuzzing inputs that made OpenEXR allocate up to 1.9 GB are refused at
     std::string file;
     std::string declared;
   };
-  for (const Case& c : {Case{"exr-long-name-declares-1.9GB", "1868759040"}, Case{"exr-long-name-declares-1GB", "1006632960"},
+  for (const Case& c : {Case{"exr-walk-declares-1.9GB", "1868759040"}, Case{"exr-walk-declares-1GB", "1006632960"},
                         Case{"exr-declares-402MB", "402718464"}, Case{"exr-declares-1.8GB", "1818361856"}}) {
     INFO(c.file);
     const std::string path = t::source_dir() + "/fuzz/regressions/fuzz_image/" + c.file;
