@@ -9,8 +9,7 @@
 extern "C" __attribute__((visibility("default"))) const shbake::io::OiioModuleApi*
 shbake_oiio_module() {
   // OpenImageIO and the OpenEXR inside it decode and encode on the calling thread: no
-  // thread pool of their own, whose workers would ignore --threads and outlive the run
-  // (LeakSanitizer's exit-time check once crashed stopping them under CI).
+  // thread pool of their own, whose workers would ignore --threads and outlive the run.
   static const bool single_threaded = [] {
     OIIO::attribute("threads", 1);
     OIIO::attribute("exr_threads", -1);

@@ -7,7 +7,10 @@
 
 #include "core/error.h"
 #include "io/bake_record.h"
+#include "io/coeff_json.h"
+#include "io/irradiance_json.h"
 #include "io/manifest_json.h"
+#include "io/rotation_table_io.h"
 #include "support/schema.h"
 
 namespace io = shbake::io;
@@ -86,6 +89,11 @@ TEST_CASE("JSON numbers beyond double's range are invalid input in every JSON re
   CHECK_THROWS_WITH(io::parse_manifest(text, "scene.json"),
                     Catch::StartsWith("scene.json: reading the manifest: not valid JSON"));
   CHECK_THROWS_AS(io::parse_manifest(text, "scene.json"), shbake::Error);
+  // The other three readers that parse JSON text.
+  const std::string number = R"({"lmax": 777777E77777})";
+  CHECK_THROWS_WITH(io::parse_coeff_json(number, "c.json"), Catch::Contains("not valid JSON"));
+  CHECK_THROWS_WITH(io::parse_irradiance_json(number, "i.json"), Catch::Contains("not valid JSON"));
+  CHECK_THROWS_WITH(io::parse_rotation_list(number, "r.json"), Catch::Contains("not valid JSON"));
 }
 
 TEST_CASE("parse_manifest with allow_outside accepts an output folder outside the manifest's folder only",
