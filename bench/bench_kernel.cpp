@@ -23,17 +23,25 @@
 // to the 1-thread run. Peak RSS is the process's high-water mark so far (it includes the
 // buffer itself).
 //
-// Usage: bench_kernel [--markdown] [--quick]
+// The buffer is allocated as the tool allocates its strip buffers (core/buffer.h: cache-line
+// aligned, advised transparent huge pages), or with --pages normal as a plain std::vector
+// (16-byte aligned, 4 KiB pages); the line after the table says how much of each buffer
+// the system put on huge pages.
+//
+// Usage: bench_kernel [--markdown] [--quick] [--pages huge|normal]
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
+#include <fstream>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "bench_util.h"
+#include "core/buffer.h"
 #include "core/parallel.h"
 #include "envmap/latlong.h"
 #include "envmap/latlong_rows.h"
@@ -119,7 +127,7 @@ std::vector<SumVariant> sum_variants() {
 }
 
 // The streaming sum over `parts` contiguous parts on exec's threads, added in part order.
-double stream_sum(const std::vector<float>& buf, SumFn fn, const Exec& exec) {
+double stream_sum(std::span<const float> buf, SumFn fn, const Exec& exec) {
   constexpr std::size_t kParts = 64;
   std::vector<double> part(kParts, 0.0);
   const std::size_t n = buf.size();
@@ -132,9 +140,34 @@ double stream_sum(const std::vector<float>& buf, SumFn fn, const Exec& exec) {
   return s;
 }
 
+// The map's storage: huge-page advised (as the tool's strip buffers) or plain pages.
+enum class Pages { huge, normal };
+struct MapBuffer {
+  Buffer<float> huge;
+  std::vector<float> normal;
+  std::span<float> rgb;
+};
+
+// Kilobytes of the process's anonymous memory on transparent huge pages, or -1.
+long anon_huge_kib() {
+  std::ifstream rollup("/proc/self/smaps_rollup");
+  for (std::string line; std::getline(rollup, line);) {
+    if (line.rfind("AnonHugePages:", 0) == 0) return std::stol(line.substr(14));
+  }
+  return -1;
+}
+
 // Deterministic content: a smooth sky, noise and a small bright sun (values 0 .. ~5e4).
-std::vector<float> make_map(int w, int h) {
-  std::vector<float> rgb(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 3);
+void make_map(int w, int h, Pages pages, MapBuffer& buf) {
+  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 3;
+  if (pages == Pages::huge) {
+    buf.huge.assign(n, 0.0f);
+    buf.rgb = buf.huge;
+  } else {
+    buf.normal.assign(n, 0.0f);
+    buf.rgb = buf.normal;
+  }
+  const std::span<float> rgb = buf.rgb;
   std::uint32_t state = 12345u;
   for (int y = 0; y < h; ++y) {
     const double sky = 0.5 + 0.5 * std::cos(3.14159265358979 * (y + 0.5) / h);
@@ -151,10 +184,9 @@ std::vector<float> make_map(int w, int h) {
       if (dx * dx + dy * dy < 9) rgb[t] = rgb[t + 1] = rgb[t + 2] = 5e4f;
     }
   }
-  return rgb;
 }
 
-sh::ShCoeffs project(const std::vector<float>& rgb, int w, int h, int lmax, int threads,
+sh::ShCoeffs project(std::span<const float> rgb, int w, int h, int lmax, int threads,
                      envmap::ProjectKernel kernel, std::string* name = nullptr) {
   const envmap::LatLongLayout layout(w, h);
   envmap::ProjectOptions opt;
@@ -209,9 +241,19 @@ bool bitwise_equal(const sh::ShCoeffs& a, const sh::ShCoeffs& b) {
 
 int main(int argc, char** argv) {
   bool markdown = false, quick = false;
+  Pages pages = Pages::huge;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--markdown") == 0) markdown = true;
     if (std::strcmp(argv[i], "--quick") == 0) quick = true;
+    if (std::strcmp(argv[i], "--pages") == 0 && i + 1 < argc) {
+      ++i;
+      if (std::strcmp(argv[i], "normal") == 0) {
+        pages = Pages::normal;
+      } else if (std::strcmp(argv[i], "huge") != 0) {
+        std::fprintf(stderr, "bench_kernel: --pages takes huge or normal, not %s\n", argv[i]);
+        return 2;
+      }
+    }
   }
   const int repeats = quick ? 3 : 9;
   const int all = resolve_threads(Exec{});
@@ -222,12 +264,20 @@ int main(int argc, char** argv) {
 
   bench::Table table({"map", "threads", "kernel", "lmax", "time s", "CPU/wall", "Mtexel/s",
                       "GB/s", "ratio to stream", "max error", "= 1 thread", "peak RSS MiB"});
-  std::vector<std::string> ratios;
+  std::vector<std::string> ratios, page_notes;
   for (auto [w, h] : sizes) {
-    const std::vector<float> rgb = make_map(w, h);
+    MapBuffer buffer;
+    const long huge_before = anon_huge_kib();
+    make_map(w, h, pages, buffer);
+    const std::span<const float> rgb = buffer.rgb;
+    const long huge_after = anon_huge_kib();
     const double texels = static_cast<double>(w) * h;
     const double bytes = static_cast<double>(rgb.size() * sizeof(float));
     const std::string map = std::to_string(w) + "x" + std::to_string(h);
+    page_notes.push_back(map + ": " +
+                         (huge_before < 0 ? std::string("unknown")
+                                          : fmt(static_cast<double>(huge_after - huge_before) / 1024.0, 0)) +
+                         " of " + fmt(bytes / 1048576.0, 0) + " MiB");
     std::vector<sh::ShCoeffs> reference, one_thread;
     std::vector<Timing> reference_time;
     for (int lmax = 0; lmax <= envmap::kMaxRowKernelLmax; ++lmax) {
@@ -316,6 +366,9 @@ int main(int argc, char** argv) {
     }
   }
   table.print(markdown);
+  std::printf("\nbuffer pages: %s; on transparent huge pages: ",
+              pages == Pages::huge ? "huge (advised MADV_HUGEPAGE)" : "normal (4 KiB)");
+  for (std::size_t i = 0; i < page_notes.size(); ++i) std::printf("%s%s", i ? "; " : "", page_notes[i].c_str());
   std::printf("\nrow kernel throughput / streaming sum, %d threads: ", all);
   for (std::size_t i = 0; i < ratios.size(); ++i) std::printf("%s%s", i ? "; " : "", ratios[i].c_str());
   std::printf("\n");

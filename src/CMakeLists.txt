@@ -10,6 +10,7 @@ add_library(shbake_core STATIC
   core/colorimetry.cpp
   core/error.cpp
   core/gauss_legendre.cpp
+  core/buffer.cpp
   core/parallel.cpp
   core/rotation.cpp
   core/sha256.cpp

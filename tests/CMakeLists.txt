@@ -25,6 +25,7 @@ set(SHBAKE_TEST_SOURCES
   unit/core/cancel_test.cpp
   unit/core/colorimetry_test.cpp
   unit/core/gauss_legendre_test.cpp
+  unit/core/buffer_test.cpp
   unit/core/parallel_test.cpp
   unit/core/rotation_test.cpp
   unit/core/sha256_test.cpp

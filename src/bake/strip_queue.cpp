@@ -8,6 +8,8 @@
 #include <mutex>
 #include <thread>
 
+#include "core/buffer.h"
+
 namespace shbake::bake {
 namespace {
 
@@ -28,7 +30,7 @@ struct StripQueue::State {
   std::vector<StripDesc> strips;
   bool background;
   std::size_t ring;
-  std::vector<std::vector<float>> buffers;
+  std::vector<Buffer<float>> buffers;  // core/buffer.h: aligned, huge pages for the row kernel
 
   std::mutex mutex;
   std::condition_variable reader_wait;
@@ -45,7 +47,7 @@ struct StripQueue::State {
   std::span<float> decode(std::size_t i) {
     const StripDesc& s = strips[i];
     io::ImageReader& r = *readers[s.file];
-    std::vector<float>& buf = buffers[i % ring];
+    Buffer<float>& buf = buffers[i % ring];
     buf.resize(std::size_t{3} * static_cast<std::size_t>(r.header().width) *
                static_cast<std::size_t>(s.y1 - s.y0));
     r.read_rgb_rows(s.y0, s.y1, buf);

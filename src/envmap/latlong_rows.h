@@ -46,6 +46,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/buffer.h"
 #include "core/mat3.h"
 #include "sh/basis.h"
 #include "sh/rotation.h"
@@ -70,8 +71,8 @@ class LatLongRowKernel {
  public:
   /// Scratch space for one thread; reusable across rows.
   struct Scratch {
-    std::vector<double> stage;     // unit combinations of one block of units
-    std::vector<double> sums;      // 8 partial sums per (Fourier term, channel), 2 rows
+    Buffer<double> stage;          // unit combinations of one block of units
+    Buffer<double> sums;           // 8 partial sums per (Fourier term, channel), 2 rows
     std::vector<double> legendre;  // the row's basis values at azimuth 0
   };
 
@@ -131,7 +132,9 @@ class LatLongRowKernel {
   bool identity_frame_ = false;
   UnitLoop loop_;
   int isa_;                     // index into the names of isa_name()
-  std::vector<double> tables_;  // cos(m phi), sin(m phi) for m = 1..lmax, per unit
+  // cos(m phi), sin(m phi) for m = 1..lmax, per unit; cache-line aligned, as the unit loop
+  // reads them in whole 64-byte vectors (core/buffer.h).
+  Buffer<double> tables_;
 };
 
 }  // namespace shbake::envmap
