@@ -38,7 +38,7 @@ namespace {
 constexpr int kLanes = 8;   // partial sums per (k, channel): the vector width in doubles
 constexpr int kGroup = 16;  // units per step of the vector loop; also the staged tail's size
 constexpr int kCombos = 4;  // Ce, Co, Se, So (see SHBAKE_UNIT_COMBOS)
-constexpr int kBlock = 4;   // groups per block of the vector loop (its data stays in L1)
+constexpr int kBlock = 2;   // groups per block of the vector loop (its data stays in L1)
 template <int L>
 constexpr std::size_t kTerms = 2 * L + 1;  // Fourier terms k of lmax L
 

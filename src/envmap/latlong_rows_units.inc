@@ -272,13 +272,21 @@ template <int L, int CH, bool Q, std::size_t R>
 // products, half the table loads), 27 to 35% more time at lmax 0 to 2 and within -1 to
 // +6% at lmax 3 and 4 (3% less from L2 at lmax 4); forming cos and sin of 3 phi and 4 phi
 // in registers from the m = 1, 2 tables instead of loading them, 8 to 24% more at lmax 3
-// and 4 in the quietest run (mixed in noisier ones); blocks of 2 or 8 groups instead of
-// 4, -2 to +5% at lmax 2 to 4. Also slower (quiet machine, two runs each): taking each
-// block by phases of the interleaved floats instead of by channels (lane j of phase K =
-// float 8 K + j of 8 units: the forward texels need no shuffle, the reversed two instead
-// of six per channel, a third of the texel loads, the same sums bit for bit) with the
-// tables spread to the floats (three times as large, 192 KiB per 4096-wide row at lmax 4,
-// read from L2): 8 to 10% less throughput at lmax 2 to 4.
+// and 4 in the quietest run (mixed in noisier ones). Blocks of 2 groups (kBlock) rather
+// than 4 or 8: once the tables were cache-line aligned (core/buffer.h) and the map on huge
+// pages, the kernel from memory with two threads ran 15 to 20% faster at lmax 3 and 4
+// with blocks of 2 than of 4 (bench_kernel, three runs each, alternating; the same within
+// noise at lmax 0 to 2, and 2 to 4% slower from L2 on one thread); blocks of 8 were slower
+// still, and blocks of 1 no better than 2. Prefetching the next block's four streams into
+// L1 on top (prefetcht0) was no better. Also slower (quiet machine, two runs each):
+// taking each block by phases of the interleaved floats instead of by channels (lane j of
+// phase K = float 8 K + j of 8 units: the forward texels need no shuffle, the reversed
+// two instead of six per channel, a third of the texel loads, the same sums bit for bit)
+// with the tables spread to the floats (three times as large, 192 KiB per 4096-wide row
+// at lmax 4, read from L2): 8 to 10% less throughput at lmax 2 to 4 (before the tables
+// were aligned). Where the time goes now (AVX-512, lmax 4, from L2): leaving out the two
+// shuffles and two of the three loads per channel and stream (wrong sums, as a probe)
+// made the loop 24 to 31% faster, so the channel shuffles are about a fifth of it.
 template <int L, bool Q, std::size_t R>
 [[gnu::always_inline]] inline void fused_groups(const UnitArgs& u, int end) noexcept {
   for (int g0 = 0; g0 < end; g0 += kBlock * kGroup) {
