@@ -26,10 +26,14 @@ foreach(name fuzz_image fuzz_json fuzz_options)
     add_test(NAME fuzz.${name}.regressions COMMAND ${name} ${regressions})
   endif()
   # -timeout: an input taking 10 s is a hang; -rss_limit_mb: the machine's budget for one
-  # target (inputs are limited to 64 Kpixel images, so real use stays far below it).
+  # target (inputs are limited to 64 Kpixel images, so real use stays far below it);
+  # -malloc_limit_mb: a single allocation of 512 MiB is a defect (a size taken from the
+  # file unchecked) and fails at once with its stack, where the RSS limit would only stop
+  # the run after the memory was touched.
   add_test(NAME fuzz.${name}
            COMMAND ${name} -max_total_time=${SHBAKE_FUZZ_SECONDS} -timeout=10
-                   -rss_limit_mb=2048 -print_final_stats=1 "${found}" "${seeds}"
+                   -rss_limit_mb=2048 -malloc_limit_mb=512 -print_final_stats=1
+                   "${found}" "${seeds}"
            WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
   set_tests_properties(fuzz.${name} PROPERTIES ENVIRONMENT "OCIO=")
 endforeach()

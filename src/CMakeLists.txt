@@ -96,6 +96,18 @@ target_link_libraries(shbake_core
   PRIVATE shbake_warnings shbake_fp PkgConfig::OPENEXR PkgConfig::OCIO nlohmann_json::nlohmann_json
     ${CMAKE_DL_LIBS})
 shbake_sanitize(shbake_core)
+# Build time under sanitizers (CI builds three of them): the row kernel's unit loop,
+# compiled three times with everything inlined, took 95 s under GCC's ASan + UBSan at -O2
+# and 27 s at -O1 (arithmetic and results are the same: explicit fused multiply-adds,
+# -ffp-contract=off), and 135 s under Clang's ASan + UBSan whatever the -O level, 21 s with
+# ASan alone. The fuzz targets never run the kernel, so their build leaves UBSan out of it.
+if(SHBAKE_SANITIZE)
+  set(row_kernel_options -O1)
+  if(SHBAKE_BUILD_FUZZ)
+    list(APPEND row_kernel_options -fno-sanitize=undefined)
+  endif()
+  set_source_files_properties(envmap/latlong_rows.cpp PROPERTIES COMPILE_OPTIONS "${row_kernel_options}")
+endif()
 
 # OpenImageIO's decoders and encoders, dlopen()ed by shbake_core. Found through the run path
 # of every executable: ${SHBAKE_MODULE_DIR} in the build tree, lib/shbake when installed.
@@ -138,6 +150,13 @@ add_executable(shbake
 target_link_libraries(shbake PRIVATE shbake_core shbake_warnings shbake_fp CLI11::CLI11)
 set_target_properties(shbake PROPERTIES INSTALL_RPATH "$ORIGIN/../lib/shbake")
 shbake_sanitize(shbake)
+# Under sanitizers the subcommands are compiled in three unity batches: each file
+# instantiates much of CLI11 (header-only), which took 300 s of CPU for the 17 files under
+# ASan + UBSan and takes 90 s batched. Other builds compile them one by one, which also
+# checks that every file includes what it uses.
+if(SHBAKE_SANITIZE)
+  set_target_properties(shbake PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
+endif()
 
 install(TARGETS shbake RUNTIME DESTINATION bin)
 install(TARGETS shbake_oiio LIBRARY DESTINATION lib/shbake)
