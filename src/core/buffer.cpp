@@ -35,7 +35,7 @@ void* allocate_buffer(std::size_t bytes) {
 void deallocate_buffer(void* p, std::size_t bytes) noexcept {
   if (p == nullptr) return;
   if (!advises_huge_pages(bytes)) {
-    ::operator delete(p, bytes, std::align_val_t{kCacheLineBytes});
+    ::operator delete(p, std::align_val_t{kCacheLineBytes});
     return;
   }
   std::free(p);
