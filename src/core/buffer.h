@@ -5,7 +5,7 @@
 // Why (measured with bench_kernel and the row kernel, AMD Zen 4 VM, envmap/latlong_rows.h):
 //  * Alignment. The row kernel loads its cos/sin tables and texels as whole 64- and 32-byte
 //    vectors. From std::vector<double> (16-byte aligned) three of every four 64-byte loads
-//    straddled two cache lines: 64-byte alignment made lmax 4 22% faster from L2.
+//    straddled two cache lines: 64-byte alignment made lmax 4 22 to 23% faster from L2.
 //  * Huge pages. The kernel reads each row as four streams, two of them descending. On
 //    4 KiB pages a stream crosses a page every 341 float RGB texels; the hardware
 //    prefetchers stop at page boundaries and every page is a TLB miss (a two-level walk

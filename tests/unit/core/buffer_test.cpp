@@ -46,7 +46,7 @@ TEST_CASE("a buffer of 2 MiB or more is aligned to 2 MiB and advised huge pages,
   big.back() = -1.0f;
   for (std::size_t i = 0; i < big.size() - 1; i += 4099) CHECK(big[i] == static_cast<float>(i));
   CHECK(big.back() == -1.0f);
-  CHECK(big.front() == 0.0f);  // value-initialised like std::vector
+  CHECK(big[1] == 0.0f);  // never written: value-initialised like std::vector
 
   shbake::Buffer<float> small(1000, 2.5f);
   CHECK_FALSE(shbake::advises_huge_pages(small.size() * sizeof(float)));
