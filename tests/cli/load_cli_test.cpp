@@ -1,13 +1,14 @@
 // SPDX-License-Identifier: MIT
 // Load: a scene of 200 small environments baked by the real binary with 2 threads, twice
 // (the second time with --force, so every item is baked again). Both runs succeed with the
-// same bytes; the second run's peak memory is no higher than the first's; in the
-// asan-ubsan build (what CI runs) LeakSanitizer checks each shbake process at exit, which
-// then fails with its report on stderr.
+// same bytes; their peak memory is no higher than that of a scene of the first 20 items,
+// so nothing is kept per item; in the asan-ubsan build (what CI runs) LeakSanitizer checks
+// each shbake process at exit, which then fails with its report on stderr.
 #include <catch2/catch.hpp>
 
 #include <nlohmann/json.hpp>
 
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <map>
@@ -26,18 +27,26 @@ using Json = nlohmann::json;
 namespace {
 
 constexpr int kEnvironments = 200;
-constexpr int kWidth = 64;
-constexpr int kHeight = 32;
-// Peak resident memory differs between two runs of the same work: glibc gives each thread
-// its own malloc arena and how much of it is touched varies (measured: 15.2 to 16.3 MiB over
-// identical runs of this scene); under AddressSanitizer the peak is about 490 MiB and
-// varies by a few MiB with the order in which freed blocks leave its quarantine. The slack,
-// 2 MiB plus 1 % of the first peak, is 2.2 MiB in a plain build: half of what keeping each
-// item's map (24 KiB of floats) for 200 items would add. Under AddressSanitizer it is 7 MiB,
-// and LeakSanitizer, not the peak, is the check for memory kept.
+constexpr int kSmallScene = 20;
+constexpr int kWidth = 128;
+constexpr int kHeight = 64;
+// What the 200-item runs may use above the 20-item run's peak. Keeping each item's map
+// (96 KiB of floats) would add 17 MiB for the 180 extra items; the slack is a third of that:
+// - kRssSlackKib plus kRssSlackFraction of the small run's peak for the variation between
+//   identical runs (measured 0.4 MiB);
+// - kBookkeepingKibPerItem for what the run rightly holds per item until it ends: the run
+//   report lists every item's inputs, outputs and notes (700 bytes of JSON each here, held
+//   as a JSON tree). Measured 2.6 KiB per item in a plain build and 7.6 KiB under
+//   AddressSanitizer, whose redzones pad every small block; the allowance is twice that.
+// The children run with a single malloc arena (glibc otherwise gives threads arenas of
+// their own, which keep up to 6 MiB of freed memory each at this map size, a bounded
+// amount that is not what this test is after) and without AddressSanitizer's quarantine of
+// freed blocks (256 MiB, which a longer run fills further: measured 475 to 482 MiB for
+// these 200 items).
 constexpr long kRssSlackKib = 2048;
 constexpr double kRssSlackFraction = 0.01;
-// A run of 200 tiny items takes about a second; the limit turns a hang into a failure.
+constexpr long kBookkeepingKibPerItem = 16;
+// A run of 200 small items takes a few seconds; the limit turns a hang into a failure.
 constexpr double kRunLimitSeconds = 300.0;
 
 // A distinct smooth sky per item: brightness and tint vary with the index.
@@ -54,10 +63,19 @@ struct BakeRun {
   Json report;
 };
 
-BakeRun bake(const t::TempDir& dir, const std::vector<std::string>& extra) {
+// The children's allocator settings (see kBookkeepingKibPerItem): one glibc arena, and the
+// ASAN_OPTIONS of this process (the test preset's) with the quarantine switched off.
+std::vector<std::string> steady_allocator() {
+  const char* inherited = std::getenv("ASAN_OPTIONS");
+  const std::string options = inherited != nullptr ? inherited : "";
+  return {"MALLOC_ARENA_MAX=1", "ASAN_OPTIONS=" + options + (options.empty() ? "" : ":") + "quarantine_size_mb=0"};
+}
+
+BakeRun bake(const t::TempDir& dir, const std::string& manifest, const std::vector<std::string>& extra) {
   t::RunOptions options;
   options.timeout_seconds = kRunLimitSeconds;
-  std::vector<std::string> args{"bake", dir.file("scene.json"), "--threads", "2", "--report", dir.file("report.json")};
+  options.environment = steady_allocator();
+  std::vector<std::string> args{"bake", dir.file(manifest), "--threads", "2", "--report", dir.file("report.json")};
   args.insert(args.end(), extra.begin(), extra.end());
   BakeRun run{t::run_shbake(args, options), Json()};
   if (fs::exists(dir.file("report.json"))) {
@@ -78,7 +96,7 @@ int baked_items(const Json& report) {
 
 }  // namespace
 
-TEST_CASE("200 environments baked twice with 2 threads: same bytes, no growth in peak memory, no leak",
+TEST_CASE("200 environments baked twice with 2 threads: same bytes, peak memory as for 20, no leak",
           "[cli][bake][load]") {
   t::TempDir dir;
   fs::create_directory(dir.path() / "maps");
@@ -90,12 +108,17 @@ TEST_CASE("200 environments baked twice with 2 threads: same bytes, no growth in
     if (i % 4 == 1) e["rotation"] = Json::array({"axis-angle-deg:0,1,0," + std::to_string(i)});
     envs.push_back(e);
   }
-  const Json manifest{{"format", "shbake.manifest"}, {"schema_version", 1}, {"output", "out"}, {"environments", envs}};
-  const std::string text = manifest.dump(2);
-  SHBAKE_CHECK_SCHEMA(text, "manifest.schema.json");
-  t::write_bytes(dir.file("scene.json"), text);
+  auto write_manifest = [&](const std::string& file, const std::string& output, const Json& environments) {
+    const Json manifest{
+        {"format", "shbake.manifest"}, {"schema_version", 1}, {"output", output}, {"environments", environments}};
+    const std::string text = manifest.dump(2);
+    SHBAKE_CHECK_SCHEMA(text, "manifest.schema.json");
+    t::write_bytes(dir.file(file), text);
+  };
+  write_manifest("scene.json", "out", envs);
+  write_manifest("small.json", "out-small", Json(envs.begin(), envs.begin() + kSmallScene));
 
-  const BakeRun first = bake(dir, {});
+  const BakeRun first = bake(dir, "scene.json", {});
   INFO(first.result.err);
   REQUIRE_FALSE(first.result.timed_out);
   REQUIRE(first.result.exit_code == 0);
@@ -112,7 +135,7 @@ TEST_CASE("200 environments baked twice with 2 threads: same bytes, no growth in
   }
   CHECK(radiance == kEnvironments);
 
-  const BakeRun second = bake(dir, {"--force"});
+  const BakeRun second = bake(dir, "scene.json", {"--force"});
   INFO(second.result.err);
   REQUIRE_FALSE(second.result.timed_out);
   REQUIRE(second.result.exit_code == 0);
@@ -120,12 +143,20 @@ TEST_CASE("200 environments baked twice with 2 threads: same bytes, no growth in
   CHECK(baked_items(second.report) == kEnvironments);
   CHECK(t::snapshot(dir.path() / "out") == after_first);
 
-  const auto peak1 = first.report.at("peak_memory_bytes").get<long long>();
-  const auto peak2 = second.report.at("peak_memory_bytes").get<long long>();
-  INFO("peak memory: first " << peak1 / 1024 << " KiB, second " << peak2 / 1024 << " KiB");
-  CHECK(peak1 > 0);
-  CHECK(static_cast<double>(peak2) <=
-        static_cast<double>(peak1) * (1.0 + kRssSlackFraction) + static_cast<double>(kRssSlackKib) * 1024.0);
+
+  const BakeRun small = bake(dir, "small.json", {});
+  REQUIRE(small.result.exit_code == 0);
+  CHECK(baked_items(small.report) == kSmallScene);
+  const auto peak_small = small.report.at("peak_memory_bytes").get<long long>();
+  const double limit = static_cast<double>(peak_small) * (1.0 + kRssSlackFraction) +
+                       static_cast<double>(kRssSlackKib + kBookkeepingKibPerItem * (kEnvironments - kSmallScene)) * 1024.0;
+  for (const BakeRun* run : {&first, &second}) {
+    const auto peak = run->report.at("peak_memory_bytes").get<long long>();
+    INFO("peak memory: " << kSmallScene << " items " << peak_small / 1024 << " KiB, " << kEnvironments << " items "
+                         << peak / 1024 << " KiB");
+    CHECK(peak > 0);
+    CHECK(static_cast<double>(peak) <= limit);
+  }
 }
 
 TEST_CASE("a run report's peak memory is shbake's own, not that of the process that started it",

@@ -23,9 +23,36 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// The argument and environment vectors, built before fork: the child may only make
+// async-signal-safe calls, which excludes allocating.
+struct ExecVectors {
+  std::vector<std::string> env_text;
+  std::vector<char*> argv;
+  std::vector<char*> envp;
+};
+
+ExecVectors exec_vectors(const std::string& program, const std::vector<std::string>& args,
+                         const RunOptions& options) {
+  ExecVectors v;
+  auto name_of = [](const std::string& entry) { return entry.substr(0, entry.find('=')); };
+  for (char** e = environ; *e != nullptr; ++e) {
+    const std::string entry(*e);
+    const bool replaced = std::any_of(options.environment.begin(), options.environment.end(),
+                                      [&](const std::string& o) { return name_of(o) == name_of(entry); });
+    if (!replaced) v.env_text.push_back(entry);
+  }
+  v.env_text.insert(v.env_text.end(), options.environment.begin(), options.environment.end());
+  v.argv.push_back(const_cast<char*>(program.c_str()));
+  for (const auto& a : args) v.argv.push_back(const_cast<char*>(a.c_str()));
+  v.argv.push_back(nullptr);
+  for (auto& e : v.env_text) v.envp.push_back(e.data());
+  v.envp.push_back(nullptr);
+  return v;
+}
+
 // In the child after fork: only async-signal-safe calls until exec.
-[[noreturn]] void exec_child(const std::string& program, const std::vector<std::string>& args,
-                             const RunOptions& options, int out_fd, int err_fd) {
+[[noreturn]] void exec_child(const std::string& program, ExecVectors& v, const RunOptions& options, int out_fd,
+                             int err_fd) {
   const int devnull = ::open("/dev/null", O_RDONLY);
   ::dup2(devnull, 0);
   ::dup2(out_fd, 1);
@@ -47,11 +74,7 @@ using Clock = std::chrono::steady_clock;
   sigset_t none;
   sigemptyset(&none);
   ::sigprocmask(SIG_SETMASK, &none, nullptr);
-  std::vector<char*> argv;
-  argv.push_back(const_cast<char*>(program.c_str()));
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  ::execv(program.c_str(), argv.data());
+  ::execve(program.c_str(), v.argv.data(), v.envp.data());
   ::_exit(127);
 }
 
@@ -114,6 +137,7 @@ struct Child::State {
 
 Child::Child(const std::string& program, const std::vector<std::string>& args, const RunOptions& options)
     : state_(std::make_unique<State>()) {
+  ExecVectors vectors = exec_vectors(program, args, options);
   int out_pipe[2], err_pipe[2];
   if (::pipe2(out_pipe, O_CLOEXEC) != 0) throw std::runtime_error("pipe failed");
   if (::pipe2(err_pipe, O_CLOEXEC) != 0) {
@@ -128,7 +152,7 @@ Child::Child(const std::string& program, const std::vector<std::string>& args, c
   }
   s.pid = ::fork();
   if (s.pid < 0) throw std::runtime_error("fork failed");
-  if (s.pid == 0) exec_child(program, args, options, out_pipe[1], err_pipe[1]);
+  if (s.pid == 0) exec_child(program, vectors, options, out_pipe[1], err_pipe[1]);
   ::close(out_pipe[1]);
   ::close(err_pipe[1]);
   s.fds[0].fd = out_pipe[0];

@@ -32,6 +32,9 @@ struct RunOptions {
   /// Start the child with SIGINT ignored (as a background job of a non-interactive shell
   /// is); otherwise SIGINT and SIGTERM have their default actions.
   bool ignore_sigint = false;
+  /// "NAME=value" entries set in the child's environment (replacing that name's value);
+  /// the rest of the environment is inherited.
+  std::vector<std::string> environment;
 };
 
 /// A program started in the background (no shell), stdin from /dev/null, stdout and stderr
