@@ -58,7 +58,8 @@ constexpr int kSlices = kLanes / kN;
 
 // Where lane j of channel CH of kN texels (3 kN floats y0, y1, y2 of kN each) comes
 // from: float e = 3 j + CH, or 3 (kN - 1 - j) + CH if reversed. A first shuffle picks
-// the floats of y0 and y1 (e < 2 kN), a second the rest from y2.
+// the floats of y0 and y1 (e < 2 kN), a second the rest from y2 (AVX2; the AVX-512 build
+// picks all from y0 y1 and y2 in one).
 constexpr int lane_float(int j, int ch, bool reversed) noexcept {
   return 3 * (reversed ? kN - 1 - j : j) + ch;
 }
@@ -77,12 +78,26 @@ template <int CH, bool Reversed, int... J>
 #if SHBAKE_UNITS_ISA == 0
   *out = VD{static_cast<double>(p[lane_float(J, CH, Reversed)])...};
 #else
+#if SHBAKE_UNITS_ISA == 2
+  // One two-source permute of 16 + 8 floats (vpermt2ps on zmm) instead of two on ymm:
+  // 10 to 14% more throughput at lmax 4 from L2 (one thread, and two processes), the same
+  // within noise at lmax 0 to 3. The upper half of the widened y2 is never picked.
+  typedef float VF16 __attribute__((vector_size(64)));
+  VF16 y01;
+  VF y2;
+  std::memcpy(&y01, p, sizeof y01);
+  std::memcpy(&y2, p + 2 * kN, sizeof y2);
+  const VF16 y2w = __builtin_shufflevector(y2, y2, 0, 1, 2, 3, 4, 5, 6, 7, -1, -1, -1, -1, -1, -1, -1, -1);
+  const VF16 r16 = __builtin_shufflevector(y01, y2w, lane_float(J, CH, Reversed)..., (J - J - 1)...);
+  const VF r = __builtin_shufflevector(r16, r16, J...);
+#else
   VF y0, y1, y2;
   std::memcpy(&y0, p, sizeof y0);
   std::memcpy(&y1, p + kN, sizeof y1);
   std::memcpy(&y2, p + 2 * kN, sizeof y2);
   const VF t = __builtin_shufflevector(y0, y1, pick01(J, CH, Reversed)...);
   const VF r = __builtin_shufflevector(t, y2, pick2(J, CH, Reversed)...);
+#endif
 #if SHBAKE_UNITS_ISA == 2
   // The builtin behind _mm512_cvtps_pd with a defined pass-through operand (the
   // intrinsic's undefined one trips -Wmaybe-uninitialized in GCC 12); GCC 12 lowers the
