@@ -299,9 +299,14 @@ template <int L, int CH, bool Q, std::size_t R>
 // two instead of six per channel, a third of the texel loads, the same sums bit for bit)
 // with the tables spread to the floats (three times as large, 192 KiB per 4096-wide row
 // at lmax 4, read from L2): 8 to 10% less throughput at lmax 2 to 4 (before the tables
-// were aligned). Where the time goes now (AVX-512, lmax 4, from L2): leaving out the two
-// shuffles and two of the three loads per channel and stream (wrong sums, as a probe)
-// made the loop 24 to 31% faster, so the channel shuffles are about a fifth of it.
+// were aligned). Two channels per pass at lmax 3 and 4, each table vector loaded once for
+// both: 6% slower at lmax 4 (their accumulators spill), the same at lmax 3. Where the
+// time goes now (AVX-512, from L2 and from memory): the same loop fed planar rows (R, G
+// and B rows apart, one load per 8 texels and channel, a permute only for the two
+// descending streams; a probe with wrong sums) ran 32% faster at lmax 4 and 18 to 32% at
+// lmax 0 to 3, so picking channels out of interleaved texels is about a quarter of it.
+// Deinterleaving a row first takes as many permutes as this loop does; the gain needs
+// strips decoded planar.
 template <int L, bool Q, std::size_t R>
 [[gnu::always_inline]] inline void fused_groups(const UnitArgs& u, int end) noexcept {
   for (int g0 = 0; g0 < end; g0 += kBlock * kGroup) {
