@@ -63,6 +63,7 @@ set(SHBAKE_TEST_SOURCES
   unit/bake/strip_queue_test.cpp
   unit/bake/quality_projection_test.cpp
   unit/io/coeff_json_test.cpp
+  unit/io/json_text_test.cpp
   unit/io/schema_records_test.cpp
   unit/io/color_test.cpp
   unit/io/rotation_io_test.cpp

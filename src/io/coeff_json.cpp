@@ -4,7 +4,10 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstddef>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "core/axes.h"
 #include "core/mat3.h"
@@ -50,25 +53,22 @@ std::string format_coeff_json(const CoeffDocument& doc) {
                    ? "L_lm = integral over the sphere of L(w) Y_lm(w) dw, L in the input's "
                      "linear radiance units, w in steradians"
                    : "see kind";
-  Json coeffs = Json::array();
   for (int i = 0; i < c.size(); ++i) {
-    Json row = Json::array();
     for (int ch = 0; ch < c.channels(); ++ch) {
-      const double v = c(i, ch);
-      if (!std::isfinite(v)) {
+      if (!std::isfinite(c(i, ch))) {
         throw Error(ErrorKind::internal, "format_coeff_json: coefficient " + std::to_string(i) +
                                              " is not finite");
       }
-      row.push_back(v);
     }
-    coeffs.push_back(std::move(row));
   }
-  j["coefficients"] = std::move(coeffs);
+  j["coefficients"] = nullptr;  // written row by row (json_text.h)
   if (doc.source) j["source"] = source_json(*doc.source);
   if (doc.projection) j["projection"] = projection_json(*doc.projection);
   if (!doc.rotations.empty()) j["rotations"] = rotations_json(doc.rotations);
   j["tool"] = tool_json();
-  return to_json_text(j);
+  const NumberRows rows{static_cast<std::size_t>(c.size()), static_cast<std::size_t>(c.channels()),
+                        [&c](std::size_t i, std::size_t ch) { return c(static_cast<int>(i), static_cast<int>(ch)); }};
+  return to_json_text(j, "coefficients", rows);
 }
 
 namespace {
@@ -159,10 +159,65 @@ void parse_records(const Json& j, CoeffDocument& doc, const std::string& name) {
   }
 }
 
+// The top-level "coefficients" array, taken out of the document as it is parsed: each
+// row's shape and its numbers are recorded and the row is discarded, so that the tree holds
+// an empty array (lmax 2800 as a tree of 23.5 million numbers is 1.6 GB). Depths are
+// nlohmann's: the array at 1, its rows at 2, their elements at 3.
+struct CoeffRows {
+  struct Row {
+    std::size_t size = 0;     // elements
+    std::size_t numbers = 0;  // of them numbers, in `values`
+    bool array = false;
+    bool non_number = false;
+  };
+  std::vector<Row> rows;
+  std::vector<double> values;
+  bool in_key = false;  // the current top-level member is "coefficients"
+  bool active = false;  // ... and is an array
+
+  bool keep(int depth, Json::parse_event_t event, const Json& parsed) {
+    using E = Json::parse_event_t;
+    if (depth == 1 && event == E::key) {
+      in_key = parsed == "coefficients";
+      active = false;
+      if (in_key) {
+        rows.clear();
+        values.clear();
+      }
+      return true;
+    }
+    if (!in_key || depth < 1) return true;
+    if (depth == 1) {
+      if (event == E::array_start) active = true;
+      return true;
+    }
+    if (!active) return true;
+    if (depth == 2) {
+      if (event == E::array_start || event == E::object_start) rows.push_back(Row{0, 0, event == E::array_start, false});
+      if (event == E::value) rows.push_back(Row{});
+      return event == E::array_start || event == E::object_start;
+    }
+    Row& row = rows.back();
+    if (depth == 3 && row.array && (event == E::value || event == E::array_end || event == E::object_end)) {
+      ++row.size;
+      if (event == E::value && parsed.is_number()) {
+        values.push_back(parsed.get<double>());
+        ++row.numbers;
+      } else {
+        row.non_number = true;
+      }
+    }
+    return event == E::array_start || event == E::object_start || event == E::key;
+  }
+};
+
 CoeffDocument parse_checked(std::string_view text, const std::string& name) {
+  CoeffRows rows;
   Json j;
   try {
-    j = Json::parse(text);
+    j = Json::parse(text, [&rows](int depth, Json::parse_event_t event, Json& parsed) {
+      return rows.keep(depth, event, parsed);
+    });
   } catch (const nlohmann::json::exception& e) {
     bad(name, std::string("not valid JSON (") + e.what() + ")");
   }
@@ -197,20 +252,19 @@ CoeffDocument parse_checked(std::string_view text, const std::string& name) {
   const int nch = static_cast<int>(doc.channels.size());
   doc.coeffs = sh::ShCoeffs(static_cast<int>(lmax), nch);
   const Json& coeffs = require(j, "coefficients", name);
-  if (!coeffs.is_array() || static_cast<int>(coeffs.size()) != doc.coeffs.size()) {
+  if (!coeffs.is_array() || rows.rows.size() != static_cast<std::size_t>(doc.coeffs.size())) {
     bad(name, "field 'coefficients' must hold (lmax+1)^2 = " + std::to_string(doc.coeffs.size()) +
                   " entries");
   }
+  std::size_t at = 0;
   for (int i = 0; i < doc.coeffs.size(); ++i) {
-    const Json& row = coeffs[static_cast<std::size_t>(i)];
-    if (!row.is_array() || static_cast<int>(row.size()) != nch) {
+    const CoeffRows::Row& row = rows.rows[static_cast<std::size_t>(i)];
+    if (!row.array || row.size != static_cast<std::size_t>(nch)) {
       bad(name, "coefficient " + std::to_string(i) + " must hold one number per channel");
     }
-    for (int c = 0; c < nch; ++c) {
-      const Json& v = row[static_cast<std::size_t>(c)];
-      if (!v.is_number()) bad(name, "coefficient " + std::to_string(i) + " is not a number");
-      doc.coeffs(i, c) = v.get<double>();
-    }
+    if (row.non_number) bad(name, "coefficient " + std::to_string(i) + " is not a number");
+    for (int c = 0; c < nch; ++c) doc.coeffs(i, c) = rows.values[at + static_cast<std::size_t>(c)];
+    at += row.numbers;
   }
   if (const auto conv = j.find("convention"); conv != j.end()) {
     if (conv->contains("condon_shortley_phase") && (*conv)["condon_shortley_phase"] != false) {

@@ -85,15 +85,12 @@ std::string format_irradiance_json(const IrradianceDocument& doc) {
                          "surface of albedo 1, in the input's linear radiance units"
                        : "E_lm = A_l L_lm: irradiance, in the input's linear radiance units "
                          "times steradians";
-  Json coeffs = Json::array();
   for (int i = 0; i < c.size(); ++i) {
-    Json row = Json::array();
     for (int ch = 0; ch < c.channels(); ++ch) {
-      row.push_back(finite_number(c(i, ch), "coefficient " + std::to_string(i)));
+      if (!std::isfinite(c(i, ch))) (void)finite_number(c(i, ch), "coefficient " + std::to_string(i));
     }
-    coeffs.push_back(std::move(row));
   }
-  j["coefficients"] = std::move(coeffs);
+  j["coefficients"] = nullptr;  // written row by row (json_text.h)
   if (!doc.matrices.empty()) {
     j["matrix_form"] = "E_2(n) = n^T M n with n = (x, y, z, 1); rows listed top to bottom; the l <= 2 "
                 "part of the function above (Ramamoorthi-Hanrahan eq. 12, exact constants)";
@@ -126,7 +123,9 @@ std::string format_irradiance_json(const IrradianceDocument& doc) {
     j["input"] = std::move(in);
   }
   j["tool"] = tool_json();
-  return to_json_text(j);
+  const NumberRows rows{static_cast<std::size_t>(c.size()), static_cast<std::size_t>(c.channels()),
+                        [&c](std::size_t i, std::size_t ch) { return c(static_cast<int>(i), static_cast<int>(ch)); }};
+  return to_json_text(j, "coefficients", rows);
 }
 
 }  // namespace shbake::io
@@ -237,7 +236,13 @@ IrradianceDocument parse_irradiance_json(std::string_view text, const std::strin
 
 bool is_irradiance_json(std::string_view text) noexcept {
   try {
-    const Json j = Json::parse(text);
+    // Only the top-level "format" is kept: every other value is discarded as it is parsed
+    // (a coefficient file of lmax 2800 as a tree is 1.6 GB).
+    bool format_key = false;
+    const Json j = Json::parse(text, [&format_key](int depth, Json::parse_event_t event, const Json& parsed) {
+      if (depth == 1 && event == Json::parse_event_t::key) format_key = parsed == "format";
+      return depth == 0 || (depth == 1 && (event == Json::parse_event_t::key || format_key));
+    });
     const auto f = j.is_object() ? j.find("format") : j.end();
     return j.is_object() && f != j.end() && f->is_string() && *f == kIrradianceFormat;
   } catch (...) {

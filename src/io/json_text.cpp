@@ -1,6 +1,10 @@
 // SPDX-License-Identifier: MIT
 #include "io/json_text.h"
 
+#include <string>
+
+#include "core/error.h"
+
 namespace shbake::io {
 namespace {
 
@@ -12,7 +16,34 @@ bool is_flat_array(const Json& v) {
   return true;
 }
 
-void write(const Json& v, int indent, std::string& out) {
+struct Replaced {
+  std::string_view key;
+  const NumberRows* rows = nullptr;
+};
+
+// The bytes write() gives for an array of `rows.rows` flat arrays (or an empty array).
+void write_rows(const NumberRows& rows, int indent, std::string& out) {
+  if (rows.rows == 0) {
+    out += "[]";
+    return;
+  }
+  const std::string pad(static_cast<std::size_t>(indent) * 2, ' ');
+  const std::string inner(static_cast<std::size_t>(indent + 1) * 2, ' ');
+  out += "[\n";
+  for (std::size_t r = 0; r < rows.rows; ++r) {
+    if (r > 0) out += ",\n";
+    out += inner;
+    out += '[';
+    for (std::size_t c = 0; c < rows.columns; ++c) {
+      if (c > 0) out += ", ";
+      out += Json(rows.at(r, c)).dump();
+    }
+    out += ']';
+  }
+  out += "\n" + pad + "]";
+}
+
+void write(const Json& v, int indent, std::string& out, const Replaced& replaced = {}) {
   const std::string pad(static_cast<std::size_t>(indent) * 2, ' ');
   const std::string inner(static_cast<std::size_t>(indent + 1) * 2, ' ');
   if (v.is_object() && !v.empty()) {
@@ -24,7 +55,11 @@ void write(const Json& v, int indent, std::string& out) {
       out += inner;
       out += Json(key).dump();
       out += ": ";
-      write(value, indent + 1, out);
+      if (replaced.rows != nullptr && key == replaced.key) {
+        write_rows(*replaced.rows, indent + 1, out);
+      } else {
+        write(value, indent + 1, out);
+      }
     }
     out += "\n" + pad + "}";
   } else if (is_flat_array(v)) {
@@ -56,6 +91,18 @@ void write(const Json& v, int indent, std::string& out) {
 std::string to_json_text(const Json& value) {
   std::string out;
   write(value, 0, out);
+  out += '\n';
+  return out;
+}
+
+std::string to_json_text(const Json& object, std::string_view key, const NumberRows& rows) {
+  if (!object.is_object() || !object.contains(key)) {
+    throw Error(ErrorKind::internal, "to_json_text: the object has no member '" + std::string(key) + "'");
+  }
+  std::string out;
+  // About 22 bytes per number in the shortest round-trip form with its separator.
+  out.reserve(rows.rows * (rows.columns * 22 + 8) + 4096);
+  write(object, 0, out, Replaced{key, &rows});
   out += '\n';
   return out;
 }

@@ -4,7 +4,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstddef>
+#include <functional>
 #include <string>
+#include <string_view>
 
 namespace shbake::io {
 
@@ -14,5 +17,18 @@ using Json = nlohmann::ordered_json;
 /// array holding only numbers, strings, booleans or nulls is written on one line
 /// ([0.5, 1, 2]). Numbers use nlohmann's shortest round-trip form. Ends with a newline.
 std::string to_json_text(const Json& value);
+
+/// A table of numbers too large to hold as a Json tree (the coefficients of lmax 2800 are
+/// 23.5 million numbers: 1.6 GB as a tree), formatted one row at a time.
+struct NumberRows {
+  std::size_t rows = 0;
+  std::size_t columns = 0;
+  std::function<double(std::size_t row, std::size_t column)> at;
+};
+
+/// to_json_text of `object` with its member `key` (present, any value; it keeps its place
+/// in the key order) replaced by `rows` as an array of number arrays: the same bytes as
+/// to_json_text of an object holding that array.
+std::string to_json_text(const Json& object, std::string_view key, const NumberRows& rows);
 
 }  // namespace shbake::io

@@ -1,7 +1,12 @@
 // SPDX-License-Identifier: MIT
 #include <catch2/catch.hpp>
 
+#include <nlohmann/json.hpp>
+
+#include <bit>
+#include <cstdint>
 #include <cstring>
+#include <functional>
 #include <random>
 
 #include "core/error.h"
@@ -106,6 +111,50 @@ TEST_CASE("malformed coefficient files are refused with the file and field named
                          Catch::Predicate<shbake::Error>(is_invalid_input));
     CHECK_THROWS_WITH(parse_coeff_json(text, "bad.json"),
                       Catch::Contains("bad.json") && Catch::Contains(needle));
+  }
+}
+
+TEST_CASE("coefficient rows are checked as they are parsed: shape, numbers, nested namesakes",
+          "[io][json]") {
+  // The reader takes the rows out of the document while parsing (coeff_json.cpp); the
+  // mutations are made on a tree of the file with plain nlohmann and written back.
+  const CoeffDocument doc = sample_document(1);
+  const nlohmann::json good = nlohmann::json::parse(format_coeff_json(doc));
+  auto with = [&](const std::function<void(nlohmann::json&)>& change) {
+    nlohmann::json j = good;
+    change(j);
+    return j.dump(1);
+  };
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {with([](auto& j) { j["coefficients"][2] = 5; }), "coefficient 2 must hold one number per channel"},
+      {with([](auto& j) { j["coefficients"][1].erase(2); }), "coefficient 1 must hold one number per channel"},
+      {with([](auto& j) { j["coefficients"][3] = {{"a", 1}, {"b", 2}, {"c", 3}}; }),
+       "coefficient 3 must hold one number per channel"},
+      {with([](auto& j) { j["coefficients"][0][1] = "0.5"; }), "coefficient 0 is not a number"},
+      {with([](auto& j) { j["coefficients"][2][0] = nlohmann::json::array({1.0}); }), "coefficient 2 is not a number"},
+      {with([](auto& j) { j["coefficients"][1][2] = nullptr; }), "coefficient 1 is not a number"},
+      {with([](auto& j) { j["coefficients"] = {{"rows", 4}}; }), "(lmax+1)^2 = 4"},
+      {with([](auto& j) { j["coefficients"].push_back({1.0, 2.0, 3.0}); }), "(lmax+1)^2 = 4"},
+  };
+  for (const auto& [text, needle] : cases) {
+    INFO(needle);
+    CHECK_THROWS_WITH(parse_coeff_json(text, "bad.json"), Catch::Contains("bad.json") && Catch::Contains(needle));
+  }
+  // A member named "coefficients" below the top level is an ordinary value; integers read
+  // as the doubles they are.
+  const std::string text = with([](auto& j) {
+    j["tool"]["coefficients"] = {{9.0, 9.0, 9.0}};
+    j["coefficients"][0] = {1, -2, 3};
+  });
+  const CoeffDocument back = parse_coeff_json(text, "ok.json");
+  REQUIRE(back.coeffs.size() == doc.coeffs.size());
+  CHECK(back.coeffs(0, 0) == 1.0);
+  CHECK(back.coeffs(0, 1) == -2.0);
+  CHECK(back.coeffs(0, 2) == 3.0);
+  for (int i = 1; i < doc.coeffs.size(); ++i) {
+    for (int c = 0; c < 3; ++c) {
+      CHECK(std::bit_cast<std::uint64_t>(back.coeffs(i, c)) == std::bit_cast<std::uint64_t>(doc.coeffs(i, c)));
+    }
   }
 }
 
