@@ -12,6 +12,7 @@
 #include "core/axes.h"
 #include "core/mat3.h"
 #include "core/error.h"
+#include "io/coeff_rows.h"
 #include "io/json_text.h"
 #include "io/records.h"
 
@@ -159,68 +160,7 @@ void parse_records(const Json& j, CoeffDocument& doc, const std::string& name) {
   }
 }
 
-// The top-level "coefficients" array, taken out of the document as it is parsed: each
-// row's shape and its numbers are recorded and the row is discarded, so that the tree holds
-// an empty array (lmax 2800 as a tree of 23.5 million numbers is 1.6 GB). Depths are
-// nlohmann's: the array at 1, its rows at 2, their elements at 3.
-struct CoeffRows {
-  struct Row {
-    std::size_t size = 0;     // elements
-    std::size_t numbers = 0;  // of them numbers, in `values`
-    bool array = false;
-    bool non_number = false;
-  };
-  std::vector<Row> rows;
-  std::vector<double> values;
-  bool in_key = false;  // the current top-level member is "coefficients"
-  bool active = false;  // ... and is an array
-
-  bool keep(int depth, Json::parse_event_t event, const Json& parsed) {
-    using E = Json::parse_event_t;
-    if (depth == 1 && event == E::key) {
-      in_key = parsed == "coefficients";
-      active = false;
-      if (in_key) {
-        rows.clear();
-        values.clear();
-      }
-      return true;
-    }
-    if (!in_key || depth < 1) return true;
-    if (depth == 1) {
-      if (event == E::array_start) active = true;
-      return true;
-    }
-    if (!active) return true;
-    if (depth == 2) {
-      if (event == E::array_start || event == E::object_start) rows.push_back(Row{0, 0, event == E::array_start, false});
-      if (event == E::value) rows.push_back(Row{});
-      return event == E::array_start || event == E::object_start;
-    }
-    Row& row = rows.back();
-    if (depth == 3 && row.array && (event == E::value || event == E::array_end || event == E::object_end)) {
-      ++row.size;
-      if (event == E::value && parsed.is_number()) {
-        values.push_back(parsed.get<double>());
-        ++row.numbers;
-      } else {
-        row.non_number = true;
-      }
-    }
-    return event == E::array_start || event == E::object_start || event == E::key;
-  }
-};
-
-CoeffDocument parse_checked(std::string_view text, const std::string& name) {
-  CoeffRows rows;
-  Json j;
-  try {
-    j = Json::parse(text, [&rows](int depth, Json::parse_event_t event, Json& parsed) {
-      return rows.keep(depth, event, parsed);
-    });
-  } catch (const nlohmann::json::exception& e) {
-    bad(name, std::string("not valid JSON (") + e.what() + ")");
-  }
+CoeffDocument checked_document(const Json& j, const CoeffRows& rows, const std::string& name) {
   if (!j.is_object()) bad(name, "expected a JSON object");
   const Json& format = require(j, "format", name);
   if (!format.is_string() || format.get<std::string>() != kCoeffFormat) {
@@ -317,12 +257,64 @@ CoeffDocument parse_checked(std::string_view text, const std::string& name) {
 
 }  // namespace
 
-CoeffDocument parse_coeff_json(std::string_view text, const std::string& name) {
+bool CoeffRows::keep(int depth, Json::parse_event_t event, const Json& parsed) {
+  using E = Json::parse_event_t;
+  if (depth == 1 && event == E::key) {
+    in_key = parsed == "coefficients";
+    active = false;
+    if (in_key) {
+      rows.clear();
+      values.clear();
+    }
+    return true;
+  }
+  if (!in_key || depth < 1) return true;
+  if (depth == 1) {
+    if (event == E::array_start) active = true;
+    return true;
+  }
+  if (!active) return true;
+  if (depth == 2) {
+    if (event == E::array_start || event == E::object_start) rows.push_back(Row{0, 0, event == E::array_start, false});
+    if (event == E::value) rows.push_back(Row{});
+    return event == E::array_start || event == E::object_start;
+  }
+  Row& row = rows.back();
+  if (depth == 3 && row.array && (event == E::value || event == E::array_end || event == E::object_end)) {
+    ++row.size;
+    if (event == E::value && parsed.is_number()) {
+      values.push_back(parsed.get<double>());
+      ++row.numbers;
+    } else {
+      row.non_number = true;
+    }
+  }
+  return event == E::array_start || event == E::object_start || event == E::key;
+}
+
+Json parse_taking_rows(std::string_view text, CoeffRows& rows) {
+  return Json::parse(text, [&rows](int depth, Json::parse_event_t event, Json& parsed) {
+    return rows.keep(depth, event, parsed);
+  });
+}
+
+CoeffDocument coeff_document(const Json& j, const CoeffRows& rows, const std::string& name) {
   try {
-    return parse_checked(text, name);
+    return checked_document(j, rows, name);
   } catch (const nlohmann::json::exception& e) {
     bad(name, std::string("unexpected value (") + e.what() + ")");
   }
+}
+
+CoeffDocument parse_coeff_json(std::string_view text, const std::string& name) {
+  CoeffRows rows;
+  Json j;
+  try {
+    j = parse_taking_rows(text, rows);
+  } catch (const nlohmann::json::exception& e) {
+    bad(name, std::string("not valid JSON (") + e.what() + ")");
+  }
+  return coeff_document(j, rows, name);
 }
 
 }  // namespace shbake::io

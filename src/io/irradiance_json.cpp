@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "io/coeff_rows.h"
 #include "io/json_text.h"
 #include "io/records.h"
 
@@ -154,9 +155,10 @@ double number_field(const Json& obj, const char* key, const std::string& name, c
 }
 
 IrradianceDocument parse_irradiance_checked(std::string_view text, const std::string& name) {
+  CoeffRows rows;
   Json j;
   try {
-    j = Json::parse(text);
+    j = parse_taking_rows(text, rows);
   } catch (const nlohmann::json::exception& e) {
     bad_irradiance(name, std::string("not valid JSON (") + e.what() + ")");
   }
@@ -185,7 +187,7 @@ IrradianceDocument parse_irradiance_checked(std::string_view text, const std::st
                           "projection", "rotations"}) {
     if (const auto it = j.find(key); it != j.end()) common[key] = *it;
   }
-  const CoeffDocument c = parse_coeff_json(common.dump(), name);
+  const CoeffDocument c = coeff_document(common, rows, name);
   IrradianceDocument doc;
   doc.kind = c.kind;
   doc.channels = c.channels;

@@ -1,0 +1,43 @@
+// SPDX-License-Identifier: MIT
+// The "coefficients" table of a coefficient or irradiance file, read without holding it as
+// a Json tree (internal to src/io): at lmax 2800 it is 23.5 million numbers, 1.6 GB as a
+// tree. parse_taking_rows records each row's shape and numbers as nlohmann's parser reads
+// it and discards the row, so the tree keeps an empty "coefficients" array.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "io/coeff_json.h"
+#include "io/json_text.h"
+
+namespace shbake::io {
+
+struct CoeffRows {
+  struct Row {
+    std::size_t size = 0;     ///< elements
+    std::size_t numbers = 0;  ///< of them numbers, in `values`
+    bool array = false;
+    bool non_number = false;
+  };
+  std::vector<Row> rows;
+  std::vector<double> values;  ///< the numbers of all rows in order
+  bool in_key = false;         ///< the current top-level member is "coefficients"
+  bool active = false;         ///< ... and is an array
+
+  /// nlohmann's parser callback (depths: the array at 1, its rows at 2, their elements at
+  /// 3): false discards the value just read.
+  bool keep(int depth, Json::parse_event_t event, const Json& parsed);
+};
+
+/// Json::parse of `text` with the top-level "coefficients" rows taken into `rows`; throws
+/// nlohmann's exceptions.
+Json parse_taking_rows(std::string_view text, CoeffRows& rows);
+
+/// The coefficient document `j` (from parse_taking_rows, with its rows in `rows`), checked
+/// as parse_coeff_json checks a file: Error(invalid_input) naming `name` otherwise.
+CoeffDocument coeff_document(const Json& j, const CoeffRows& rows, const std::string& name);
+
+}  // namespace shbake::io
