@@ -26,9 +26,12 @@
 // The buffer is allocated as the tool allocates its strip buffers (core/buffer.h: cache-line
 // aligned, advised transparent huge pages), or with --pages normal as a plain std::vector
 // (16-byte aligned, 4 KiB pages); the line after the table says how much of each buffer
-// the system put on huge pages.
+// the system put on huge pages. Its texels are laid out as the tool decodes strips for the
+// row kernel (planar rows, core/rgb_layout.h), or with --layout interleaved as R, G, B per
+// texel; the same texel values either way, so the sums and errors are the same.
 //
 // Usage: bench_kernel [--markdown] [--quick] [--pages huge|normal]
+//                     [--layout planar-rows|interleaved]
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -43,6 +46,7 @@
 #include "bench_util.h"
 #include "core/buffer.h"
 #include "core/parallel.h"
+#include "core/rgb_layout.h"
 #include "envmap/latlong.h"
 #include "envmap/latlong_rows.h"
 #include "envmap/project.h"
@@ -158,7 +162,7 @@ long anon_huge_kib() {
 }
 
 // Deterministic content: a smooth sky, noise and a small bright sun (values 0 .. ~5e4).
-void make_map(int w, int h, Pages pages, MapBuffer& buf) {
+void make_map(int w, int h, Pages pages, RgbLayout layout, MapBuffer& buf) {
   const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 3;
   if (pages == Pages::huge) {
     buf.huge.assign(n, 0.0f);
@@ -172,29 +176,33 @@ void make_map(int w, int h, Pages pages, MapBuffer& buf) {
   for (int y = 0; y < h; ++y) {
     const double sky = 0.5 + 0.5 * std::cos(3.14159265358979 * (y + 0.5) / h);
     for (int x = 0; x < w; ++x) {
-      const std::size_t t = (static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)) * 3;
+      const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) * 3;
+      const auto at = [&](int c) -> float& {
+        return rgb[row + rgb_offset(layout, static_cast<std::size_t>(w), static_cast<std::size_t>(x),
+                                    static_cast<std::size_t>(c))];
+      };
       for (int c = 0; c < 3; ++c) {
         state ^= state << 13;
         state ^= state >> 17;
         state ^= state << 5;
         const double noise = static_cast<double>(state >> 8) / 16777216.0;
-        rgb[t + static_cast<std::size_t>(c)] = static_cast<float>(sky * (1.0 + 0.3 * c) + 0.2 * noise);
+        at(c) = static_cast<float>(sky * (1.0 + 0.3 * c) + 0.2 * noise);
       }
       const int dx = x - w / 3, dy = y - h / 4;
-      if (dx * dx + dy * dy < 9) rgb[t] = rgb[t + 1] = rgb[t + 2] = 5e4f;
+      if (dx * dx + dy * dy < 9) at(0) = at(1) = at(2) = 5e4f;
     }
   }
 }
 
-sh::ShCoeffs project(std::span<const float> rgb, int w, int h, int lmax, int threads,
-                     envmap::ProjectKernel kernel, std::string* name = nullptr) {
+sh::ShCoeffs project(std::span<const float> rgb, RgbLayout texels, int w, int h, int lmax,
+                     int threads, envmap::ProjectKernel kernel, std::string* name = nullptr) {
   const envmap::LatLongLayout layout(w, h);
   envmap::ProjectOptions opt;
   opt.lmax = lmax;
   opt.exec = Exec{threads};
   opt.kernel = kernel;
   envmap::Projector p(layout, opt);
-  p.add_rows(0, h, rgb);
+  p.add_rows(0, h, rgb, texels);
   if (name != nullptr) *name = p.kernel_name();
   return p.result();
 }
@@ -242,9 +250,19 @@ bool bitwise_equal(const sh::ShCoeffs& a, const sh::ShCoeffs& b) {
 int main(int argc, char** argv) {
   bool markdown = false, quick = false;
   Pages pages = Pages::huge;
+  RgbLayout layout = RgbLayout::planar_rows;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--markdown") == 0) markdown = true;
     if (std::strcmp(argv[i], "--quick") == 0) quick = true;
+    if (std::strcmp(argv[i], "--layout") == 0 && i + 1 < argc) {
+      ++i;
+      if (std::strcmp(argv[i], "interleaved") == 0) {
+        layout = RgbLayout::interleaved;
+      } else if (std::strcmp(argv[i], "planar-rows") != 0) {
+        std::fprintf(stderr, "bench_kernel: --layout takes planar-rows or interleaved, not %s\n", argv[i]);
+        return 2;
+      }
+    }
     if (std::strcmp(argv[i], "--pages") == 0 && i + 1 < argc) {
       ++i;
       if (std::strcmp(argv[i], "normal") == 0) {
@@ -268,7 +286,7 @@ int main(int argc, char** argv) {
   for (auto [w, h] : sizes) {
     MapBuffer buffer;
     const long huge_before = anon_huge_kib();
-    make_map(w, h, pages, buffer);
+    make_map(w, h, pages, layout, buffer);
     const std::span<const float> rgb = buffer.rgb;
     const long huge_after = anon_huge_kib();
     const double texels = static_cast<double>(w) * h;
@@ -282,7 +300,7 @@ int main(int argc, char** argv) {
     std::vector<Timing> reference_time;
     for (int lmax = 0; lmax <= envmap::kMaxRowKernelLmax; ++lmax) {
       reference_time.push_back(timed(1, [&] {
-        reference.push_back(project(rgb, w, h, lmax, all, envmap::ProjectKernel::per_texel));
+        reference.push_back(project(rgb, layout, w, h, lmax, all, envmap::ProjectKernel::per_texel));
       }));
     }
     for (int threads : thread_counts) {
@@ -305,7 +323,7 @@ int main(int argc, char** argv) {
         for (int lmax = 0; lmax < kernels; ++lmax) {
           const auto l = static_cast<std::size_t>(lmax);
           keep(kernel_time[l], timed(1, [&] {
-            result[l] = project(rgb, w, h, lmax, threads, envmap::ProjectKernel::automatic, &name);
+            result[l] = project(rgb, layout, w, h, lmax, threads, envmap::ProjectKernel::automatic, &name);
           }));
         }
       }
@@ -344,7 +362,8 @@ int main(int argc, char** argv) {
         for (int y = 0; y < h; ++y) {
           const std::span<const float> r(rgb.data() + static_cast<std::size_t>(y) * row, row);
           kernel.add_row(y, r, grid, scratch,
-                         y + 1 < h ? std::span<const float>(r.data() + row, row) : std::span<const float>{});
+                         y + 1 < h ? std::span<const float>(r.data() + row, row) : std::span<const float>{},
+                         layout);
         }
         kernel.to_frame(grid, out);
       });
@@ -366,6 +385,7 @@ int main(int argc, char** argv) {
     }
   }
   table.print(markdown);
+  std::printf("\ntexel layout: %s", rgb_layout_name(layout));
   std::printf("\nbuffer pages: %s; on transparent huge pages: ",
               pages == Pages::huge ? "huge (advised MADV_HUGEPAGE)" : "normal (4 KiB)");
   for (std::size_t i = 0; i < page_notes.size(); ++i) std::printf("%s%s", i ? "; " : "", page_notes[i].c_str());

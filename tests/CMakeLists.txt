@@ -52,6 +52,7 @@ set(SHBAKE_TEST_SOURCES
   unit/envmap/layout_agreement_test.cpp
   unit/envmap/probe_test.cpp
   unit/envmap/project_test.cpp
+  unit/envmap/texel_policy_test.cpp
   unit/envmap/downsample_test.cpp
   unit/envmap/project_extremes_test.cpp
   unit/bake/irradiance_bruteforce_test.cpp
@@ -59,6 +60,7 @@ set(SHBAKE_TEST_SOURCES
   unit/bake/verify_test.cpp
   unit/bake/window_hdri_test.cpp
   unit/bake/sun_test.cpp
+  unit/bake/project_map_test.cpp
   unit/bake/projection_method_test.cpp
   unit/bake/strip_queue_test.cpp
   unit/bake/quality_projection_test.cpp
@@ -119,6 +121,7 @@ set(SHBAKE_THREAD_TEST_SOURCES
   unit/envmap/project_extremes_test.cpp
   unit/bake/irradiance_reference_test.cpp
   unit/bake/verify_test.cpp
+  unit/bake/project_map_test.cpp
   unit/bake/projection_method_test.cpp
   unit/bake/strip_queue_test.cpp
   unit/brdf/sh_texture_test.cpp

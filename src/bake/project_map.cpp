@@ -41,20 +41,21 @@ StripBits scan_bits(std::span<const float> rgb) noexcept {
 // negative policy on working-space values (what is integrated). Returns false, converting
 // nothing, once a non-finite value waits for an error. A policy is skipped when the scan
 // shows it would neither count nor change anything, which leaves every value as it is.
-bool condition_strip(std::span<float> rgb, int width, int y0, const MapInput& input,
-                     const io::ColorConversion& colour, const Exec& exec, ProjectedMap& out,
-                     std::int64_t& saturated) {
+// The strip's layout changes neither values nor the report.
+bool condition_strip(std::span<float> rgb, RgbLayout layout, int width, int y0,
+                     const MapInput& input, const io::ColorConversion& colour, const Exec& exec,
+                     ProjectedMap& out, std::int64_t& saturated) {
   const StripBits bits = scan_bits(rgb);
   if (bits.nonfinite) {
-    envmap::apply_nonfinite_policy(rgb, width, y0, input.texels, out.texels);
+    envmap::apply_nonfinite_policy(rgb, width, y0, input.texels, out.texels, layout);
     if (input.texels.nonfinite == envmap::NonFinitePolicy::error && out.texels.nonfinite() > 0) {
       return false;
     }
   }
-  saturated += colour.apply(rgb, exec);
+  saturated += colour.apply(rgb, width, layout, exec);
   // Unchanged values with clear sign bits stay non-negative; anything else is checked.
   if (bits.sign || bits.nonfinite || colour.kind() != io::ColorConversion::Kind::none) {
-    envmap::apply_negative_policy(rgb, width, y0, input.texels, out.texels);
+    envmap::apply_negative_policy(rgb, width, y0, input.texels, out.texels, layout);
   }
   return true;
 }
@@ -133,13 +134,15 @@ OpenedMap open_map(const MapInput& input, std::vector<std::string>& warnings,
 }
 
 // Reads every strip of every file (decoding overlapped with the work on the previous strip
-// when exec allows a second thread, bake/strip_queue.h), conditions it and hands the clean
-// ones to visit(layout row, rows, rgb); six face files are the rows of one virtual strip.
+// when exec allows a second thread, bake/strip_queue.h), in the texel layout `texels`,
+// conditions it and hands the clean ones to visit(layout row, rows, rgb); six face files
+// are the rows of one virtual strip.
 // Every strip is conditioned and visited on the calling thread in ascending order, so
 // results do not depend on the overlap. After the last strip, throws for non-finite texels
 // under NonFinitePolicy::error. Returns the number of values the colour conversion
 // saturated.
-std::int64_t stream_map(OpenedMap& m, const MapInput& input, const Exec& exec, ProjectedMap& out,
+std::int64_t stream_map(OpenedMap& m, const MapInput& input, const Exec& exec, RgbLayout texels,
+                        ProjectedMap& out,
                         const std::function<void(int, int, std::span<const float>)>& visit) {
   std::vector<io::ImageReader*> readers;
   std::vector<int> row0;  // first layout row of each file
@@ -151,6 +154,7 @@ std::int64_t stream_map(OpenedMap& m, const MapInput& input, const Exec& exec, P
   }
   StripQueueOptions queue_options;
   queue_options.background = resolve_threads(exec) > 1;
+  queue_options.layout = texels;
   StripQueue queue(readers, queue_options);
   bool poisoned = false;  // a non-finite value is pending an error: stop passing strips on
   std::int64_t saturated = 0;  // values the colour conversion took beyond the float range
@@ -160,7 +164,8 @@ std::int64_t stream_map(OpenedMap& m, const MapInput& input, const Exec& exec, P
     const int width = readers[s->file]->header().width;
     const std::int64_t negative_before = out.texels.negative;
     if (!poisoned &&
-        !condition_strip(s->rgb, width, s->y0, input, m.colours[s->file], exec, out, saturated)) {
+        !condition_strip(s->rgb, s->layout, width, s->y0, input, m.colours[s->file], exec, out,
+                         saturated)) {
       poisoned = true;
       bad_file = s->file;
     }
@@ -184,9 +189,10 @@ std::int64_t stream_map(OpenedMap& m, const MapInput& input, const Exec& exec, P
 void scan_map(const MapInput& input, const StripObserver& observer, const Exec& exec) {
   ProjectedMap scratch;
   OpenedMap m = open_map(input, scratch.warnings, scratch.notes);
-  stream_map(m, input, exec, scratch, [&](int y0, int rows, std::span<const float> rgb) {
-    observer(*m.chosen.layout, y0, rows, rgb);
-  });
+  stream_map(m, input, exec, RgbLayout::interleaved, scratch,
+             [&](int y0, int rows, std::span<const float> rgb) {
+               observer(*m.chosen.layout, y0, rows, rgb);
+             });
 }
 
 ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& base_options,
@@ -211,10 +217,12 @@ ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& ba
         for (const std::string& f : files) digests.push_back(io::sha256_file(f));
         return digests;
       });
-  const std::int64_t saturated =
-      stream_map(m, input, options.exec, out, [&](int y0, int rows, std::span<const float> rgb) {
+  // Strips in the layout the integrator reads fastest; an observer sees interleaved ones.
+  const RgbLayout texels = observer ? RgbLayout::interleaved : integrator->strip_layout();
+  const std::int64_t saturated = stream_map(
+      m, input, options.exec, texels, out, [&](int y0, int rows, std::span<const float> rgb) {
         if (observer) observer(*chosen.layout, y0, rows, rgb);
-        integrator->add_rows(y0, rows, rgb);
+        integrator->add_rows(y0, rows, rgb, texels);
       });
 
   io::CoeffDocument& doc = out.document;

@@ -14,6 +14,11 @@
 // takes conditioned strips and feeds strips of its own layout to an integrator made for
 // that layout (make_integrator).
 //
+// Texel layout within a strip (core/rgb_layout.h): the integrator's strip_layout(), planar
+// rows for the row kernel (it reads them about a third faster), else interleaved; with
+// an observer always interleaved. Conditioning gives the same values and report in both,
+// so the coefficients are the same bytes either way (tests/unit/bake/project_map_test.cpp).
+//
 // Memory: every layout streams. Rows are read in strips and projected as they arrive,
 // because each layout gives the geometry of any row on its own (envmap/layout.h); six face
 // files are read one after the other as the rows of one virtual 1x6 strip. Peak memory is
@@ -66,8 +71,9 @@ struct ProjectedMap {
 };
 
 /// Sees every strip of float RGB rows [y0, y0 + rows) of the layout (for six face files,
-/// rows of the virtual 1x6 strip) after the texel policy and colour conversion, in
-/// ascending order on the calling thread, with the layout chosen for the map.
+/// rows of the virtual 1x6 strip), interleaved (R, G, B per texel), after the texel
+/// policy and colour conversion, in ascending order on the calling thread, with the
+/// layout chosen for the map.
 using StripObserver =
     std::function<void(const envmap::Layout& layout, int y0, int rows, std::span<const float> rgb)>;
 

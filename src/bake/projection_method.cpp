@@ -24,6 +24,13 @@ bool reachable(const envmap::ProjectOptions& options) {
   return options.lmax <= sh::kMaxRotationLmax || sh::keeps_polar_axis(grid_to_frame(options));
 }
 
+void require_interleaved(RgbLayout layout, const char* who) {
+  if (layout != RgbLayout::interleaved) {
+    throw Error(ErrorKind::internal, std::string(who) + " integrator: strips must be interleaved, got " +
+                                         rgb_layout_name(layout));
+  }
+}
+
 envmap::ProjectOptions with_kernel(envmap::ProjectOptions options, envmap::ProjectKernel kernel) {
   options.kernel = kernel;
   return options;
@@ -42,8 +49,9 @@ class ProjectorIntegrator final : public MapIntegrator {
       throw Error(ErrorKind::internal, "make_integrator: the row kernel does not apply here");
     }
   }
-  void add_rows(int y0, int rows, std::span<const float> rgb) override {
-    projector_.add_rows(y0, rows, rgb);
+  RgbLayout strip_layout() const noexcept override { return projector_.preferred_layout(); }
+  void add_rows(int y0, int rows, std::span<const float> rgb, RgbLayout layout) override {
+    projector_.add_rows(y0, rows, rgb, layout);
   }
   sh::ShCoeffs result() const override { return projector_.result(); }
   std::int64_t texel_count() const override { return projector_.texel_count(); }
@@ -66,7 +74,9 @@ class Separable final : public MapIntegrator {
         frame_(grid_to_frame(options)), polar_(sh::keeps_polar_axis(frame_)),
         width_(layout.width()), height_(layout.height()) {}
 
-  void add_rows(int y0, int rows, std::span<const float> rgb) override {
+  RgbLayout strip_layout() const noexcept override { return RgbLayout::interleaved; }
+  void add_rows(int y0, int rows, std::span<const float> rgb, RgbLayout layout) override {
+    require_interleaved(layout, "separable");
     transform_.add_rows(y0, rows, rgb);
     // Every lat-long texel has a non-zero solid angle; rows are summed in ascending order.
     for (int y = y0; y < y0 + rows; ++y) {

@@ -32,8 +32,11 @@ QualityIntegrator::QualityIntegrator(ProjectionMethod requested, const envmap::L
   reduced_.emplace(layout, rows, options.exec);
 }
 
-void QualityIntegrator::add_rows(int y0, int rows, std::span<const float> rgb) {
-  exact_->add_rows(y0, rows, rgb);
+void QualityIntegrator::add_rows(int y0, int rows, std::span<const float> rgb, RgbLayout layout) {
+  if (reduced_ && layout != RgbLayout::interleaved) {
+    throw Error(ErrorKind::internal, "QualityIntegrator: a reduced grid takes interleaved strips");
+  }
+  exact_->add_rows(y0, rows, rgb, layout);
   if (reduced_) reduced_->add_rows(y0, rows, rgb);
 }
 

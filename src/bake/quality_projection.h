@@ -47,7 +47,13 @@ class QualityIntegrator final : public MapIntegrator {
                     const envmap::ProjectOptions& options, const envmap::QualityOptions& quality,
                     const std::string& file);
 
-  void add_rows(int y0, int rows, std::span<const float> rgb) override;
+  /// The exact integrator's layout without a reduced grid; interleaved with one (the
+  /// downsampler reads interleaved strips).
+  RgbLayout strip_layout() const noexcept override {
+    return reduced_ ? RgbLayout::interleaved : exact_->strip_layout();
+  }
+  void add_rows(int y0, int rows, std::span<const float> rgb,
+                RgbLayout layout = RgbLayout::interleaved) override;
   sh::ShCoeffs result() const override;
   std::int64_t texel_count() const override { return exact_->texel_count(); }
   double solid_angle_sum() const override { return exact_->solid_angle_sum(); }

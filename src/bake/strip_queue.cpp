@@ -29,6 +29,7 @@ struct StripQueue::State {
   std::vector<io::ImageReader*> readers;
   std::vector<StripDesc> strips;
   bool background;
+  RgbLayout layout;
   std::size_t ring;
   std::vector<Buffer<float>> buffers;  // core/buffer.h: aligned, huge pages for the row kernel
 
@@ -50,7 +51,7 @@ struct StripQueue::State {
     Buffer<float>& buf = buffers[i % ring];
     buf.resize(std::size_t{3} * static_cast<std::size_t>(r.header().width) *
                static_cast<std::size_t>(s.y1 - s.y0));
-    r.read_rgb_rows(s.y0, s.y1, buf);
+    r.read_rgb_rows(s.y0, s.y1, buf, layout);
     return buf;
   }
 
@@ -86,6 +87,7 @@ StripQueue::StripQueue(std::span<io::ImageReader* const> readers, const StripQue
     for (int y0 = 0; y0 < height; y0 += strip) s.strips.push_back({k, y0, std::min(height, y0 + strip)});
   }
   s.background = options.background && s.strips.size() > 1;
+  s.layout = options.layout;
   s.ring = s.background ? static_cast<std::size_t>(std::max(2, options.buffers)) : 1;
   s.buffers.resize(s.ring);
   if (s.background) s.thread = std::thread([&s] { s.run_reader(); });
@@ -119,7 +121,7 @@ std::optional<StripQueue::Strip> StripQueue::next() {
     rgb = s.decode(i);
   }
   s.next = i + 1;
-  return Strip{d.file, d.y0, d.y1 - d.y0, rgb};
+  return Strip{d.file, d.y0, d.y1 - d.y0, rgb, s.layout};
 }
 
 }  // namespace shbake::bake

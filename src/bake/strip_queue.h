@@ -8,7 +8,8 @@
 // Without it, next() decodes on the calling thread. Either way the caller sees the same
 // strips with the same values in the same order, so everything computed from them is
 // identical; only the decoding happens elsewhere (OpenImageIO's readers are used by one
-// thread at a time: the reader thread after construction).
+// thread at a time: the reader thread after construction). Strips are decoded in the texel
+// layout of StripQueueOptions::layout (core/rgb_layout.h).
 #pragma once
 
 #include <cstddef>
@@ -17,6 +18,7 @@
 #include <span>
 #include <vector>
 
+#include "core/rgb_layout.h"
 #include "io/image_reader.h"
 
 namespace shbake::bake {
@@ -27,6 +29,8 @@ struct StripQueueOptions {
   /// being worked on). Four let the reader decode the next DWAB chunk of 256 rows (four
   /// strips) while the caller is still on the previous one.
   int buffers = 4;
+  /// The texel layout of every strip (core/rgb_layout.h).
+  RgbLayout layout = RgbLayout::interleaved;
 };
 
 class StripQueue {
@@ -36,6 +40,7 @@ class StripQueue {
     int y0 = 0;            ///< first row within that file
     int rows = 0;
     std::span<float> rgb;  ///< 3 * width * rows floats, writable in place
+    RgbLayout layout = RgbLayout::interleaved;  ///< StripQueueOptions::layout
   };
 
   /// `readers` must outlive the queue and not be used by anyone else while it exists.

@@ -24,6 +24,7 @@ namespace shbake::envmap {
 // Everything the unit loop reads and writes, for 1 or 2 rows.
 struct detail::RowUnitArgs {
   int rows;                // 1 or 2
+  RgbLayout layout;        // of both rows
   const float* rgb[2];     // the rows
   const float* next[2];    // the rows to prefetch while these run, or null
   double* sums[2];         // each row's partial sums
@@ -202,12 +203,12 @@ double LatLongRowKernel::row_solid_angle(int y) const noexcept {
 }
 
 void LatLongRowKernel::add_row(int y, std::span<const float> rgb, std::span<double> out,
-                               Scratch& s, std::span<const float> next) const {
+                               Scratch& s, std::span<const float> next, RgbLayout layout) const {
   const Row row{y, rgb, out, next};
-  add_rows({&row, 1}, s);
+  add_rows({&row, 1}, s, layout);
 }
 
-void LatLongRowKernel::add_rows(std::span<const Row> rows, Scratch& s) const {
+void LatLongRowKernel::add_rows(std::span<const Row> rows, Scratch& s, RgbLayout layout) const {
   const auto kc = static_cast<std::size_t>(2 * lmax_ + 1);
   const std::size_t row_sums = 3 * kc * kLanes;
   s.stage.resize(static_cast<std::size_t>(kCombos * 3 * kGroup));
@@ -215,7 +216,8 @@ void LatLongRowKernel::add_rows(std::span<const Row> rows, Scratch& s) const {
   s.legendre.resize(static_cast<std::size_t>(sh::num_coeffs(lmax_)));
   for (std::size_t first = 0; first < rows.size(); first += 2) {
     const std::size_t count = std::min<std::size_t>(2, rows.size() - first);
-    UnitArgs args{static_cast<int>(count), {}, {}, {}, width_, lmax_, tables_.data(), s.stage.data()};
+    UnitArgs args{static_cast<int>(count), layout, {}, {}, {}, width_, lmax_, tables_.data(),
+                  s.stage.data()};
     for (std::size_t r = 0; r < count; ++r) {
       const Row& row = rows[first + r];
       args.rgb[r] = row.rgb.data();

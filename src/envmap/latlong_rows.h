@@ -38,7 +38,10 @@
 // the 8 partial sums in slices of its width, one channel at a time, with the same
 // operations on each partial sum in the same order, so the results are identical byte
 // for byte (tests/unit/envmap/latlong_rows_test.cpp checks the baseline against the
-// others). The memory access pattern and why the next row is prefetched are described in
+// others). Rows come in either texel layout (core/rgb_layout.h), with the same result:
+// from planar rows a channel's 8 texels are one vector load (plus a permute for the two
+// descending streams); from interleaved rows each is picked out of 24 floats by a
+// two-source permute. bake/project_map decodes planar strips for this kernel. The memory access pattern and why the next row is prefetched are described in
 // latlong_rows_units.inc.
 #pragma once
 
@@ -48,6 +51,7 @@
 
 #include "core/buffer.h"
 #include "core/mat3.h"
+#include "core/rgb_layout.h"
 #include "sh/basis.h"
 #include "sh/rotation.h"
 
@@ -92,12 +96,15 @@ class LatLongRowKernel {
   double row_solid_angle(int y) const noexcept;
 
   /// Adds row y's grid-frame coefficients dOmega_y sum_x L_c(x) Y_i(G d_x) to
-  /// out[3 i + c]. Preconditions: 0 <= y < height; rgb.size() == 3 * width (float R, G, B
-  /// per texel, finite); out.size() == 3 * (lmax + 1)^2. `next`, when not empty, is the
-  /// row the caller adds after this one (3 * width floats): it is prefetched into the
-  /// cache while this row runs and does not change the result.
+  /// out[3 i + c]. Preconditions: 0 <= y < height; rgb.size() == 3 * width (float R, G, B,
+  /// finite, in `layout`: core/rgb_layout.h); out.size() == 3 * (lmax + 1)^2. `next`, when
+  /// not empty, is the row the caller adds after this one (3 * width floats): it is
+  /// prefetched into the cache while this row runs and does not change the result. Both
+  /// layouts give the same result byte for byte; planar rows are faster (each channel's
+  /// texels are loaded as whole vectors, with no picking out of R, G, B triples).
   void add_row(int y, std::span<const float> rgb, std::span<double> out, Scratch& scratch,
-               std::span<const float> next = {}) const;
+               std::span<const float> next = {},
+               RgbLayout layout = RgbLayout::interleaved) const;
 
   /// One row of add_rows: add_row's arguments.
   struct Row {
@@ -107,10 +114,12 @@ class LatLongRowKernel {
     std::span<const float> next = {};
   };
 
-  /// add_row for each of `rows` in turn, with the same result byte for byte. At lmax <= 2
-  /// the AVX-512 build takes the rows in pairs through one pass over the cos/sin tables,
-  /// loading each table vector once for both rows (latlong_rows_units.inc).
-  void add_rows(std::span<const Row> rows, Scratch& scratch) const;
+  /// add_row for each of `rows` (all in `layout`) in turn, with the same result byte for
+  /// byte. At lmax <= 2 the AVX-512 build takes the rows in pairs through one pass over
+  /// the cos/sin tables, loading each table vector once for both rows
+  /// (latlong_rows_units.inc).
+  void add_rows(std::span<const Row> rows, Scratch& scratch,
+                RgbLayout layout = RgbLayout::interleaved) const;
 
   /// out = the coefficients of `grid` (a sum of add_row results) in the target frame.
   /// grid and out hold 3 * (lmax + 1)^2 values and do not overlap.

@@ -70,14 +70,10 @@ constexpr int pick2(int j, int ch, bool reversed) noexcept {
   return lane_float(j, ch, reversed) < 2 * kN ? j : kN + lane_float(j, ch, reversed) - 2 * kN;
 }
 
-// Channel CH of the kN texels at p (R, G, B interleaved) as doubles (exact), lane j
-// holding texel j, or texel kN - 1 - j if Reversed.
+#if SHBAKE_UNITS_ISA != 0
+// Channel CH of the kN interleaved texels at p, lane j holding texel j (or kN - 1 - j).
 template <int CH, bool Reversed, int... J>
-[[gnu::always_inline]] inline void load_texels(const float* p, VD* out,
-                                               std::integer_sequence<int, J...>) noexcept {
-#if SHBAKE_UNITS_ISA == 0
-  *out = VD{static_cast<double>(p[lane_float(J, CH, Reversed)])...};
-#else
+[[gnu::always_inline]] inline void load_interleaved(const float* p, VF& r) noexcept {
 #if SHBAKE_UNITS_ISA == 2
   // One two-source permute of 16 + 8 floats (vpermt2ps on zmm) instead of two on ymm:
   // 10 to 14% more throughput at lmax 4 from L2 (one thread, and two processes), the same
@@ -89,15 +85,44 @@ template <int CH, bool Reversed, int... J>
   std::memcpy(&y2, p + 2 * kN, sizeof y2);
   const VF16 y2w = __builtin_shufflevector(y2, y2, 0, 1, 2, 3, 4, 5, 6, 7, -1, -1, -1, -1, -1, -1, -1, -1);
   const VF16 r16 = __builtin_shufflevector(y01, y2w, lane_float(J, CH, Reversed)..., (J - J - 1)...);
-  const VF r = __builtin_shufflevector(r16, r16, J...);
+  r = __builtin_shufflevector(r16, r16, J...);
 #else
   VF y0, y1, y2;
   std::memcpy(&y0, p, sizeof y0);
   std::memcpy(&y1, p + kN, sizeof y1);
   std::memcpy(&y2, p + 2 * kN, sizeof y2);
   const VF t = __builtin_shufflevector(y0, y1, pick01(J, CH, Reversed)...);
-  const VF r = __builtin_shufflevector(t, y2, pick2(J, CH, Reversed)...);
+  r = __builtin_shufflevector(t, y2, pick2(J, CH, Reversed)...);
 #endif
+}
+#endif
+
+// Channel CH of the kN texels at p as doubles (exact), lane j holding texel j, or texel
+// kN - 1 - j if Reversed. Interleaved (P false): p points at the first texel's R, G, B.
+// Planar rows (P true): p points at the first texel's value of channel CH, the kN values
+// contiguous, so one load and, for the reversed streams, one permute.
+template <int CH, bool Reversed, bool P, int... J>
+[[gnu::always_inline]] inline void load_texels(const float* p, VD* out,
+                                               std::integer_sequence<int, J...>) noexcept {
+#if SHBAKE_UNITS_ISA == 0
+  if constexpr (P) {
+    *out = VD{static_cast<double>(p[Reversed ? kN - 1 - J : J])...};
+  } else {
+    *out = VD{static_cast<double>(p[lane_float(J, CH, Reversed)])...};
+  }
+#else
+  VF r;
+  if constexpr (P) {
+    VF v;
+    std::memcpy(&v, p, sizeof v);
+    if constexpr (Reversed) {
+      r = __builtin_shufflevector(v, v, (kN - 1 - J)...);
+    } else {
+      r = v;
+    }
+  } else {
+    load_interleaved<CH, Reversed, J...>(p, r);
+  }
 #if SHBAKE_UNITS_ISA == 2
   // The builtin behind _mm512_cvtps_pd with a defined pass-through operand (the
   // intrinsic's undefined one trips -Wmaybe-uninitialized in GCC 12); GCC 12 lowers the
@@ -114,23 +139,28 @@ template <int CH, bool Reversed, int... J>
 #endif
 #endif
 }
-template <int CH, bool Reversed>
+template <int CH, bool Reversed, bool P>
 [[gnu::always_inline]] inline void load_texels(const float* p, VD* out) noexcept {
-  load_texels<CH, Reversed>(p, out, std::make_integer_sequence<int, kN>{});
+  load_texels<CH, Reversed, P>(p, out, std::make_integer_sequence<int, kN>{});
 }
 
 // Stages unit u (any unit, including those with absent texels, and padding past the end).
-inline void stage_unit(const float* rgb, int width, const Units& units, int u, double* stage,
-                       int i) noexcept {
+inline void stage_unit(const float* rgb, RgbLayout layout, int width, const Units& units, int u,
+                       double* stage, int i) noexcept {
+  const auto w = static_cast<std::size_t>(width);
+  const auto at = [&](int x, int ch) {
+    return static_cast<double>(rgb[rgb_offset(layout, w, static_cast<std::size_t>(x),
+                                              static_cast<std::size_t>(ch))]);
+  };
   for (int ch = 0; ch < 3; ++ch) {
     double a = 0.0, b = 0.0, c = 0.0, d = 0.0;
     if (u < units.count) {
-      a = static_cast<double>(rgb[3 * u + ch]);
-      if (u < width / 2) b = static_cast<double>(rgb[3 * (width - 1 - u) + ch]);
+      a = at(u, ch);
+      if (u < width / 2) b = at(width - 1 - u, ch);
       const int h = width / 2;
       if (units.quads && u < h / 2) {
-        c = static_cast<double>(rgb[3 * (h - 1 - u) + ch]);
-        d = static_cast<double>(rgb[3 * (h + u) + ch]);
+        c = at(h - 1 - u, ch);
+        d = at(h + u, ch);
       }
     }
     SHBAKE_UNIT_COMBOS(double, a, b, c, d, ce, co, se, so);
@@ -216,7 +246,7 @@ template <int L, std::size_t R>
 // g+8..g+15 go to partials 0..7. Q: quads (even W); otherwise pairs, c = d = 0. Each
 // group step also prefetches its part of the next rows' share of this group (see
 // fused_groups).
-template <int L, int CH, bool Q, std::size_t R>
+template <int L, int CH, bool Q, bool P, std::size_t R>
 [[gnu::always_inline]] inline void channel_block(const UnitArgs& u, int g0, int g1) noexcept {
   const int h = u.width / 2;
   for (int slice = 0; slice < kSlices; ++slice) {
@@ -247,12 +277,15 @@ template <int L, int CH, bool Q, std::size_t R>
         const int v = g + half * kLanes + o;  // units v .. v + kN - 1
         VD a[R], b[R], c[R], d[R];
         for (std::size_t r = 0; r < R; ++r) {
-          const float* rgb = u.rgb[r];
-          load_texels<CH, false>(rgb + 3 * v, &a[r]);
-          load_texels<CH, true>(rgb + 3 * (u.width - kN - v), &b[r]);
+          // Texel x of the row at base + s x: interleaved, its R, G, B (s = 3); planar
+          // rows, its value of channel CH (s = 1).
+          constexpr int s = P ? 1 : 3;
+          const float* base = P ? u.rgb[r] + CH * u.width : u.rgb[r];
+          load_texels<CH, false, P>(base + s * v, &a[r]);
+          load_texels<CH, true, P>(base + s * (u.width - kN - v), &b[r]);
           if constexpr (Q) {
-            load_texels<CH, true>(rgb + 3 * (h - kN - v), &c[r]);
-            load_texels<CH, false>(rgb + 3 * (h + v), &d[r]);
+            load_texels<CH, true, P>(base + s * (h - kN - v), &c[r]);
+            load_texels<CH, false, P>(base + s * (h + v), &d[r]);
           } else {
             c[r] = VD{};
             d[r] = VD{};
@@ -300,20 +333,21 @@ template <int L, int CH, bool Q, std::size_t R>
 // with the tables spread to the floats (three times as large, 192 KiB per 4096-wide row
 // at lmax 4, read from L2): 8 to 10% less throughput at lmax 2 to 4 (before the tables
 // were aligned). Two channels per pass at lmax 3 and 4, each table vector loaded once for
-// both: 6% slower at lmax 4 (their accumulators spill), the same at lmax 3. Where the
-// time goes now (AVX-512, from L2 and from memory): the same loop fed planar rows (R, G
-// and B rows apart, one load per 8 texels and channel, a permute only for the two
-// descending streams; a probe with wrong sums) ran 32% faster at lmax 4 and 18 to 32% at
-// lmax 0 to 3, so picking channels out of interleaved texels is about a quarter of it.
-// Deinterleaving a row first takes as many permutes as this loop does; the gain needs
-// strips decoded planar.
-template <int L, bool Q, std::size_t R>
+// both: 6% slower at lmax 4 (their accumulators spill), the same at lmax 3. Planar rows
+// (P; core/rgb_layout.h): one load per 8 texels and channel and a permute only for the
+// two descending streams, instead of a two-source permute per channel. bench_kernel, same
+// run, AVX-512: one thread 15 to 25% more throughput at every lmax, two threads 25 to 36%
+// more on 4096x2048 and within -10 to +5% on 8192x4096 (there both layouts read 65 to
+// 85% of the streaming sum). Deinterleaving a row first would take as many permutes as
+// picking the channels does, so the decoders write planar strips for this loop
+// (bake/project_map.h).
+template <int L, bool Q, bool P, std::size_t R>
 [[gnu::always_inline]] inline void fused_groups(const UnitArgs& u, int end) noexcept {
   for (int g0 = 0; g0 < end; g0 += kBlock * kGroup) {
     const int g1 = std::min(end, g0 + kBlock * kGroup);
-    channel_block<L, 0, Q, R>(u, g0, g1);
-    channel_block<L, 1, Q, R>(u, g0, g1);
-    channel_block<L, 2, Q, R>(u, g0, g1);
+    channel_block<L, 0, Q, P, R>(u, g0, g1);
+    channel_block<L, 1, Q, P, R>(u, g0, g1);
+    channel_block<L, 2, Q, P, R>(u, g0, g1);
   }
 }
 
@@ -329,15 +363,15 @@ template <int L, bool Q, std::size_t R>
 template <int L>
 constexpr bool kPairRows = kN == 8 && L <= 2;
 
-template <int L>
+template <int L, bool P>
 [[gnu::always_inline]] inline void unit_loop(const UnitArgs& u) noexcept {
   for (int r = 0; r < u.rows; ++r) std::fill(u.sums[r], u.sums[r] + 3 * (2 * L + 1) * kLanes, 0.0);
   const Units units = units_of(u.width);
   if (u.rows == 2 && kPairRows<L>) {
     if (units.quads) {
-      fused_groups<L, true, 2>(u, units.groups);
+      fused_groups<L, true, P, 2>(u, units.groups);
     } else {
-      fused_groups<L, false, 2>(u, units.groups);
+      fused_groups<L, false, P, 2>(u, units.groups);
     }
   } else {
     for (int r = 0; r < u.rows; ++r) {
@@ -346,9 +380,9 @@ template <int L>
       one.next[0] = u.next[r];
       one.sums[0] = u.sums[r];
       if (units.quads) {
-        fused_groups<L, true, 1>(one, units.groups);
+        fused_groups<L, true, P, 1>(one, units.groups);
       } else {
-        fused_groups<L, false, 1>(one, units.groups);
+        fused_groups<L, false, P, 1>(one, units.groups);
       }
     }
   }
@@ -359,19 +393,28 @@ template <int L>
     const int padded = (rest + kLanes - 1) / kLanes * kLanes;
     for (int r = 0; r < u.rows; ++r) {
       for (int i = 0; i < padded; ++i) {
-        stage_unit(u.rgb[r], u.width, units, units.groups + i, u.stage, i);
+        stage_unit(u.rgb[r], u.layout, u.width, units, units.groups + i, u.stage, i);
       }
       accumulate_staged<L>(u.stage, padded, group_tables<L>(u.tables, units.groups), u.sums[r]);
     }
   }
 }
 
-void units(const UnitArgs& u) noexcept {
+template <bool P>
+void units_of_layout(const UnitArgs& u) noexcept {
   switch (u.lmax) {
-    case 0: unit_loop<0>(u); break;
-    case 1: unit_loop<1>(u); break;
-    case 2: unit_loop<2>(u); break;
-    case 3: unit_loop<3>(u); break;
-    default: unit_loop<4>(u); break;
+    case 0: unit_loop<0, P>(u); break;
+    case 1: unit_loop<1, P>(u); break;
+    case 2: unit_loop<2, P>(u); break;
+    case 3: unit_loop<3, P>(u); break;
+    default: unit_loop<4, P>(u); break;
+  }
+}
+
+void units(const UnitArgs& u) noexcept {
+  if (u.layout == RgbLayout::planar_rows) {
+    units_of_layout<true>(u);
+  } else {
+    units_of_layout<false>(u);
   }
 }

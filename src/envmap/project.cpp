@@ -55,7 +55,7 @@ std::string Projector::kernel_name() const {
 
 Projector::~Projector() = default;
 
-void Projector::add_rows(int y0, int rows, std::span<const float> rgb) {
+void Projector::add_rows(int y0, int rows, std::span<const float> rgb, RgbLayout layout) {
   const int width = layout_.width();
   if (y0 != next_row_ || rows < 1 || y0 + rows > layout_.height() ||
       rgb.size() != static_cast<std::size_t>(3) * static_cast<std::size_t>(width) *
@@ -94,7 +94,7 @@ void Projector::add_rows(int y0, int rows, std::span<const float> rgb) {
             {yy, strip_row(yy), row, next_of(yy + 2 * p)},
             {yy + p, pair ? strip_row(yy + p) : std::span<const float>{}, second,
              next_of(yy + 3 * p)}};
-        row_kernel_->add_rows({pending, pair ? std::size_t{2} : std::size_t{1}}, scratch);
+        row_kernel_->add_rows({pending, pair ? std::size_t{2} : std::size_t{1}}, scratch, layout);
         for (int r = 0; r < (pair ? 2 : 1); ++r) {
           const int y = yy + r * p;
           lane.texels += width;
@@ -113,14 +113,16 @@ void Projector::add_rows(int y0, int rows, std::span<const float> rgb) {
       layout_.row_geometry(yy, dirs, omega);
       std::fill(row.begin(), row.end(), 0.0);
       const float* px = rgb.data() + static_cast<std::size_t>(yy - y0) * w * 3;
+      // Texel x's value of channel c at px[x ts + c cs] (core/rgb_layout.h).
+      const std::size_t ts = rgb_offset(layout, w, 1, 0), cs = rgb_offset(layout, w, 0, 1);
       for (std::size_t x = 0; x < w; ++x) {
         const double dw = omega[x];
         if (dw == 0.0) continue;
         const Vec3 d = options_.axes.apply(dirs[x]);
         basis_.eval(rotate_ ? options_.rotation * d : d, y);
-        const double r = dw * static_cast<double>(px[3 * x]);
-        const double g = dw * static_cast<double>(px[3 * x + 1]);
-        const double b = dw * static_cast<double>(px[3 * x + 2]);
+        const double r = dw * static_cast<double>(px[x * ts]);
+        const double g = dw * static_cast<double>(px[x * ts + cs]);
+        const double b = dw * static_cast<double>(px[x * ts + 2 * cs]);
         for (std::size_t i = 0; i < n; ++i) {
           row[3 * i] += r * y[i];
           row[3 * i + 1] += g * y[i];

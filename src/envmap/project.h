@@ -19,6 +19,8 @@
 // kernel of envmap/latlong_rows.h (same lanes and row order; the frame change is applied
 // once to the sum), which agrees with the per-texel sum to rounding; every other layout or
 // lmax, or ProjectKernel::per_texel, evaluates the basis at every texel (the reference).
+// Either path takes strips in either texel layout (core/rgb_layout.h) with the same result;
+// the row kernel reads planar rows fastest (preferred_layout()).
 #pragma once
 
 #include <cstdint>
@@ -29,6 +31,7 @@
 #include "core/axes.h"
 #include "core/mat3.h"
 #include "core/parallel.h"
+#include "core/rgb_layout.h"
 #include "envmap/layout.h"
 #include "sh/basis.h"
 #include "sh/coeffs.h"
@@ -59,11 +62,20 @@ class Projector {
   Projector(const Projector&) = delete;
   Projector& operator=(const Projector&) = delete;
 
-  /// Adds rows [y0, y0 + rows) given as float R, G, B (3 per texel, row-major).
-  /// Strips must arrive in ascending, contiguous order starting at row 0.
+  /// Adds rows [y0, y0 + rows) given as float R, G, B in `layout` (core/rgb_layout.h),
+  /// row-major. Strips must arrive in ascending, contiguous order starting at row 0; they
+  /// may differ in layout. The result does not depend on the layouts, byte for byte;
+  /// planar rows are what the row kernel reads fastest (preferred_layout()).
   /// Preconditions: values are finite (see envmap/texel_policy.h);
   /// rgb.size() == 3 * width * rows. Throws Error(internal) on an out-of-order strip.
-  void add_rows(int y0, int rows, std::span<const float> rgb);
+  void add_rows(int y0, int rows, std::span<const float> rgb,
+                RgbLayout layout = RgbLayout::interleaved);
+
+  /// The strip layout this projector reads fastest: planar rows for the row kernel,
+  /// interleaved for the per-texel path.
+  RgbLayout preferred_layout() const noexcept {
+    return row_kernel_ ? RgbLayout::planar_rows : RgbLayout::interleaved;
+  }
 
   /// True once every row of the layout has been added.
   bool complete() const noexcept;

@@ -23,17 +23,27 @@ std::string_view policy_name(NegativePolicy p) noexcept {
   return "keep";
 }
 
+namespace {
+
+// Records the texel of the value at index i of a strip starting at row y0 in `first`
+// unless an earlier texel (in row-major order) is there: in planar rows a later value of
+// a row can belong to an earlier texel, so the first is the same in both layouts.
+void note_first(Coord& first, std::size_t i, std::size_t w, int y0, RgbLayout layout) noexcept {
+  const Coord c{static_cast<int>(rgb_texel(layout, w, i % (3 * w))),
+                y0 + static_cast<int>(i / (3 * w))};
+  if (first.x < 0 || (c.y == first.y && c.x < first.x)) first = c;
+}
+
+}  // namespace
+
 void apply_nonfinite_policy(std::span<float> rgb, int width, int y0, const TexelPolicy& policy,
-                            TexelReport& report) noexcept {
+                            TexelReport& report, RgbLayout layout) noexcept {
   const auto w = static_cast<std::size_t>(width);
   for (std::size_t i = 0; i < rgb.size(); ++i) {
     float& v = rgb[i];
     if (std::isfinite(v)) continue;
-    const auto texel = i / 3;
     if (std::isnan(v)) ++report.nan; else ++report.inf;
-    if (report.first_nonfinite.x < 0) {
-      report.first_nonfinite = {static_cast<int>(texel % w), y0 + static_cast<int>(texel / w)};
-    }
+    note_first(report.first_nonfinite, i, w, y0, layout);
     switch (policy.nonfinite) {
       case NonFinitePolicy::error: break;
       case NonFinitePolicy::zero: v = 0.0f; break;
@@ -47,24 +57,21 @@ void apply_nonfinite_policy(std::span<float> rgb, int width, int y0, const Texel
 }
 
 void apply_negative_policy(std::span<float> rgb, int width, int y0, const TexelPolicy& policy,
-                           TexelReport& report) noexcept {
+                           TexelReport& report, RgbLayout layout) noexcept {
   const auto w = static_cast<std::size_t>(width);
   for (std::size_t i = 0; i < rgb.size(); ++i) {
     float& v = rgb[i];
     if (!(v < 0.0f)) continue;
-    const auto texel = i / 3;
     ++report.negative;
-    if (report.first_negative.x < 0) {
-      report.first_negative = {static_cast<int>(texel % w), y0 + static_cast<int>(texel / w)};
-    }
+    note_first(report.first_negative, i, w, y0, layout);
     if (policy.negative == NegativePolicy::clamp) v = 0.0f;
   }
 }
 
 void apply_texel_policy(std::span<float> rgb, int width, int y0, const TexelPolicy& policy,
-                        TexelReport& report) noexcept {
-  apply_nonfinite_policy(rgb, width, y0, policy, report);
-  apply_negative_policy(rgb, width, y0, policy, report);
+                        TexelReport& report, RgbLayout layout) noexcept {
+  apply_nonfinite_policy(rgb, width, y0, policy, report, layout);
+  apply_negative_policy(rgb, width, y0, policy, report, layout);
 }
 
 }  // namespace shbake::envmap

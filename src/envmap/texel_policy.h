@@ -7,6 +7,8 @@
 #include <span>
 #include <string_view>
 
+#include "core/rgb_layout.h"
+
 namespace shbake::envmap {
 
 enum class NonFinitePolicy {
@@ -42,19 +44,20 @@ struct TexelReport {
   std::int64_t nonfinite() const noexcept { return nan + inf; }
 };
 
-/// Applies `policy` in place to rows [y0, y0 + rows) of float RGB (3 per texel) and adds
+/// Applies `policy` in place to rows [y0, y0 + rows) of float RGB (3 per texel, in
+/// `layout`: core/rgb_layout.h, which only decides the coordinates reported) and adds
 /// what it saw to `report`. Never throws: whether non-finite values are an error is the
 /// caller's decision, after the whole image was seen (so the count is complete).
 /// Equivalent to apply_nonfinite_policy followed by apply_negative_policy.
 void apply_texel_policy(std::span<float> rgb, int width, int y0, const TexelPolicy& policy,
-                        TexelReport& report) noexcept;
+                        TexelReport& report, RgbLayout layout = RgbLayout::interleaved) noexcept;
 
 /// The two halves of apply_texel_policy, for callers that convert colours in between:
 /// non-finite values are judged on the file's values, negative ones on working-space values
 /// (a gamut conversion creates and removes negatives; see formats/conventions.md, Colour).
 void apply_nonfinite_policy(std::span<float> rgb, int width, int y0, const TexelPolicy& policy,
-                            TexelReport& report) noexcept;
+                            TexelReport& report, RgbLayout layout = RgbLayout::interleaved) noexcept;
 void apply_negative_policy(std::span<float> rgb, int width, int y0, const TexelPolicy& policy,
-                           TexelReport& report) noexcept;
+                           TexelReport& report, RgbLayout layout = RgbLayout::interleaved) noexcept;
 
 }  // namespace shbake::envmap

@@ -39,6 +39,7 @@
 
 #include "core/colorimetry.h"
 #include "core/parallel.h"
+#include "core/rgb_layout.h"
 #include "io/coeff_json.h"
 #include "io/image_reader.h"
 
@@ -77,6 +78,10 @@ class ColorConversion {
   /// transform turns a finite value into NaN. Fixed parts of the strip are spread over
   /// exec's threads (per-texel work: the result does not depend on them).
   std::int64_t apply(std::span<float> rgb, const Exec& exec = Exec{1}) const;
+  /// The same for rows of `width` texels in `layout` (core/rgb_layout.h): the same values
+  /// out, byte for byte, in either layout.
+  std::int64_t apply(std::span<float> rgb, int width, RgbLayout layout,
+                     const Exec& exec = Exec{1}) const;
 
   /// Everything the output file records about colour (coeff_json.h ColorSpaceRecord).
   const ColorSpaceRecord& record() const noexcept { return record_; }

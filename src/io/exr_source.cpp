@@ -97,7 +97,8 @@ class ExrSource final : public ImageSource {
   std::string format_name() const override { return "openexr"; }
   const std::vector<SourcePart>& parts() const override { return parts_; }
 
-  void read_rows(int part, int y0, int y1, int c0, int c1, std::span<float> dst) override {
+  void read_rows(int part, int y0, int y1, int c0, int c1, std::span<float> dst,
+                 RgbLayout layout) override {
     const SourcePart& p = parts_.at(static_cast<std::size_t>(part));
     const auto width = static_cast<std::size_t>(p.width);
     const auto nch = static_cast<std::size_t>(c1 - c0);
@@ -108,10 +109,14 @@ class ExrSource final : public ImageSource {
     try {
       Imf::FrameBuffer fb;
       const Imath::V2i origin(p.origin_x, p.origin_y + y0);
+      // Channel c of texel x at (c - c0) cs + x xs within its row (in floats).
+      const bool planar = layout == RgbLayout::planar_rows;
+      const std::size_t xs = planar ? 1 : nch, cs = planar ? width : 1;
       for (int c = c0; c < c1; ++c) {
         fb.insert(p.channel_names[static_cast<std::size_t>(c)],
-                  Imf::Slice::Make(Imf::FLOAT, dst.data() + (c - c0), origin, p.width, y1 - y0,
-                                   nch * sizeof(float), width * nch * sizeof(float)));
+                  Imf::Slice::Make(Imf::FLOAT, dst.data() + static_cast<std::size_t>(c - c0) * cs,
+                                   origin, p.width, y1 - y0, xs * sizeof(float),
+                                   width * nch * sizeof(float)));
       }
       if (p.tiled) {
         Imf::TiledInputPart in(*file_, part);

@@ -278,7 +278,7 @@ const std::string& ImageReader::path() const noexcept { return impl_->path; }
 const ImageHeader& ImageReader::header() const noexcept { return impl_->header; }
 int ImageReader::strip_rows() const noexcept { return impl_->strip_rows; }
 
-void ImageReader::read_rgb_rows(int y0, int y1, std::span<float> out) {
+void ImageReader::read_rgb_rows(int y0, int y1, std::span<float> out, RgbLayout layout) {
   Impl& s = *impl_;
   const ImageHeader& h = s.header;
   const auto width = static_cast<std::size_t>(h.width);
@@ -291,7 +291,8 @@ void ImageReader::read_rgb_rows(int y0, int y1, std::span<float> out) {
   const auto c0 = static_cast<std::size_t>(s.source_channel[0] - s.first_channel);
   const auto c1 = static_cast<std::size_t>(s.source_channel[1] - s.first_channel);
   const auto c2 = static_cast<std::size_t>(s.source_channel[2] - s.first_channel);
-  // R, G, B stored as three adjacent channels in that order: read straight into `out`.
+  // R, G, B stored as three adjacent channels in that order: read straight into `out` in
+  // its layout; otherwise through `raw` and one pass that picks the channels.
   const bool direct = nch == 3 && c0 == 0 && c1 == 1 && c2 == 2;
   float* dst = out.data();
   if (!direct) {
@@ -299,13 +300,28 @@ void ImageReader::read_rgb_rows(int y0, int y1, std::span<float> out) {
     dst = s.raw.data();
   }
   s.source->read_rows(h.subimage, y0, y1, s.first_channel, s.end_channel,
-                      std::span<float>(dst, width * rows * nch));
+                      std::span<float>(dst, width * rows * nch),
+                      direct ? layout : RgbLayout::interleaved);
   if (direct) return;
-  for (std::size_t t = 0, n = width * rows; t < n; ++t) {
-    const float* px = s.raw.data() + t * nch;
-    out[3 * t] = px[c0];
-    out[3 * t + 1] = px[c1];
-    out[3 * t + 2] = px[c2];
+  if (layout == RgbLayout::interleaved) {
+    for (std::size_t t = 0, n = width * rows; t < n; ++t) {
+      const float* px = s.raw.data() + t * nch;
+      out[3 * t] = px[c0];
+      out[3 * t + 1] = px[c1];
+      out[3 * t + 2] = px[c2];
+    }
+    return;
+  }
+  for (std::size_t y = 0; y < rows; ++y) {
+    const float* px = s.raw.data() + y * width * nch;
+    float* r = out.data() + y * width * 3;
+    float* g = r + width;
+    float* b = g + width;
+    for (std::size_t x = 0; x < width; ++x, px += nch) {
+      r[x] = px[c0];
+      g[x] = px[c1];
+      b[x] = px[c2];
+    }
   }
 }
 

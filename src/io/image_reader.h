@@ -25,6 +25,8 @@
 #include <string>
 #include <vector>
 
+#include "core/rgb_layout.h"
+
 namespace shbake::io {
 
 /// Which decoder reads a file: automatic (native for OpenEXR and Radiance HDR, else
@@ -89,11 +91,13 @@ class ImageReader {
   /// files). Strips passed to read_rgb_rows must start at multiples of it.
   int strip_rows() const noexcept;
 
-  /// Reads rows [y0, y1) as float R, G, B (3 per texel, row-major) into out.
+  /// Reads rows [y0, y1) as float R, G, B, row-major, in `layout` (core/rgb_layout.h),
+  /// into out. The same values in either layout.
   /// Preconditions: y0 % strip_rows() == 0, y0 < y1 <= height, and either
   /// y1 - y0 <= strip_rows() or y1 == height; out.size() == 3 * width * (y1 - y0).
   /// Throws Error(invalid_input) if the file is corrupt or truncated.
-  void read_rgb_rows(int y0, int y1, std::span<float> out);
+  void read_rgb_rows(int y0, int y1, std::span<float> out,
+                     RgbLayout layout = RgbLayout::interleaved);
 
  private:
   struct Impl;

@@ -17,10 +17,14 @@
 // decoder ran.
 #pragma once
 
+#include <algorithm>
+#include <cstddef>
 #include <memory>
 #include <span>
 #include <string>
 #include <vector>
+
+#include "core/rgb_layout.h"
 
 namespace shbake::io {
 
@@ -51,11 +55,28 @@ class ImageSource {
   virtual std::string format_name() const = 0;
   virtual const std::vector<SourcePart>& parts() const = 0;
   /// Decodes rows [y0, y1) (relative to the data window) of level 0 of `part`, channels
-  /// [c0, c1), as float, interleaved, into dst (width * (y1 - y0) * (c1 - c0) values).
+  /// [c0, c1), as float, into dst (width * (y1 - y0) * (c1 - c0) values), each row either
+  /// interleaved (the channels of a texel together) or, for RgbLayout::planar_rows, as
+  /// c1 - c0 runs of `width` values, channel c0 first (core/rgb_layout.h for three).
   /// For tiled parts y0 is a multiple of the tile height and y1 one too or the height.
   /// Throws Error(invalid_input) naming `what` (the file) if the data is corrupt or cut off.
-  virtual void read_rows(int part, int y0, int y1, int c0, int c1, std::span<float> dst) = 0;
+  virtual void read_rows(int part, int y0, int y1, int c0, int c1, std::span<float> dst,
+                         RgbLayout layout) = 0;
 };
+
+/// Rewrites `rows` rows of `width` texels of `nch` interleaved channels in `buf` as planar
+/// rows (see read_rows), through `scratch` (one row).
+inline void interleaved_to_planar_rows(std::span<float> buf, std::size_t width, std::size_t rows,
+                                       std::size_t nch, std::vector<float>& scratch) {
+  scratch.resize(width * nch);
+  for (std::size_t y = 0; y < rows; ++y) {
+    float* row = buf.data() + y * width * nch;
+    std::copy(row, row + width * nch, scratch.begin());
+    for (std::size_t x = 0; x < width; ++x) {
+      for (std::size_t c = 0; c < nch; ++c) row[c * width + x] = scratch[x * nch + c];
+    }
+  }
+}
 
 /// The OpenEXR decoder, or nullptr if the file uses a feature it leaves to OpenImageIO
 /// (deep data, subsampled or UINT channels, ripmaps). Throws Error(invalid_input) if the header

@@ -161,7 +161,8 @@ class RgbeSource final : public ImageSource {
   std::string format_name() const override { return "hdr"; }
   const std::vector<SourcePart>& parts() const override { return parts_; }
 
-  void read_rows(int part, int y0, int y1, int c0, int c1, std::span<float> dst) override {
+  void read_rows(int part, int y0, int y1, int c0, int c1, std::span<float> dst,
+                 RgbLayout layout) override {
     const SourcePart& p = parts_.front();
     const auto width = static_cast<std::size_t>(p.width);
     const auto nch = static_cast<std::size_t>(c1 - c0);
@@ -180,9 +181,12 @@ class RgbeSource final : public ImageSource {
     for (int y = y0; y < y1; ++y) {
       decode_row(y0, y1);
       float* out = dst.data() + static_cast<std::size_t>(y - y0) * width * nch;
+      // Texel x's channel c at out[x xs + c cs].
+      const std::size_t xs = layout == RgbLayout::planar_rows ? 1 : nch;
+      const std::size_t cs = layout == RgbLayout::planar_rows ? width : 1;
       for (std::size_t x = 0; x < width; ++x) {
         for (std::size_t c = 0; c < nch; ++c) {
-          out[x * nch + c] = row_[3 * x + static_cast<std::size_t>(c0) + c];
+          out[x * xs + c * cs] = row_[3 * x + static_cast<std::size_t>(c0) + c];
         }
       }
     }

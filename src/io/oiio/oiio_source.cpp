@@ -55,7 +55,8 @@ class OiioSource final : public ImageSource {
   std::string format_name() const override { return input_->format_name(); }
   const std::vector<SourcePart>& parts() const override { return parts_; }
 
-  void read_rows(int part, int y0, int y1, int c0, int c1, std::span<float> dst) override {
+  void read_rows(int part, int y0, int y1, int c0, int c1, std::span<float> dst,
+                 RgbLayout layout) override {
     const SourcePart& p = parts_.at(static_cast<std::size_t>(part));
     const std::size_t need = static_cast<std::size_t>(p.width) * static_cast<std::size_t>(y1 - y0) *
                              static_cast<std::size_t>(c1 - c0);
@@ -75,12 +76,18 @@ class OiioSource final : public ImageSource {
                   path_ + ": reading rows " + std::to_string(y0) + "-" + std::to_string(y1 - 1) +
                       ": " + oiio_error(input_.get()) + " (corrupt or truncated file?)");
     }
+    if (layout == RgbLayout::planar_rows) {
+      interleaved_to_planar_rows(dst, static_cast<std::size_t>(p.width),
+                                 static_cast<std::size_t>(y1 - y0), static_cast<std::size_t>(c1 - c0),
+                                 scratch_);
+    }
   }
 
  private:
   std::string path_;
   std::unique_ptr<OIIO::ImageInput> input_;
   std::vector<SourcePart> parts_;
+  std::vector<float> scratch_;  // one row, for planar rows
 };
 
 }  // namespace

@@ -47,7 +47,17 @@ Seen drain(const std::vector<std::string>& paths, const StripQueueOptions& optio
     seen.starts.push_back(s->y0);
     REQUIRE(s->rgb.size() == std::size_t{3} * static_cast<std::size_t>(readers[s->file]->header().width) *
                                  static_cast<std::size_t>(s->rows));
-    seen.values[s->file].insert(seen.values[s->file].end(), s->rgb.begin(), s->rgb.end());
+    REQUIRE(s->layout == options.layout);
+    if (s->layout == shbake::RgbLayout::interleaved) {
+      seen.values[s->file].insert(seen.values[s->file].end(), s->rgb.begin(), s->rgb.end());
+    } else {  // planar rows: R[w], G[w], B[w] per row, put back in interleaved order
+      const auto w = static_cast<std::size_t>(readers[s->file]->header().width);
+      for (std::size_t y = 0; y < static_cast<std::size_t>(s->rows); ++y) {
+        for (std::size_t x = 0; x < w; ++x) {
+          for (std::size_t c = 0; c < 3; ++c) seen.values[s->file].push_back(s->rgb[3 * w * y + c * w + x]);
+        }
+      }
+    }
     s->rgb[0] = -1.0f;  // the buffer is the caller's until the next call
   }
   return seen;
@@ -66,9 +76,12 @@ TEST_CASE("strip queue returns every strip of every file in order, with or witho
   t::write_image(b, 20, 150, pattern(20, 150, 2), tiled);
   int wa = 0, ha = 0, wb = 0, hb = 0;
   const std::vector<float> va = t::read_image_rgb(a, wa, ha), vb = t::read_image_rgb(b, wb, hb);
+  const auto planar = shbake::RgbLayout::planar_rows;
   for (const StripQueueOptions& options :
-       {StripQueueOptions{false, 1}, StripQueueOptions{true, 2}, StripQueueOptions{true, 3}}) {
-    INFO("background " << options.background << ", buffers " << options.buffers);
+       {StripQueueOptions{false, 1}, StripQueueOptions{true, 2}, StripQueueOptions{true, 3},
+        StripQueueOptions{false, 1, planar}, StripQueueOptions{true, 3, planar}}) {
+    INFO("background " << options.background << ", buffers " << options.buffers << ", "
+                       << shbake::rgb_layout_name(options.layout));
     const Seen seen = drain({a, b}, options);
     CHECK(seen.values[0] == va);
     CHECK(seen.values[1] == vb);

@@ -85,6 +85,20 @@ ShCoeffs project(const std::vector<float>& img, int w, int h, ProjectOptions opt
   return p.result();
 }
 
+// The same texels in planar rows (core/rgb_layout.h): per row R[w], G[w], B[w].
+std::vector<float> to_planar(const std::vector<float>& rgb, int w, int h) {
+  std::vector<float> planar(rgb.size());
+  const auto width = static_cast<std::size_t>(w);
+  for (std::size_t y = 0; y < static_cast<std::size_t>(h); ++y) {
+    for (std::size_t x = 0; x < width; ++x) {
+      for (std::size_t c = 0; c < 3; ++c) {
+        planar[3 * width * y + c * width + x] = rgb[3 * width * y + 3 * x + c];
+      }
+    }
+  }
+  return planar;
+}
+
 bool bitwise_equal(const ShCoeffs& a, const ShCoeffs& b) {
   return a.lmax() == b.lmax() && a.channels() == b.channels() &&
          std::memcmp(a.data().data(), b.data().data(), a.data().size_bytes()) == 0;
@@ -258,6 +272,77 @@ TEST_CASE("row kernel add_rows gives the bytes of add_row row by row, in every b
           const auto i = static_cast<std::size_t>(y);
           CHECK(std::memcmp(single[i].data(), paired[i].data(), n * sizeof(double)) == 0);
         }
+      }
+    }
+  }
+}
+
+TEST_CASE("planar rows give the bytes of interleaved rows, in every build and in Projector",
+          "[envmap][latlong_rows]") {
+  // The independent expectation is the interleaved path (checked against the per-texel
+  // reference above): the same texels in the other layout must give the same doubles in
+  // the same order. add_rows pairs rows (AVX-512, lmax <= 2) and prefetches; the widths
+  // cover pairs and quads, partial blocks and the staged tail.
+  const Mat3 frame = shbake::parse_rotation("zyz-deg:15,65,-40").matrix;
+  for (int w : {1, 2, 3, 63, 64, 66, 127, 130, 1030, 2049, 4096}) {
+    const int h = 5;
+    const std::vector<float> img = test_map(w, h);
+    const std::vector<float> planar = to_planar(img, w, h);
+    const auto row_of = [&](const std::vector<float>& m, int y) {
+      const auto offset = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) * 3;
+      return std::span<const float>(m.data() + offset, static_cast<std::size_t>(w) * 3);
+    };
+    for (int lmax = 0; lmax <= shbake::envmap::kMaxRowKernelLmax; ++lmax) {
+      const auto n = static_cast<std::size_t>(3 * (lmax + 1) * (lmax + 1));
+      for (RowIsa isa : {RowIsa::best, RowIsa::avx2, RowIsa::baseline}) {
+        const LatLongRowKernel k(w, h, lmax, frame, isa);
+        LatLongRowKernel::Scratch scratch;
+        const auto run = [&](const std::vector<float>& m, shbake::RgbLayout layout) {
+          std::vector<std::vector<double>> out(h, std::vector<double>(n, 0.0));
+          std::vector<LatLongRowKernel::Row> rows;
+          for (int y = 0; y < h; ++y) {
+            rows.push_back({y, row_of(m, y), out[static_cast<std::size_t>(y)],
+                            y + 2 < h ? row_of(m, y + 2) : std::span<const float>{}});
+          }
+          k.add_rows(rows, scratch, layout);
+          return out;
+        };
+        const auto a = run(img, shbake::RgbLayout::interleaved);
+        const auto b = run(planar, shbake::RgbLayout::planar_rows);
+        INFO("width " << w << " lmax " << lmax << " build " << k.isa_name());
+        for (int y = 0; y < h; ++y) {
+          const auto i = static_cast<std::size_t>(y);
+          CHECK(std::memcmp(a[i].data(), b[i].data(), n * sizeof(double)) == 0);
+        }
+      }
+    }
+  }
+  // Projector, both kernels, strips of 3 rows on 2 threads.
+  for (auto [w, h] : std::vector<std::pair<int, int>>{{127, 64}, {130, 65}}) {
+    const std::vector<float> img = test_map(w, h);
+    const std::vector<float> planar = to_planar(img, w, h);
+    const LatLongLayout layout(w, h);
+    for (ProjectKernel kernel : {ProjectKernel::automatic, ProjectKernel::per_texel}) {
+      for (int lmax : {0, 2, 4}) {
+        ProjectOptions opt;
+        opt.lmax = lmax;
+        opt.axes = Axes::parse("x,z,-y");
+        opt.exec = Exec{2};
+        opt.kernel = kernel;
+        Projector a(layout, opt), b(layout, opt);
+        CHECK(a.preferred_layout() == (kernel == ProjectKernel::automatic
+                                           ? shbake::RgbLayout::planar_rows
+                                           : shbake::RgbLayout::interleaved));
+        for (int y0 = 0; y0 < h; y0 += 3) {
+          const int rows = std::min(3, h - y0);
+          const auto offset = static_cast<std::size_t>(y0) * static_cast<std::size_t>(w) * 3;
+          const auto count = static_cast<std::size_t>(rows) * static_cast<std::size_t>(w) * 3;
+          a.add_rows(y0, rows, std::span<const float>(img.data() + offset, count));
+          b.add_rows(y0, rows, std::span<const float>(planar.data() + offset, count),
+                     shbake::RgbLayout::planar_rows);
+        }
+        INFO(w << "x" << h << " lmax " << lmax << " " << a.kernel_name());
+        CHECK(bitwise_equal(a.result(), b.result()));
       }
     }
   }

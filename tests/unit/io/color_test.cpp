@@ -507,3 +507,46 @@ TEST_CASE("the built-in config read back from its YAML gives the same conversion
     CHECK(max_diff(from_file.matrix(), convert_flagged(space).matrix()) < 1e-14);
   }
 }
+
+TEST_CASE("planar rows convert to the same values as interleaved texels", "[io][color]") {
+  // The independent expectation is the interleaved path (checked against closed forms
+  // above): every conversion kind, on widths that make the row parts (about 8192 texels
+  // each) hold one row, several rows or a partial last part, with values that saturate.
+  const float big = std::numeric_limits<float>::max();
+  for (const char* space : {"ACEScg", "Gamma2.2", "srgb_texture", "lin_rec709"}) {
+    const ColorConversion c = std::string(space) == "Gamma2.2"
+                                  ? convert_file({space, std::nullopt, true})
+                                  : convert_flagged(space);
+    for (int w : {1, 5, 8192, 9000}) {
+      const int h = 3;
+      const auto width = static_cast<std::size_t>(w);
+      std::vector<float> interleaved(3 * width * h);
+      for (std::size_t i = 0; i < interleaved.size(); ++i) {
+        interleaved[i] = static_cast<float>(std::fmod(0.37 * static_cast<double>(i), 3.0) - 0.5);
+      }
+      interleaved[4] = big;  // texel 1's G: saturates under ACEScg
+      interleaved[3 * width] = 1e30f;
+      std::vector<float> planar(interleaved.size());
+      for (std::size_t y = 0; y < static_cast<std::size_t>(h); ++y) {
+        for (std::size_t x = 0; x < width; ++x) {
+          for (std::size_t ch = 0; ch < 3; ++ch) {
+            planar[3 * width * y + ch * width + x] = interleaved[3 * width * y + 3 * x + ch];
+          }
+        }
+      }
+      INFO(space << ", width " << w);
+      const std::int64_t saturated = c.apply(interleaved, shbake::Exec{2});
+      CHECK(c.apply(planar, w, shbake::RgbLayout::planar_rows, shbake::Exec{2}) == saturated);
+      bool same = true;
+      for (std::size_t y = 0; y < static_cast<std::size_t>(h); ++y) {
+        for (std::size_t x = 0; x < width; ++x) {
+          for (std::size_t ch = 0; ch < 3; ++ch) {
+            same = same && std::memcmp(&planar[3 * width * y + ch * width + x],
+                                       &interleaved[3 * width * y + 3 * x + ch], sizeof(float)) == 0;
+          }
+        }
+      }
+      CHECK(same);
+    }
+  }
+}

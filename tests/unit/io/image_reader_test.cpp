@@ -15,6 +15,7 @@
 #include "support/temp_dir.h"
 
 using shbake::ErrorKind;
+using shbake::RgbLayout;
 using shbake::io::ImageReader;
 using shbake::io::ReadOptions;
 namespace t = shbake::test;
@@ -28,16 +29,28 @@ std::vector<float> ramp(int w, int h, int nch) {
   return v;
 }
 
-std::vector<float> read_all(ImageReader& r) {
+std::vector<float> read_all(ImageReader& r, RgbLayout layout = RgbLayout::interleaved) {
   const auto& h = r.header();
   std::vector<float> all;
   for (int y0 = 0; y0 < h.height; y0 += r.strip_rows()) {
     const int y1 = std::min(h.height, y0 + r.strip_rows());
     std::vector<float> strip(static_cast<std::size_t>(3 * h.width * (y1 - y0)));
-    r.read_rgb_rows(y0, y1, strip);
+    r.read_rgb_rows(y0, y1, strip, layout);
     all.insert(all.end(), strip.begin(), strip.end());
   }
   return all;
+}
+
+// Planar rows (core/rgb_layout.h) put in interleaved order.
+std::vector<float> interleave(const std::vector<float>& planar, int w) {
+  const auto width = static_cast<std::size_t>(w);
+  std::vector<float> out(planar.size());
+  for (std::size_t y = 0; y < planar.size() / (3 * width); ++y) {
+    for (std::size_t x = 0; x < width; ++x) {
+      for (std::size_t c = 0; c < 3; ++c) out[3 * width * y + 3 * x + c] = planar[3 * width * y + c * width + x];
+    }
+  }
+  return out;
 }
 
 auto kind_is(ErrorKind k) {
@@ -87,6 +100,17 @@ TEST_CASE("reader maps channels by name and reads scanline and tiled files in st
     }
     INFO("channels " << reader.header().channel_mapping);
     CHECK(all_equal);
+    // Planar rows: the same values, each row as R[w], G[w], B[w].
+    const std::vector<float> planar = read_all(reader, RgbLayout::planar_rows);
+    bool planar_equal = planar.size() == rgb.size();
+    for (std::size_t p = 0; planar_equal && p < static_cast<std::size_t>(w * h); ++p) {
+      const std::size_t row = p / static_cast<std::size_t>(w), x = p % static_cast<std::size_t>(w);
+      for (std::size_t k = 0; k < 3; ++k) {
+        planar_equal &= planar[3 * static_cast<std::size_t>(w) * row + k * static_cast<std::size_t>(w) + x] ==
+                        data[p * static_cast<std::size_t>(nch) + static_cast<std::size_t>(c.expect[k])];
+      }
+    }
+    CHECK(planar_equal);
   }
 }
 
@@ -158,6 +182,13 @@ TEST_CASE("reader opens every kind of real map in the shared folder", "[io][read
     }
     CHECK(bad == 0);
     CHECK(peak > 1.0);
+    // Planar rows: the same values (the interleaved read is checked against OpenImageIO
+    // in image_decoder_test.cpp), from the native decoder and from OpenImageIO.
+    CHECK(interleave(read_all(r, RgbLayout::planar_rows), e.width) == rgb);
+    ReadOptions through_oiio;
+    through_oiio.decoder = shbake::io::Decoder::openimageio;
+    ImageReader o((*root / e.file).string(), through_oiio);
+    CHECK(interleave(read_all(o, RgbLayout::planar_rows), e.width) == read_all(o));
   }
 }
 
