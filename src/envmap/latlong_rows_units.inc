@@ -335,12 +335,12 @@ template <int L, int CH, bool Q, bool P, std::size_t R>
 // were aligned). Two channels per pass at lmax 3 and 4, each table vector loaded once for
 // both: 6% slower at lmax 4 (their accumulators spill), the same at lmax 3. Planar rows
 // (P; core/rgb_layout.h): one load per 8 texels and channel and a permute only for the
-// two descending streams, instead of a two-source permute per channel. bench_kernel, same
-// run, AVX-512: one thread 15 to 25% more throughput at every lmax, two threads 25 to 36%
-// more on 4096x2048 and within -10 to +5% on 8192x4096 (there both layouts read 65 to
-// 85% of the streaming sum). Deinterleaving a row first would take as many permutes as
-// picking the channels does, so the decoders write planar strips for this loop
-// (bake/project_map.h).
+// two descending streams, instead of a two-source permute per channel. bench_kernel,
+// AVX-512, two threads, three runs of each layout alternating: 4096x2048 15 to 39% more
+// throughput at lmax 4 and 0 to 45% at lmax 0 to 3; 8192x4096 -3 to +22% (both layouts
+// above 59% of the streaming sum there). Deinterleaving a row first would take as many
+// permutes as picking the channels does, so the decoders write planar strips for this
+// loop (bake/project_map.h).
 template <int L, bool Q, bool P, std::size_t R>
 [[gnu::always_inline]] inline void fused_groups(const UnitArgs& u, int end) noexcept {
   for (int g0 = 0; g0 < end; g0 += kBlock * kGroup) {
