@@ -33,7 +33,7 @@ constexpr int kHeight = 64;
 // What the 200-item runs may use above the 20-item run's peak. Keeping each item's map
 // (96 KiB of floats) would add 17 MiB for the 180 extra items; the slack is a third of that:
 // - kRssSlackKib plus kRssSlackFraction of the small run's peak for the variation between
-//   identical runs (measured 0.4 MiB);
+//   identical runs (measured 0.4 MiB in a plain build, 0.6 MiB under AddressSanitizer);
 // - kBookkeepingKibPerItem for what the run rightly holds per item until it ends: the run
 //   report lists every item's inputs, outputs and notes (700 bytes of JSON each here, held
 //   as a JSON tree). Measured 2.6 KiB per item in a plain build and 7.6 KiB under
