@@ -26,9 +26,13 @@ std::string_view policy_name(NegativePolicy p) noexcept {
 namespace {
 
 // Records the texel of the value at index i of a strip starting at row y0 in `first`
-// unless an earlier texel (in row-major order) is there: in planar rows a later value of
-// a row can belong to an earlier texel, so the first is the same in both layouts.
-void note_first(Coord& first, std::size_t i, std::size_t w, int y0, RgbLayout layout) noexcept {
+// unless an earlier texel of this strip (in row-major order) is there: in planar rows a
+// later value of a row can belong to an earlier texel, so the first is the same in both
+// layouts. A first from an earlier call (`earlier`) stays: strips arrive in order, and
+// the strips of the next face file start again at row 0.
+void note_first(Coord& first, bool earlier, std::size_t i, std::size_t w, int y0,
+                RgbLayout layout) noexcept {
+  if (earlier) return;
   const Coord c{static_cast<int>(rgb_texel(layout, w, i % (3 * w))),
                 y0 + static_cast<int>(i / (3 * w))};
   if (first.x < 0 || (c.y == first.y && c.x < first.x)) first = c;
@@ -39,11 +43,12 @@ void note_first(Coord& first, std::size_t i, std::size_t w, int y0, RgbLayout la
 void apply_nonfinite_policy(std::span<float> rgb, int width, int y0, const TexelPolicy& policy,
                             TexelReport& report, RgbLayout layout) noexcept {
   const auto w = static_cast<std::size_t>(width);
+  const bool earlier = report.first_nonfinite.x >= 0;
   for (std::size_t i = 0; i < rgb.size(); ++i) {
     float& v = rgb[i];
     if (std::isfinite(v)) continue;
     if (std::isnan(v)) ++report.nan; else ++report.inf;
-    note_first(report.first_nonfinite, i, w, y0, layout);
+    note_first(report.first_nonfinite, earlier, i, w, y0, layout);
     switch (policy.nonfinite) {
       case NonFinitePolicy::error: break;
       case NonFinitePolicy::zero: v = 0.0f; break;
@@ -59,11 +64,12 @@ void apply_nonfinite_policy(std::span<float> rgb, int width, int y0, const Texel
 void apply_negative_policy(std::span<float> rgb, int width, int y0, const TexelPolicy& policy,
                            TexelReport& report, RgbLayout layout) noexcept {
   const auto w = static_cast<std::size_t>(width);
+  const bool earlier = report.first_negative.x >= 0;
   for (std::size_t i = 0; i < rgb.size(); ++i) {
     float& v = rgb[i];
     if (!(v < 0.0f)) continue;
     ++report.negative;
-    note_first(report.first_negative, i, w, y0, layout);
+    note_first(report.first_negative, earlier, i, w, y0, layout);
     if (policy.negative == NegativePolicy::clamp) v = 0.0f;
   }
 }

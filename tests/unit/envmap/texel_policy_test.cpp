@@ -79,16 +79,21 @@ TEST_CASE("texel policies report the same texels and values in either layout",
 }
 
 TEST_CASE("a first texel from an earlier strip stays the first", "[envmap][texel_policy]") {
+  // The next strip of the same file (rows below), and the first strip of the next face
+  // file, which starts again at row 0 and here holds an earlier texel of the same row.
   for (RgbLayout layout : {RgbLayout::interleaved, RgbLayout::planar_rows}) {
-    INFO(shbake::rgb_layout_name(layout));
-    TexelReport report;
-    std::vector<float> first = strip(layout, {{4, 2, 2, -1.0f}});
-    shbake::envmap::apply_negative_policy(first, kWidth, 0, TexelPolicy{}, report, layout);
-    std::vector<float> second = strip(layout, {{0, 0, 0, -1.0f}});
-    shbake::envmap::apply_negative_policy(second, kWidth, kRows, TexelPolicy{}, report, layout);
-    CHECK(report.negative == 2);
-    CHECK(report.first_negative.x == 4);
-    CHECK(report.first_negative.y == 2);
-    CHECK(at(second, layout, 0, 0, 0) == -1.0f);  // kept (NegativePolicy::keep)
+    for (int next_y0 : {kRows, 0}) {
+      INFO(shbake::rgb_layout_name(layout) << ", next strip at row " << next_y0);
+      TexelReport report;
+      std::vector<float> first = strip(layout, {{4, 2, 2, -1.0f}});
+      shbake::envmap::apply_negative_policy(first, kWidth, 0, TexelPolicy{}, report, layout);
+      const int row = next_y0 == 0 ? 2 : 0;  // image row 2 (the first's row) or 3
+      std::vector<float> second = strip(layout, {{0, row, 0, -1.0f}});
+      shbake::envmap::apply_negative_policy(second, kWidth, next_y0, TexelPolicy{}, report, layout);
+      CHECK(report.negative == 2);
+      CHECK(report.first_negative.x == 4);
+      CHECK(report.first_negative.y == 2);
+      CHECK(at(second, layout, 0, row, 0) == -1.0f);  // kept (NegativePolicy::keep)
+    }
   }
 }
