@@ -8,8 +8,9 @@
 // Work order (latlong_rows.cpp has the unit layout and the tables): the units of a row go
 // in blocks of kBlock groups of 16 units; each block is summed one channel at a time, so
 // that a channel's 2 L + 1 accumulators stay in registers (those of three channels at
-// lmax 4 would not fit), while the block's texels and tables, read from L2 or memory for
-// the first channel, are in L1 for the next two. Each of the 8 partial sums (lanes) of a
+// lmax 4 would not fit), while the block's tables, read from L2 for the first channel,
+// are in L1 for the next two (and so are its texels when they are interleaved; planar rows
+// give each channel its own texels). Each of the 8 partial sums (lanes) of a
 // term receives its units (those u with u mod 8 = lane) in increasing order.
 
 // Vectors of kN doubles, the width of the instruction set: the 8 partial sums (lanes) of a

@@ -3,7 +3,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include <cmath>
 #include <cstddef>
 #include <filesystem>
 #include <string>
@@ -54,15 +53,7 @@ std::string format_coeff_json(const CoeffDocument& doc) {
                    ? "L_lm = integral over the sphere of L(w) Y_lm(w) dw, L in the input's "
                      "linear radiance units, w in steradians"
                    : "see kind";
-  for (int i = 0; i < c.size(); ++i) {
-    for (int ch = 0; ch < c.channels(); ++ch) {
-      if (!std::isfinite(c(i, ch))) {
-        throw Error(ErrorKind::internal, "format_coeff_json: coefficient " + std::to_string(i) +
-                                             " is not finite");
-      }
-    }
-  }
-  j["coefficients"] = nullptr;  // written row by row (json_text.h)
+  j["coefficients"] = nullptr;  // written row by row, finite (json_text.h)
   if (doc.source) j["source"] = source_json(*doc.source);
   if (doc.projection) j["projection"] = projection_json(*doc.projection);
   if (!doc.rotations.empty()) j["rotations"] = rotations_json(doc.rotations);

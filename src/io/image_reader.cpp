@@ -303,24 +303,16 @@ void ImageReader::read_rgb_rows(int y0, int y1, std::span<float> out, RgbLayout 
                       std::span<float>(dst, width * rows * nch),
                       direct ? layout : RgbLayout::interleaved);
   if (direct) return;
-  if (layout == RgbLayout::interleaved) {
-    for (std::size_t t = 0, n = width * rows; t < n; ++t) {
-      const float* px = s.raw.data() + t * nch;
-      out[3 * t] = px[c0];
-      out[3 * t + 1] = px[c1];
-      out[3 * t + 2] = px[c2];
-    }
-    return;
-  }
+  // Texel x's R, G, B at xs x, + cs, + 2 cs within its row of `out` (core/rgb_layout.h).
+  const std::size_t xs = rgb_offset(layout, width, 1, 0), cs = rgb_offset(layout, width, 0, 1);
+  const float* px = s.raw.data();
   for (std::size_t y = 0; y < rows; ++y) {
-    const float* px = s.raw.data() + y * width * nch;
-    float* r = out.data() + y * width * 3;
-    float* g = r + width;
-    float* b = g + width;
+    float* row = out.data() + y * width * 3;
     for (std::size_t x = 0; x < width; ++x, px += nch) {
-      r[x] = px[c0];
-      g[x] = px[c1];
-      b[x] = px[c2];
+      float* texel = row + x * xs;
+      texel[0] = px[c0];
+      texel[cs] = px[c1];
+      texel[2 * cs] = px[c2];
     }
   }
 }

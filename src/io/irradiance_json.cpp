@@ -86,12 +86,7 @@ std::string format_irradiance_json(const IrradianceDocument& doc) {
                          "surface of albedo 1, in the input's linear radiance units"
                        : "E_lm = A_l L_lm: irradiance, in the input's linear radiance units "
                          "times steradians";
-  for (int i = 0; i < c.size(); ++i) {
-    for (int ch = 0; ch < c.channels(); ++ch) {
-      if (!std::isfinite(c(i, ch))) (void)finite_number(c(i, ch), "coefficient " + std::to_string(i));
-    }
-  }
-  j["coefficients"] = nullptr;  // written row by row (json_text.h)
+  j["coefficients"] = nullptr;  // written row by row, finite (json_text.h)
   if (!doc.matrices.empty()) {
     j["matrix_form"] = "E_2(n) = n^T M n with n = (x, y, z, 1); rows listed top to bottom; the l <= 2 "
                 "part of the function above (Ramamoorthi-Hanrahan eq. 12, exact constants)";

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "io/json_text.h"
 
+#include <cmath>
 #include <string>
 
 #include "core/error.h"
@@ -21,8 +22,9 @@ struct Replaced {
   const NumberRows* rows = nullptr;
 };
 
-// The bytes write() gives for an array of `rows.rows` flat arrays (or an empty array).
-void write_rows(const NumberRows& rows, int indent, std::string& out) {
+// The bytes write() gives for an array of `rows.rows` flat arrays (or an empty array) of
+// member `key`.
+void write_rows(std::string_view key, const NumberRows& rows, int indent, std::string& out) {
   if (rows.rows == 0) {
     out += "[]";
     return;
@@ -36,7 +38,12 @@ void write_rows(const NumberRows& rows, int indent, std::string& out) {
     out += '[';
     for (std::size_t c = 0; c < rows.columns; ++c) {
       if (c > 0) out += ", ";
-      out += Json(rows.at(r, c)).dump();
+      const double v = rows.at(r, c);
+      if (!std::isfinite(v)) {
+        throw Error(ErrorKind::internal, "JSON output: " + std::string(key) + " row " +
+                                             std::to_string(r) + " is not finite");
+      }
+      out += Json(v).dump();
     }
     out += ']';
   }
@@ -56,7 +63,7 @@ void write(const Json& v, int indent, std::string& out, const Replaced& replaced
       out += Json(key).dump();
       out += ": ";
       if (replaced.rows != nullptr && key == replaced.key) {
-        write_rows(*replaced.rows, indent + 1, out);
+        write_rows(replaced.key, *replaced.rows, indent + 1, out);
       } else {
         write(value, indent + 1, out);
       }

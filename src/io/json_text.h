@@ -28,7 +28,8 @@ struct NumberRows {
 
 /// to_json_text of `object` with its member `key` (present, any value; it keeps its place
 /// in the key order) replaced by `rows` as an array of number arrays: the same bytes as
-/// to_json_text of an object holding that array.
+/// to_json_text of an object holding that array. Throws Error(internal) for a member that
+/// is missing or a number that is not finite (JSON has no NaN or infinity).
 std::string to_json_text(const Json& object, std::string_view key, const NumberRows& rows);
 
 }  // namespace shbake::io

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstring>
 #include <functional>
+#include <limits>
 #include <random>
 
 #include "core/error.h"
@@ -84,6 +85,12 @@ TEST_CASE("coefficient JSON has a fixed key order and no absolute paths", "[io][
   }
   // One line per coefficient.
   CHECK(text.find("[0.1, 1e-300, -0.0]") != std::string::npos);
+}
+
+TEST_CASE("coefficient JSON refuses non-finite coefficients", "[io][json]") {
+  CoeffDocument doc = sample_document(1);
+  doc.coeffs(2, 1) = std::numeric_limits<double>::infinity();
+  CHECK_THROWS_WITH(format_coeff_json(doc), Catch::Contains("coefficients row 2 is not finite"));
 }
 
 TEST_CASE("malformed coefficient files are refused with the file and field named", "[io][json]") {

@@ -69,3 +69,13 @@ TEST_CASE("number rows need the member they replace", "[io][json]") {
   CHECK_THROWS_AS(to_json_text(document(nullptr), "absent", none), shbake::Error);
   CHECK_THROWS_AS(to_json_text(Json::array({1}), "table", none), shbake::Error);
 }
+
+TEST_CASE("number rows refuse values JSON cannot hold", "[io][json]") {
+  // nlohmann would print NaN and infinities as null: the writer refuses them instead.
+  for (const double bad : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+                           -std::numeric_limits<double>::infinity()}) {
+    const NumberRows rows{3, 2, [bad](std::size_t r, std::size_t c) { return r == 2 && c == 1 ? bad : 1.0; }};
+    CHECK_THROWS_WITH(to_json_text(document(nullptr), "table", rows),
+                      Catch::Contains("table row 2 is not finite"));
+  }
+}
