@@ -3,6 +3,7 @@ include(Catch)
 
 set(SHBAKE_TEST_SUPPORT_SOURCES
   support/main.cpp
+  support/glossy_bound.cpp
   support/glossy_scene.cpp
   support/preview_image.cpp
   support/brdf_texture_files.cpp

@@ -4,10 +4,10 @@
 #include <cmath>
 #include <memory>
 #include <string>
+#include <variant>
 
 #include "core/constants.h"
 #include "core/error.h"
-#include "io/coeff_json.h"
 #include "io/files.h"
 #include "io/merl_file.h"
 
@@ -47,7 +47,7 @@ brdf::Material make_material(const MaterialSpec& s) {
       brdf::MeasuredParams p;
       p.table = std::make_shared<const brdf::MerlTable>(io::read_merl(s.merl_path));
       p.lookup = s.merl_lookup;
-      p.source = io::portable_path(s.merl_path);
+      p.source = s.merl_path;
       p.sha256 = io::sha256_file(s.merl_path);
       return brdf::Material(std::move(p));
     }
@@ -56,6 +56,16 @@ brdf::Material make_material(const MaterialSpec& s) {
 }
 
 namespace {
+
+// The material as the sidecar records it: a measured table's source relative to the
+// sidecar's folder, where readers of the sidecar (preview --material) look for it.
+brdf::Material recorded_material(const brdf::Material& material, const std::string& sidecar) {
+  const auto* measured = std::get_if<brdf::MeasuredParams>(&material.params());
+  if (measured == nullptr) return material;
+  brdf::MeasuredParams p = *measured;
+  p.source = io::path_relative_to(measured->source, sidecar);
+  return brdf::Material(std::move(p));
+}
 
 void check_job(const BrdfTextureJob& job) {
   if (job.form == io::TextureForm::isotropic) {
@@ -158,6 +168,7 @@ BrdfTextureResult bake_brdf_texture(const brdf::Material& material, const BrdfTe
     result.unconverged += table.converged[static_cast<std::size_t>(k)] ? 0 : 1;
   }
 
+  const brdf::Material recorded = recorded_material(material, job.sidecar);
   io::BrdfTextureDocument doc;
   doc.form = job.form;
   doc.width = job.resolution;
@@ -165,7 +176,7 @@ BrdfTextureResult bake_brdf_texture(const brdf::Material& material, const BrdfTe
   doc.pixel_type = job.pixel_type;
   doc.texture_file = io::path_relative_to(job.output, job.sidecar);
   if (!job.ktx2_output.empty()) doc.ktx2_file = io::path_relative_to(job.ktx2_output, job.sidecar);
-  doc.material = &material;
+  doc.material = &recorded;
   doc.table = &table;
   doc.degree = degree;
   doc.quadrature = job.quadrature;

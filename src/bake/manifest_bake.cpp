@@ -164,7 +164,11 @@ std::vector<io::OutputFile> bake_material(const Plan& plan, const PlanItem& item
   if (r.unconverged > 0) {
     sink.warn(item.name + ": " + std::to_string(r.unconverged) + " texels did not reach the quadrature tolerance");
   }
-  return {{job.output, std::move(r.files.texture)}, {job.sidecar, std::move(r.files.sidecar)}};
+  std::vector<io::OutputFile> files;  // moved, not copied from an initializer list
+  files.push_back({job.output, std::move(r.files.texture)});
+  if (!job.ktx2_output.empty()) files.push_back({job.ktx2_output, std::move(r.files.ktx2)});
+  files.push_back({job.sidecar, std::move(r.files.sidecar)});
+  return files;
 }
 
 std::vector<io::OutputFile> bake_table(const Plan& plan, const PlanItem& item, const BakeOptions& options) {

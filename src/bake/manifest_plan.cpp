@@ -55,6 +55,24 @@ T pick(const Problems& p, const std::string& at, const std::string& value,
   p.fail(at, "'" + value + "' is not one of " + list);
 }
 
+// brdf_texture.containers: "exr" and/or "ktx2", each once, "exr" when absent. The texture
+// job.output names comes first; with both, that is the EXR and the KTX2 array is the extra
+// one (job.ktx2_output), in either order of the list.
+std::vector<std::string> texture_containers(const Problems& p, const io::ManifestBrdfTexture& t) {
+  if (!t.containers) return {"exr"};
+  const std::vector<std::string>& c = *t.containers;
+  if (c.empty()) p.fail("brdf_texture.containers", "expected at least one of exr, ktx2");
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    const std::string at = "brdf_texture.containers[" + std::to_string(k) + "]";
+    pick<int>(p, at, c[k], {{"exr", 0}, {"ktx2", 1}});
+    if (std::find(c.begin(), c.begin() + static_cast<std::ptrdiff_t>(k), c[k]) != c.begin() + static_cast<std::ptrdiff_t>(k)) {
+      p.fail(at, "'" + c[k] + "' is listed twice");
+    }
+  }
+  if (c.size() == 2) return {"exr", "ktx2"};
+  return c;
+}
+
 std::vector<std::pair<std::string, envmap::Quality>> quality_choices() {
   std::vector<std::pair<std::string, envmap::Quality>> out;
   for (const envmap::Quality q : {envmap::Quality::automatic, envmap::Quality::draft,
@@ -197,6 +215,8 @@ std::string material_options(const PlannedMaterial& pm, const std::string& quali
   l.add("form", pm.job.form == io::TextureForm::paraboloid ? "paraboloid" : "isotropic");
   l.add("resolution", std::to_string(pm.job.resolution));
   l.add("pixel_type", pm.job.pixel_type == io::PixelType::float32 ? "float" : "half");
+  l.add("containers", fs::path(pm.job.output).extension().string().substr(1) +
+                          (pm.job.ktx2_output.empty() ? "" : ", ktx2"));
   if (pm.job.lmax) {
     l.add("lmax", std::to_string(*pm.job.lmax));
   } else {
@@ -395,7 +415,9 @@ Plan make_plan(const io::ManifestDocument& doc, const PlanContext& context) {
     job.max_error_angle = m.degree.max_error_angle.value_or(dd.max_error_angle.value_or(job.max_error_angle));
     job.max_lmax = m.degree.max_lmax.value_or(dd.max_lmax.value_or(job.max_lmax));
     job.exec = context.exec;
-    job.output = (fs::path(plan.output_folder) / (m.name + ".brdf.exr")).string();
+    const std::vector<std::string> containers = texture_containers(p, t);
+    job.output = (fs::path(plan.output_folder) / (m.name + ".brdf." + containers[0])).string();
+    if (containers.size() > 1) job.ktx2_output = (fs::path(plan.output_folder) / (m.name + ".brdf.ktx2")).string();
     job.sidecar = (fs::path(plan.output_folder) / (m.name + ".brdf.json")).string();
     if (m.lmax && (m.degree.max_error || m.degree.max_error_angle || m.degree.max_lmax)) {
       p.fail(at + ".lmax", "lmax fixes the degree; it cannot be combined with degree settings");
@@ -498,7 +520,7 @@ Plan make_plan(const io::ManifestDocument& doc, const PlanContext& context) {
   for (std::size_t k = 0; k < plan.materials.size(); ++k) {
     const PlannedMaterial& pm = plan.materials[k];
     glossy_lmax = std::max(glossy_lmax, pm.lmax);
-    const std::string name = fs::path(pm.job.output).stem().stem().string();
+    const std::string name = fs::path(pm.job.sidecar).stem().stem().string();
     PlanItem item;
     item.kind = ItemKind::material;
     item.name = "material " + name;
@@ -509,7 +531,10 @@ Plan make_plan(const io::ManifestDocument& doc, const PlanContext& context) {
     item.cost = texels * (pm.lmax + 1.0) * (pm.lmax + 1.0) * kQuadraturePointsEstimate;
     const std::string why = "BRDF texture at lmax " + std::to_string(pm.lmax) + " for " + pm.description +
                             ", lit by " + joined(pm.lit_by, ", ");
-    item.outputs.push_back({pm.job.output, name + ".brdf.exr", why});
+    item.outputs.push_back({pm.job.output, fs::path(pm.job.output).filename().string(), why});
+    if (!pm.job.ktx2_output.empty()) {
+      item.outputs.push_back({pm.job.ktx2_output, name + ".brdf.ktx2", "the same layers as a KTX2 texture array"});
+    }
     item.outputs.push_back({pm.job.sidecar, name + ".brdf.json", "its description (channels, degree, material)"});
     plan.items.push_back(std::move(item));
   }

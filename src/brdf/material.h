@@ -26,7 +26,8 @@ std::string_view model_name(ModelKind kind) noexcept;
 struct MeasuredParams {
   std::shared_ptr<const MerlTable> table;
   MerlLookup lookup = MerlLookup::linear;
-  std::string source;  ///< the file it came from, as given (for records only)
+  std::string source;  ///< the file it came from, as given (records rebase it: the BRDF sidecar
+                       ///< holds it relative to itself)
   std::string sha256;  ///< of that file (for records only)
 };
 

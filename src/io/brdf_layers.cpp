@@ -6,13 +6,13 @@
 
 #include "core/error.h"
 #include "io/brdf_texture.h"
+#include "io/half_range.h"
 #include "sh/coeffs.h"
 
 namespace shbake::io {
 namespace {
 
 constexpr int kIndexDigits = 4;
-constexpr double kHalfMax = 65504.0;
 constexpr const char* kComponentNames[3] = {"red", "green", "blue"};
 constexpr const char* kComponentLetters[3] = {"R", "G", "B"};
 
@@ -68,13 +68,14 @@ std::vector<float> layer_texels(const brdf::LobeTable& table, std::span<const Br
       poll.step();
       for (std::size_t e = 0; e < count; ++e) {
         const double v = table.coeff(static_cast<int>(e), i, layer.component);
-        if (!std::isfinite(v) || (pixel_type == PixelType::half && std::fabs(v) > kHalfMax)) {
+        const auto f = static_cast<float>(v);
+        if (!std::isfinite(f) || (pixel_type == PixelType::half && !fits_half(f))) {
           throw Error(ErrorKind::limit, path + ": coefficient " + std::to_string(i) + " = " +
                                             std::to_string(v) + " does not fit the " +
                                             (pixel_type == PixelType::half ? "half" : "float") +
                                             " pixel type");
         }
-        out[(k * count + e) * kLayerChannels + static_cast<std::size_t>(ch)] = static_cast<float>(v);
+        out[(k * count + e) * kLayerChannels + static_cast<std::size_t>(ch)] = f;
       }
     }
   }

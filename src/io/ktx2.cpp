@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "core/error.h"
+#include "io/half_range.h"
 
 namespace shbake::io {
 namespace {
@@ -20,7 +21,6 @@ constexpr std::size_t kLevelIndexBytes = 3 * 8;        // one level
 constexpr std::uint32_t kSamples = 4;
 constexpr std::uint32_t kBasicBlockBytes = 24 + 16 * kSamples;
 constexpr std::uint32_t kDfdBytes = 4 + kBasicBlockBytes;
-constexpr double kHalfMax = 65504.0;
 
 // Khronos Data Format Specification 1.3, basic descriptor block.
 constexpr std::uint32_t kModelRgbsda = 1;
@@ -96,7 +96,7 @@ void check(const std::string& path, const Ktx2Array& t) {
   }
   for (std::size_t k = 0; k < t.texels.size(); ++k) {
     const float v = t.texels[k];
-    if (!std::isfinite(v) || (t.texel == Ktx2Texel::rgba16f && std::fabs(v) > kHalfMax)) {
+    if (!std::isfinite(v) || (t.texel == Ktx2Texel::rgba16f && !fits_half(v))) {
       throw Error(ErrorKind::limit, path + ": writing KTX2: texel value " + std::to_string(v) +
                                         " does not fit the " +
                                         (t.texel == Ktx2Texel::rgba16f ? "half" : "float") + " texel type");

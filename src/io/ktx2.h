@@ -51,7 +51,7 @@ struct Ktx2Array {
 /// The file bytes. `path` (where they will be written) names the file in errors. Throws
 /// Error(internal) when the sizes do not match the texels, a size is below 1, or a
 /// metadata key is empty or starts with "KTX"; Error(limit) when a half texel overflows
-/// (|v| > 65504) or a value is not finite.
+/// (|v| >= 65520, which rounds to infinity; io/half_range.h) or a value is not finite.
 std::string encode_ktx2_array(const std::string& path, const Ktx2Array& texture);
 
 }  // namespace shbake::io

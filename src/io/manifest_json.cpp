@@ -287,6 +287,7 @@ ManifestDocument parse_manifest(std::string_view text, const std::string& name,
     doc.brdf_texture.form = bf.string("form");
     doc.brdf_texture.resolution = bf.small_integer("resolution", 1, 65536);
     doc.brdf_texture.pixel_type = bf.string("pixel_type");
+    doc.brdf_texture.containers = bf.strings("containers");
     bf.finish();
   }
   if (const InputJson* t = f.find("rotation_tables")) {

@@ -18,6 +18,7 @@
 #include "io/color.h"
 #include "support/maps.h"
 #include "support/merl_writer.h"
+#include "support/brdf_texture_files.h"
 #include "support/run.h"
 #include "support/schema.h"
 #include "support/temp_dir.h"
@@ -328,6 +329,63 @@ TEST_CASE("bake writes what the single-purpose commands write, valid against the
   CHECK(t::read_bytes(dir.file("rotation-x90.bin")) == out("rotation-x90.bin"));
 }
 
+TEST_CASE("brdf_texture.containers: a manifest writes the EXR parts, the KTX2 array or both, as brdf does",
+          "[cli][bake][ktx2]") {
+  // Expected: the bytes `shbake brdf` writes for the same material and options with
+  // -o NAME.brdf.exr / -o NAME.brdf.ktx2 (and --ktx2-output), the sidecar naming its files;
+  // the KTX2 array read back by ktx-parse (independent parser) with the sidecar's layer count.
+  struct Case {
+    Json containers;
+    std::vector<std::string> files;  // besides floor.brdf.json
+    std::vector<std::string> brdf_outputs;
+  };
+  const std::vector<Case> cases{
+      {Json::array({"ktx2"}), {"floor.brdf.ktx2"}, {"-o", "floor.brdf.ktx2"}},
+      {Json::array({"ktx2", "exr"}),
+       {"floor.brdf.exr", "floor.brdf.ktx2"},
+       {"-o", "floor.brdf.exr", "--ktx2-output", "floor.brdf.ktx2"}},
+  };
+  for (const Case& c : cases) {
+    SECTION(c.containers.dump()) {
+      t::TempDir dir;
+      write_sky(dir.file("sky.exr"), 1.0);
+      Json m = base_manifest();
+      m["brdf_texture"] = Json{{"resolution", 4}, {"containers", c.containers}};
+      m["materials"] = Json::array({ggx_material()});
+      m["environments"] = Json::array({Json{{"name", "sky"}, {"path", "sky.exr"}}});
+      write_manifest(dir.file("scene.json"), m);
+      const Json plan = dry_run_json(dir.file("scene.json"));
+      std::vector<std::string> planned;
+      for (const Json& item : plan["items"]) {
+        if (item["kind"] == "material") planned = output_files(item);
+      }
+      std::vector<std::string> expected = c.files;
+      expected.push_back("floor.brdf.json");
+      CHECK(planned == expected);
+      const t::RunResult r = t::run_shbake({"bake", dir.file("scene.json")});
+      INFO(r.err);
+      REQUIRE(r.exit_code == 0);
+      check_output_schemas(dir.path() / "out");
+      fs::create_directories(dir.path() / "cmd");
+      t::RunOptions in_cmd;
+      in_cmd.cwd = dir.file("cmd");
+      REQUIRE(t::run_shbake(with(kGgxBrdfArgs, c.brdf_outputs), in_cmd).exit_code == 0);
+      for (const std::string& f : expected) {
+        INFO(f);
+        REQUIRE(fs::exists(dir.file("out/" + f)));
+        CHECK(t::read_bytes(dir.file("out/" + f)) == t::read_bytes(dir.file("cmd/" + f)));
+      }
+      const Json sidecar = Json::parse(t::read_bytes(dir.file("out/floor.brdf.json")));
+      const Json& files = sidecar["texture"]["files"];
+      REQUIRE(files.size() == c.files.size());
+      for (std::size_t k = 0; k < c.files.size(); ++k) CHECK(files[k]["file"] == c.files[k]);
+      if (const auto k = t::read_ktx2(dir.file("out/floor.brdf.ktx2"))) {
+        CHECK((*k)["layerCount"] == sidecar["texture"]["layers"]);
+      }
+    }
+  }
+}
+
 TEST_CASE("bake skips what is up to date, rebuilds what changed, --force keeps identical bytes",
           "[cli][bake]") {
   t::TempDir dir;
@@ -604,6 +662,7 @@ TEST_CASE("manifest values are invalid input (3), named by their field and print
     std::string message;   // after "scene.json: reading the manifest: "
   };
   const Json ggx = Json::array({Json{{"name", "m"}, {"model", "ggx"}, {"alpha", -1}}});
+  const Json glossy = Json::array({Json{{"name", "m"}, {"model", "ggx"}, {"alpha", 0.3}, {"lmax", 2}}});
   const std::vector<Case> cases{
       {"a material parameter out of range", Json::object(), Json{{"materials", ggx}},
        "materials[0].alpha: -1 is out of range (expected 0.001 to 1)"},
@@ -621,6 +680,12 @@ TEST_CASE("manifest values are invalid input (3), named by their field and print
        Json{{"path", Json::array({"sky.exr", "sky.exr", "sky.exr", "sky.exr", "sky.exr", "sky.exr"})},
             {"layout", "latlong"}},
        Json::object(), "environments[0].layout: six face files need layout faces (or auto), not latlong"},
+      {"a texture container bake does not write", Json::object(),
+       Json{{"materials", glossy}, {"brdf_texture", Json{{"containers", {"exr", "png"}}}}},
+       "brdf_texture.containers[1]: 'png' is not one of exr, ktx2"},
+      {"a texture container twice", Json::object(),
+       Json{{"materials", glossy}, {"brdf_texture", Json{{"containers", {"ktx2", "ktx2"}}}}},
+       "brdf_texture.containers[1]: 'ktx2' is listed twice"},
       {"a newline in a value", Json{{"layout", "x\nshbake bake: note: forged"}}, Json::object(),
        "environments[0].layout: 'x\\nshbake bake: note: forged' is not one of"},
   };

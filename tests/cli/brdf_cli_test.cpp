@@ -27,6 +27,7 @@
 using shbake::cli::ExitCode;
 using shbake::kPi;
 namespace t = shbake::test;
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -293,6 +294,37 @@ TEST_CASE("brdf bakes measured MERL tables as R, G, B per coefficient", "[cli][b
   // Red is the brightest channel of the analytic BRDF the table holds.
   CHECK(e.at(0, 0, "red_sh_0000_0001_0002_0003.R") > e.at(0, 0, "green_sh_0000_0001_0002_0003.R"));
   CHECK(e.at(0, 0, "green_sh_0000_0001_0002_0003.R") > e.at(0, 0, "blue_sh_0000_0001_0002_0003.R"));
+}
+
+TEST_CASE("brdf records a measured table relative to the sidecar, where preview finds it from any folder",
+          "[cli][brdf][merl][preview]") {
+  // The table in tables/, the texture and its sidecar in out/sub/, brdf run from the top
+  // folder with relative paths and preview from out/: the sidecar says ../../tables/...,
+  // the path from its own folder (formats/brdf-sh-texture.schema.json), whatever the
+  // folder brdf ran in; an absolute --merl path gives the same record.
+  t::TempDir dir;
+  fs::create_directories(dir.file("tables"));
+  fs::create_directories(dir.file("out/sub"));
+  t::write_bytes(dir.file("tables/a.binary"), t::merl_bytes(30, 30, 60, t::make_merl_values(30, 30, 60)));
+  for (const std::string& merl : {std::string("tables/a.binary"), dir.file("tables/a.binary")}) {
+    t::RunOptions top;
+    top.cwd = dir.path().string();
+    const t::RunResult r = t::run_shbake({"brdf", "--model", "measured", "--merl", merl, "--lmax", "1", "--resolution",
+                                          "2", "--tolerance", "1e-4", "-o", "out/sub/m.exr"},
+                                         top);
+    INFO(merl << ": " << r.err);
+    REQUIRE(r.exit_code == 0);
+    CHECK(sidecar(dir.file("out/sub/m.json"))["material"]["parameters"]["source"] == "../../tables/a.binary");
+  }
+  t::write_image(dir.file("sky.exr"), 32, 16, t::render_latlong(32, 16, [](shbake::Vec3 d) { return t::Rgb{1.0, 0.5 + 0.25 * d.y, 0.25}; }));
+  t::RunOptions out;
+  out.cwd = dir.file("out");
+  const t::RunResult p = t::run_shbake({"preview", "../sky.exr", "-o", "view", "--width", "16", "--sphere-size", "8",
+                                        "--material", "sub/m.json"},
+                                       out);
+  INFO(p.err);
+  CHECK(p.exit_code == 0);
+  CHECK(fs::exists(dir.file("out/view/spheres_glossy.exr")));
 }
 
 TEST_CASE("brdf --ktx2-output writes a KTX2 texture array that ktx-parse reads back as the EXR's layers",

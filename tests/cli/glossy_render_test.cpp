@@ -23,6 +23,7 @@
 #include "brdf/lobe_quadrature.h"
 #include "envmap/direction_grid.h"
 #include "sh/basis.h"
+#include "support/glossy_bound.h"
 #include "support/glossy_scene.h"
 #include "support/render.h"
 #include "support/temp_dir.h"
@@ -105,13 +106,8 @@ TEST_CASE("glossy shading on a real driver agrees with brute-force integration o
           "[render][glossy][brute-force]") {
   // Per pixel: brute = sum over the map's texels of L(w) f(W w, W v) max(0, n . w) dw
   // (bake::brute_force_glossy, what preview --material draws as its reference),
-  // against the GPU's value. Allowed: the GPU-vs-CPU bound above, plus
-  //  * truncation: sum_{l <= lmax} L_lm B_lm(w_o) differs from the texel sum by the texel sum
-  //    of L h with h = g - g_lmax (g = f max(0, cos) in the local frame, g_lmax its SH up to
-  //    lmax), at most sqrt(sum L^2 dw) sqrt(sum h^2 dw) (Cauchy-Schwarz, exact);
-  //  * the texture between texel centres: bilinear error <= t::kCurvatureSafety (|B_xx| + |B_yy|)
-  //    / 8 from the second differences around the lookup, and half rounding of B;
-  //  * the quadrature tolerance on each B_lm (the sidecar's).
+  // against the GPU's value. Allowed: the GPU-vs-CPU bound above plus
+  // t::BruteForceBound's truncation, interpolation and quadrature terms (support/glossy_bound.h).
   t::TempDir dir;
   const t::Map map = t::small_map(dir);
   const auto weight = t::allowed_weight_error(dir);
@@ -126,72 +122,27 @@ TEST_CASE("glossy shading on a real driver agrees with brute-force integration o
       INFO(m.name << ": lmax " << b.lmax);
       const auto img = t::render_glossy(dir, b, library, t::kBruteSphere);
       if (!img) return;
-      const shbake::brdf::Material material = shbake::bake::make_material(m.spec);
-      shbake::brdf::QuadratureOptions q;
-      q.tolerance = b.quadrature_tolerance;
-      const shbake::brdf::LobeProjector projector(material, b.lmax, q);
-      const shbake::sh::Basis basis(b.lmax);
+      const t::BruteForceBound allowance(map, b, m);
       shbake::brdf::GlossyShader shader(b.lighting, {&b.texels, t::kTextureResolution});
-      const int nc = shbake::sh::num_coeffs(b.lmax), bc = b.components, res = t::kTextureResolution;
-      double light_norm[3] = {0, 0, 0};
-      for (std::size_t k = 0; k < map.dirs.size(); ++k) {
-        for (int c = 0; c < 3; ++c) light_norm[c] += map.rgb[3 * k + static_cast<std::size_t>(c)] * map.rgb[3 * k + static_cast<std::size_t>(c)] * map.omega[k];
-      }
       const std::vector<double> rgb(map.rgb.begin(), map.rgb.end());
       const shbake::bake::RadianceSamples texels{map.dirs, map.omega, rgb};
+      const Vec3 v{0.0, 0.0, 1.0};
       int checked = 0;
       double worst = 0.0;
-      std::vector<double> y(static_cast<std::size_t>(nc)), fv(static_cast<std::size_t>(bc));
       for (int py = 0; py < t::kBruteSphere; ++py) {
         for (int px = 0; px < t::kBruteSphere; ++px) {
           Vec3 n;
           if (!t::shader_normal(px, py, t::kBruteSphere, n)) continue;
           const t::PixelBound gpu_bound = t::cpu_reference(shader, b, n, weight_error);
-          const std::vector<double> f = shader.local_lighting(n);
-          const shbake::Mat3 w = shbake::envmap::tangent_frame(n);
-          const Vec3 wo = w * Vec3{0.0, 0.0, 1.0};
-          const shbake::brdf::LobeProjection exact = projector.project(wo);
-          const std::array<double, 3> brute = shbake::bake::brute_force_glossy(material, texels, n, Vec3{0.0, 0.0, 1.0});
-          double h2[3] = {0, 0, 0};
-          for (std::size_t k = 0; k < map.dirs.size(); ++k) {
-            const Vec3 wi = w * map.dirs[k];
-            basis.eval(wi, y);
-            if (wi.z > 0.0) material.eval(wi, wo, fv);
-            for (int comp = 0; comp < bc; ++comp) {
-              const double g = wi.z > 0.0 ? fv[static_cast<std::size_t>(comp)] * wi.z : 0.0;
-              double glmax = 0.0;
-              for (int i = 0; i < nc; ++i) glmax += exact.coeffs[static_cast<std::size_t>(i * bc + comp)] * y[static_cast<std::size_t>(i)];
-              h2[comp] += (g - glmax) * (g - glmax) * map.omega[k];
-            }
-          }
-          const auto [tx, ty] = shbake::brdf::paraboloid_texel_coords(wo, res);
-          const auto texel = [&](int i, int j, int k, int comp) {
-            i = std::clamp(i, 0, res - 1);
-            j = std::clamp(j, 0, res - 1);
-            return b.texels.coeffs[static_cast<std::size_t>(((j * res + i) * nc + k) * bc + comp)];
-          };
-          const int x0 = static_cast<int>(std::floor(tx)), y0 = static_cast<int>(std::floor(ty));
+          const t::BruteAllowance a = allowance.at(n, v, shader.local_lighting(n));
+          const std::array<double, 3> brute = shbake::bake::brute_force_glossy(allowance.material(), texels, n, v);
           for (int c = 0; c < 3; ++c) {
-            const int comp = bc == 1 ? 0 : c;
-            double interp = 0.0, quad = 0.0;
-            for (int k = 0; k < nc; ++k) {
-              double bxx = 0.0, byy = 0.0, bmax = 0.0;
-              for (int j = y0; j <= y0 + 1; ++j) {
-                for (int i = x0; i <= x0 + 1; ++i) {
-                  bxx = std::fmax(bxx, std::fabs(texel(i - 1, j, k, comp) - 2 * texel(i, j, k, comp) + texel(i + 1, j, k, comp)));
-                  byy = std::fmax(byy, std::fabs(texel(i, j - 1, k, comp) - 2 * texel(i, j, k, comp) + texel(i, j + 1, k, comp)));
-                  bmax = std::fmax(bmax, std::fabs(texel(i, j, k, comp)));
-                }
-              }
-              const double fk = std::fabs(f[static_cast<std::size_t>(k * 3 + c)]);
-              interp += fk * (t::kCurvatureSafety * (bxx + byy) / 8.0 + t::kHalfRounding * bmax);
-              quad += fk * q.tolerance;
-            }
-            const double truncation = std::sqrt(light_norm[c]) * std::sqrt(h2[comp]);
-            const double allowed = gpu_bound.bound[static_cast<std::size_t>(c)] + truncation + interp + quad;
-            const double d = std::fabs(img->at(px, py, c) - brute[static_cast<std::size_t>(c)]);
-            INFO("pixel " << px << "," << py << " channel " << c << ": GPU " << img->at(px, py, c) << " brute " << brute[static_cast<std::size_t>(c)]
-                          << " truncation bound " << truncation << " interpolation " << interp);
+            const auto cc = static_cast<std::size_t>(c);
+            const double allowed = gpu_bound.bound[cc] + a.total(c);
+            const double d = std::fabs(img->at(px, py, c) - brute[cc]);
+            INFO("pixel " << px << "," << py << " channel " << c << ": GPU " << img->at(px, py, c) << " brute "
+                          << brute[cc] << " truncation bound " << a.truncation[cc] << " interpolation "
+                          << a.interpolation[cc]);
             CHECK(d <= allowed);
             worst = std::fmax(worst, d / allowed);
           }

@@ -15,6 +15,7 @@
 #include "brdf/glossy_shading.h"
 #include "cli/exit_codes.h"
 #include "core/constants.h"
+#include "support/glossy_bound.h"
 #include "support/glossy_scene.h"
 #include "support/maps.h"
 #include "support/preview_image.h"
@@ -118,6 +119,61 @@ TEST_CASE("preview --material: the glossy sphere is the CPU shading of the store
         }
       }
       CHECK(pixels > 800);
+    }
+  }
+}
+
+TEST_CASE("preview --material: the glossy sphere lies within the truncation bound of preview's own brute force",
+          "[cli][preview][glossy][brute-force]") {
+  // --glossy-reference-level 6 bins the 128 x 64 map into 128 x 64 cells, one texel each
+  // (bake/glossy_reference.h), so spheres_glossy_reference is the texel sum of L f max(0, cos)
+  // dw. Between it and spheres_glossy (the SH formula on the stored texels) lie the
+  // truncation of the lobe at the texture's lmax, the texture's interpolation and half
+  // rounding, and the quadrature tolerance: t::BruteForceBound, the render tests' allowance;
+  // plus both images' float storage (kFloat relative, as above) and 1e-12 relative for the
+  // cells' direction and radiance rounding (a cell's moment and flux are one texel's, times
+  // its solid angle and divided back).
+  constexpr double kFloat = 8 * 0x1p-24;
+  constexpr int kSmall = 16;  // sphere size: 2 x 200 pixels, each checked against a bound over every texel
+  t::TempDir dir;
+  const t::Map map = t::small_map(dir);
+  for (const t::MaterialCase& m : t::standard_materials(dir)) {
+    SECTION(m.name) {
+      const t::Baked b = t::bake(dir, map, m);
+      const std::string out = dir.file("ref-" + m.name);
+      const t::RunResult r = t::run_shbake({"preview", "--width", "16", "--sphere-size", std::to_string(kSmall), map.path,
+                                            "-o", out, "--material", dir.file(m.name + ".json"),
+                                            "--glossy-reference-level", "6"});
+      INFO(r.err);
+      REQUIRE(r.exit_code == 0);
+      const t::PreviewImageFile sh = t::read_preview_image(out + "/spheres_glossy.exr");
+      const t::PreviewImageFile ref = t::read_preview_image(out + "/spheres_glossy_reference.exr");
+      const t::BruteForceBound allowance(map, b, m);
+      shbake::brdf::GlossyShader shader(sky_coeffs(dir, b.lmax), {&b.texels, t::kTextureResolution});
+      int pixels = 0;
+      double worst = 0.0, largest = 0.0;
+      for (int j = 0; j < kSmall; ++j) {
+        for (int i = 0; i < 2 * kSmall; ++i) {
+          Vec3 n, v;
+          if (!pixel_normal(i, j, kSmall, n, v)) continue;
+          ++pixels;
+          const t::BruteAllowance a = allowance.at(n, v, shader.local_lighting(n));
+          for (int c = 0; c < 3; ++c) {
+            const double g = sh.at(i, j, c), e = ref.at(i, j, c);
+            const double allowed = a.total(c) + (kFloat + 1e-12) * (std::fabs(g) + std::fabs(e)) + 1e-300;
+            INFO("pixel " << i << "," << j << " channel " << c << ": SH " << g << " brute " << e << " truncation "
+                          << a.truncation[static_cast<std::size_t>(c)] << " interpolation "
+                          << a.interpolation[static_cast<std::size_t>(c)]);
+            CHECK(std::fabs(g - e) <= allowed);
+            worst = std::max(worst, std::fabs(g - e) / allowed);
+            largest = std::max(largest, std::fabs(e));
+          }
+        }
+      }
+      INFO(m.name << " lmax " << b.lmax << ": worst |SH - brute| / allowed " << worst);
+      CHECK(pixels > 300);
+      CHECK(largest > 0.0);
+      CHECK(worst <= 1.0);
     }
   }
 }

@@ -4,10 +4,15 @@
 // and its refusals.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstring>
+#include <span>
 #include <vector>
 
+#include "brdf/sh_texture.h"
 #include "core/error.h"
+#include "io/brdf_layers.h"
+#include "io/brdf_texture.h"
 #include "io/ktx2.h"
 
 using shbake::Error;
@@ -124,4 +129,43 @@ TEST_CASE("KTX2 arrays: float texels are stored bit for bit, and bad input is re
   Ktx2Array size = t;
   size.width = 2;
   CHECK(kind_of(size) == ErrorKind::internal);
+}
+
+TEST_CASE("KTX2 and OpenEXR layer texels: the half range ends where rounding reaches infinity, at 65520",
+          "[io][ktx2][half]") {
+  // Round to nearest even: 65504 is the largest half and the next would be 65536, so every
+  // float below their midpoint 65520 rounds to 65504 (bits 0x7BFF) and 65520 itself to
+  // infinity. The largest float below 65520 is 65520 - 2^-8.
+  const float below = std::nextafter(65520.0f, 0.0f);
+  REQUIRE(below == 65520.0f - 0.00390625f);
+  Ktx2Array t;
+  t.width = t.height = t.layers = 1;
+  t.texel = Ktx2Texel::rgba16f;
+  const std::vector<float> near{below, -below, 65504.5f, 1.0f};
+  t.texels = near;
+  const std::string b = encode_ktx2_array("t.ktx2", t);
+  const auto level = le(b, 80, 8);
+  CHECK(le(b, level, 2) == 0x7BFF);
+  CHECK(le(b, level + 2, 2) == 0xFBFF);  // -65504
+  CHECK(le(b, level + 4, 2) == 0x7BFF);
+  const std::vector<float> at{1.0f, -65520.0f, 1.0f, 1.0f};
+  t.texels = at;
+  CHECK(kind_of(t) == ErrorKind::limit);
+
+  // The OpenEXR parts' texels go through the same test (io::layer_texels).
+  shbake::brdf::LobeTable table;
+  table.lmax = 0;
+  const auto layers = brdf_texture_layers(TextureForm::paraboloid, 0, 1);
+  const auto one = std::span<const BrdfLayer>(layers);
+  table.count = 1;
+  table.coeffs = {static_cast<double>(below)};
+  CHECK(layer_texels(table, one, PixelType::half, "t.exr")[0] == below);
+  table.coeffs = {65520.0};
+  try {
+    layer_texels(table, one, PixelType::half, "t.exr");
+    FAIL("65520 accepted as half");
+  } catch (const Error& e) {
+    CHECK(e.kind() == ErrorKind::limit);
+  }
+  CHECK(layer_texels(table, one, PixelType::float32, "t.exr")[0] == 65520.0f);
 }
