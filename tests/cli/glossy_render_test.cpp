@@ -8,8 +8,10 @@
 //    texels, within a bound derived per pixel from float arithmetic and filtering, and
 //  * with a brute-force integral of lighting x BRDF x cosine over the map's texels, within
 //    the lmax truncation bound plus the texture's interpolation error.
-// Deliberate mutations of the shader (a rotation sign, a tangent-frame axis, the
-// paraboloid mapping) must break the first comparison.
+// The per-texel frame tables' path (dense band matrices, shbake_glossy_matrices) is drawn
+// texel by texel against the same CPU reference. Deliberate mutations of the shader (a
+// rotation sign, a tangent-frame axis, the paraboloid mapping, a transposed band matrix)
+// must break those comparisons.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -64,6 +66,61 @@ TEST_CASE("glossy shading on a real driver matches the CPU reference at every pi
       CHECK(cmp.pixels > 3000);
       CHECK(cmp.outside == 0);
     }
+  }
+}
+
+TEST_CASE("the per-texel frame table's dense band matrices draw what the CPU reference computes at each texel",
+          "[render][glossy][frames]") {
+  // shbake_glossy_matrices with a `rotation-table --kind frames --storage matrices` table
+  // (paraboloid grid, 16 x 16): every pixel is one texel, shaded with the table's D(W) and
+  // W. Expected: the CPU reference at the texel's direction written out from
+  // formats/rotation-tables.md, with the sphere test's bound (its rotation term covers one
+  // float dense product per band, (2l + 2) sqrt(2l + 1) u |f_l| |B_l|, below its zxzxz
+  // allowance). Dense matrices are written up to lmax 8: the materials at or below it.
+  // A transposed band matrix (the inverse rotation) must fail.
+  constexpr int kGrid = 16;
+  t::TempDir dir;
+  const t::Map map = t::small_map(dir);
+  const auto weight = t::allowed_weight_error(dir);
+  if (!weight) return;
+  const double weight_error = *weight;
+  const std::string library = t::glossy_glsl();
+  for (const t::MaterialCase& m : t::standard_materials(dir)) {
+    if (m.name != "lambert" && m.name != "measured") continue;  // the GGX cases bake lmax 16 and 12
+    const t::Baked b = t::bake(dir, map, m);
+    REQUIRE(b.lmax <= 8);
+    INFO(m.name << ": lmax " << b.lmax);
+    shbake::brdf::GlossyShader shader(b.lighting, {&b.texels, t::kTextureResolution});
+    const auto compare = [&](const t::Render& img) {
+      t::Comparison cmp;
+      for (int j = 0; j < kGrid; ++j) {
+        for (int i = 0; i < kGrid; ++i) {
+          const Vec3 n = t::paraboloid_grid_direction(i, j, kGrid);
+          const t::PixelBound ref = t::cpu_reference(shader, b, n, weight_error);
+          ++cmp.pixels;
+          for (int c = 0; c < 3; ++c) {
+            const double d = std::fabs(img.at(i, j, c) - ref.value[static_cast<std::size_t>(c)]);
+            const double bound = ref.bound[static_cast<std::size_t>(c)];
+            cmp.worst_ratio = std::fmax(cmp.worst_ratio, d / bound);
+            if (d > bound) ++cmp.outside;
+          }
+        }
+      }
+      return cmp;
+    };
+    const auto img = t::render_glossy_frames(dir, b, library, kGrid);
+    if (!img) return;
+    const t::Comparison cmp = compare(*img);
+    INFO("worst |GPU - CPU| / bound " << cmp.worst_ratio);
+    CHECK(cmp.pixels == kGrid * kGrid);
+    CHECK(cmp.outside == 0);
+    const auto transposed = t::render_glossy_frames(
+        dir, b,
+        replaced(library, "texelFetch(matrices, band + r * w + c)", "texelFetch(matrices, band + c * w + r)"), kGrid);
+    REQUIRE(transposed);
+    const t::Comparison bad = compare(*transposed);
+    INFO("transposed: " << bad.outside << " of " << 3 * bad.pixels << " outside, worst " << bad.worst_ratio);
+    CHECK(bad.outside > 3 * bad.pixels / 10);
   }
 }
 

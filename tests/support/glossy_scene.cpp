@@ -280,6 +280,58 @@ float4 main(float4 position : SV_Position) : SV_Target {
   return gl_render(job, dir.path());
 }
 
+std::optional<Render> render_glossy_frames(const TempDir& dir, const Baked& b, const std::string& library,
+                                           int resolution) {
+  const std::string table = dir.file("frames-" + std::to_string(b.lmax) + ".json");
+  const RunResult r = run_shbake({"rotation-table", "--kind", "frames", "--storage", "matrices", "--grid", "paraboloid",
+                                  "--resolution", std::to_string(resolution), "--lmax", std::to_string(b.lmax), "-o",
+                                  table});
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const std::string frag = dir.file("glossy_frames.frag");
+  write_bytes(frag, "#version 330 core\n#define SHBAKE_LMAX " + std::to_string(b.lmax) + "\n#define SHBAKE_COMPONENTS " +
+                        std::to_string(b.components) + "\n" + library + R"(
+uniform sampler2DArray u_brdf;
+uniform samplerBuffer u_light;
+uniform samplerBuffer u_frames;
+uniform samplerBuffer u_world_to_local;
+uniform float u_size;
+out vec4 color;
+void main() {
+  // Pixel (i, j) from the top-left: texel j R + i of the grid.
+  int r = int(u_size);
+  int k = (r - 1 - int(gl_FragCoord.y)) * r + int(gl_FragCoord.x);
+  vec3 w[3];
+  for (int row = 0; row < 3; ++row) {
+    w[row] = vec3(texelFetch(u_world_to_local, 9 * k + 3 * row).r, texelFetch(u_world_to_local, 9 * k + 3 * row + 1).r,
+                  texelFetch(u_world_to_local, 9 * k + 3 * row + 2).r);
+  }
+  vec3 v = vec3(0.0, 0.0, 1.0);
+  vec3 wo = vec3(dot(w[0], v), dot(w[1], v), dot(w[2], v));
+  color = vec4(shbake_glossy_matrices(u_light, u_brdf, wo, u_frames, k, SHBAKE_LMAX), 1.0);
+}
+)");
+  json job = glossy_job(b, resolution);
+  job["fragment"] = frag;
+  job["rotation_table"] = {{"file", dir.file("frames-" + std::to_string(b.lmax) + ".bin")},
+                           {"kind", "frames"},
+                           {"lmax", b.lmax},
+                           {"items", resolution * resolution},
+                           {"units",
+                            {{"frame_matrices", {"u_frames", 2}}, {"frame_world_to_local", {"u_world_to_local", 3}}}}};
+  return gl_render(job, dir.path());
+}
+
+Vec3 paraboloid_grid_direction(int i, int j, int resolution) {
+  const double s = 2.0 * (i + 0.5) / resolution - 1.0, t = 1.0 - 2.0 * (j + 0.5) / resolution;
+  const double r2 = s * s + t * t;
+  if (r2 > 1.0) {
+    const double r = std::sqrt(r2);
+    return {s / r, t / r, 0.0};
+  }
+  return {2.0 * s / (1.0 + r2), 2.0 * t / (1.0 + r2), (1.0 - r2) / (1.0 + r2)};
+}
+
 bool shader_normal(int x, int y, int size, Vec3& n) {
   const float u = 2.0f * (static_cast<float>(x) + 0.5f) / static_cast<float>(size) - 1.0f;
   const float v = 2.0f * (static_cast<float>(size - 1 - y) + 0.5f) / static_cast<float>(size) - 1.0f;

@@ -101,6 +101,17 @@ std::optional<Render> render_glossy(const TempDir& dir, const Baked& b, const st
 /// without glslangValidator.
 std::optional<Render> render_glossy_hlsl(const TempDir& dir, const Baked& b, int size);
 
+/// The R x R paraboloid grid of a per-texel frame table (`shbake rotation-table --kind frames
+/// --storage matrices --resolution R` at the texture's lmax, which must be <= 8) drawn by
+/// `library`'s shbake_glossy_matrices: pixel (i, j) from the top-left shades texel j R + i
+/// with that texel's matrices D(W) and w_o = W v, W its frame_world_to_local and v = +Z.
+std::optional<Render> render_glossy_frames(const TempDir& dir, const Baked& b, const std::string& library,
+                                           int resolution);
+
+/// The direction of texel (i, j) of the R x R paraboloid grid, written out from
+/// formats/rotation-tables.md ("Direction grids").
+Vec3 paraboloid_grid_direction(int i, int j, int resolution);
+
 /// A GLSL main() for the sphere view: the normal n of each pixel (as shader_normal), color =
 /// vec4(`expression`, 1) inside the disk (a GLSL expression of n), 0 outside; needs the
 /// uniform u_size (the view's size) set.
