@@ -414,6 +414,12 @@ Plan make_plan(const io::ManifestDocument& doc, const PlanContext& context) {
     job.max_error = m.degree.max_error.value_or(dd.max_error.value_or(job.max_error));
     job.max_error_angle = m.degree.max_error_angle.value_or(dd.max_error_angle.value_or(job.max_error_angle));
     job.max_lmax = m.degree.max_lmax.value_or(dd.max_lmax.value_or(job.max_lmax));
+    // As `shbake brdf`: the default bound is a target, not a demand. With no degree setting
+    // stated, a material that no lmax <= max_lmax brings within it (GGX at grazing views) is
+    // baked at max_lmax and the plan says what it reaches; a stated bound fails instead.
+    const bool stated = m.degree.max_error || m.degree.max_error_angle || m.degree.max_lmax || dd.max_error ||
+                        dd.max_error_angle || dd.max_lmax;
+    if (!stated) job.unreachable = brdf::Unreachable::use_max_lmax;
     job.exec = context.exec;
     const std::vector<std::string> containers = texture_containers(p, t);
     job.output = (fs::path(plan.output_folder) / (m.name + ".brdf." + containers[0])).string();
@@ -455,15 +461,26 @@ Plan make_plan(const io::ManifestDocument& doc, const PlanContext& context) {
                         : ""),
                err.kind());
       }
+      // A recorded choice does not keep `met`; the bound tells it for both.
+      job.choice->met = job.choice->out_of_band <= job.max_error;
       pm.lmax = job.choice->lmax;
       const double theta = std::acos(std::fmin(1.0, job.choice->worst_wo.z)) * 180.0 / kPi;
       char oob[32];
       std::snprintf(oob, sizeof oob, "%.3g", job.choice->out_of_band);
-      pm.lmax_reason = "out-of-band energy " + std::string(oob) + " <= max_error " +
-                       number_text(job.max_error) + " at the worst texel (theta_o " +
+      pm.lmax_reason = "out-of-band energy " + std::string(oob) + (job.choice->met ? " <= " : " > ") +
+                       "max_error " + number_text(job.max_error) + " at the worst texel (theta_o " +
                        number_text(std::round(theta * 10.0) / 10.0) + " deg) within " +
                        number_text(job.max_error_angle) + " deg of the normal" +
+                       (job.choice->met ? "" : ", the least any lmax <= max_lmax reaches") +
                        (pm.choice_reused ? " (choice kept in the texture's record)" : "");
+      if (!job.choice->met) {
+        plan.notes.push_back("material " + m.name + ": no lmax <= " + std::to_string(job.max_lmax) +
+                             " keeps the out-of-band energy within max_error " + number_text(job.max_error) +
+                             " at every texel within " + number_text(job.max_error_angle) + " deg of the normal (" +
+                             oob + " at lmax " + std::to_string(pm.lmax) +
+                             "); baking at lmax " + std::to_string(pm.lmax) +
+                             ". Set degree.max_error_angle (e.g. 60) for a lower degree, or a degree setting to require the bound");
+      }
     }
     pm.lit_by = lit_by[k];
     planned_material[k] = plan.materials.size();

@@ -185,6 +185,43 @@ TEST_CASE("bake --dry-run: a GGX material at the default max_error_angle fails w
   CHECK_THAT(r.err, Catch::Contains("floor") && Catch::Contains("max_error_angle"));
 }
 
+TEST_CASE("bake: a GGX material with no degree setting is baked at max_lmax, as brdf does, and the plan says why",
+          "[cli][bake]") {
+  // `shbake brdf` with no bound stated bakes at --max-lmax when the default 1 % cannot be
+  // met (a grazing GGX lobe at the rim texels); a manifest without degree settings does
+  // the same. Expected: lmax 32 (the default max_lmax) for the material and the
+  // environment, a note naming the material and the energy reached, and the bake succeeding
+  // with the texture `shbake brdf` writes for the same options.
+  t::TempDir dir;
+  write_sky(dir.file("sky.exr"), 1.0);
+  Json m = base_manifest();
+  m["brdf_texture"] = Json{{"resolution", 4}};
+  m["materials"] = Json::array({Json{{"name", "floor"}, {"model", "ggx"}, {"alpha", 0.1}}});
+  m["environments"] = Json::array({Json{{"name", "sky"}, {"path", "sky.exr"}}});
+  write_manifest(dir.file("scene.json"), m);
+  const Json plan = dry_run_json(dir.file("scene.json"));
+  REQUIRE(plan["items"].size() == 2);
+  CHECK(plan["items"][0]["lmax"] == 32);
+  CHECK(plan["items"][1]["lmax"] == 32);
+  REQUIRE(plan["notes"].size() == 1);
+  CHECK_THAT(plan["notes"][0].get<std::string>(),
+             Catch::StartsWith("material floor: no lmax <= 32 keeps the out-of-band energy within max_error 0.01"));
+  const t::RunResult r = t::run_shbake({"bake", dir.file("scene.json")});
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.err, Catch::Contains("baking at lmax 32"));
+  fs::create_directories(dir.path() / "cmd");
+  t::RunOptions in_cmd;
+  in_cmd.cwd = dir.file("cmd");
+  const t::RunResult b = t::run_shbake({"brdf", "--model", "ggx", "--alpha", "0.1", "--resolution", "4", "-o", "floor.brdf.exr"}, in_cmd);
+  INFO(b.err);
+  REQUIRE(b.exit_code == 0);
+  CHECK(t::read_bytes(dir.file("out/floor.brdf.exr")) == t::read_bytes(dir.file("cmd/floor.brdf.exr")));
+  // The second plan takes the choice from the texture's record and says the same.
+  const Json again = dry_run_json(dir.file("scene.json"));
+  CHECK(again["notes"] == plan["notes"]);
+}
+
 namespace {
 
 // A scene with two environments: the sample map (1024 x 512) lights a lambert material,
