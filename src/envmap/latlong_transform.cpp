@@ -276,16 +276,18 @@ sh::ShCoeffs LatLongTransform::result() const {
     const UnitRoot phase = unit_root(-turn, 2 * w);  // e^{+2 pi i turn / (2W)}
     const bool conj = s.conj_of_m[static_cast<std::size_t>(m)] != 0;
     const double* sums = s.sums.data() + s.tables.sums_offset(m);
+    const double* scale = s.tables.scale(m);  // the sums are of P̄_lm / d_lm
     for (int l = m; l <= s.lmax; ++l) {
       const auto pos = static_cast<std::size_t>(l * (l + 1) + m) * 3;
       const auto neg = static_cast<std::size_t>(l * (l + 1) - m) * 3;
       const double* a = sums + 6 * static_cast<std::size_t>(l - m);
+      const double d = scale[l - m];
       for (std::size_t c = 0; c < 3; ++c) {
         if (m == 0) {
-          data[pos + c] = a[c];
+          data[pos + c] = d * a[c];
           continue;
         }
-        const double ar = a[c], ai = conj ? -a[3 + c] : a[3 + c];
+        const double ar = d * a[c], ai = d * (conj ? -a[3 + c] : a[3 + c]);
         data[pos + c] = kSqrt2 * (phase.re * ar - phase.im * ai);
         data[neg + c] = kSqrt2 * (phase.re * ai + phase.im * ar);
       }

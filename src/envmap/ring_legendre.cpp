@@ -111,6 +111,8 @@ LegendreTables::LegendreTables(int lmax) : lmax_(lmax) {
   }
   a_.resize(offset_[n]);
   b_.resize(offset_[n]);
+  alpha_.resize(offset_[n]);
+  scale_.resize(sums_[n] / 6);
   seed_.assign(n, 0.0);
   sectoral_.assign(n, 0.0);
   first_.assign(n, 0.0);
@@ -118,10 +120,17 @@ LegendreTables::LegendreTables(int lmax) : lmax_(lmax) {
     const auto um = static_cast<std::size_t>(m);
     double* a = a_.data() + offset_[um];
     double* b = b_.data() + offset_[um];
+    double* alpha = alpha_.data() + offset_[um];
+    double* d = scale_.data() + sums_[um] / 6;
+    d[0] = 1.0;
+    if (m < lmax) d[1] = 1.0;
     for (int l = m + 2; l <= lmax; ++l) {
       const double dl = l, dm = m;
-      a[l - m - 2] = std::sqrt((4.0 * dl * dl - 1.0) / ((dl - dm) * (dl + dm)));
-      b[l - m - 2] = std::sqrt(((dl - 1.0 - dm) * (dl - 1.0 + dm)) / (4.0 * (dl - 1.0) * (dl - 1.0) - 1.0));
+      const auto i = static_cast<std::size_t>(l - m);
+      a[i - 2] = std::sqrt((4.0 * dl * dl - 1.0) / ((dl - dm) * (dl + dm)));
+      b[i - 2] = std::sqrt(((dl - 1.0 - dm) * (dl - 1.0 + dm)) / (4.0 * (dl - 1.0) * (dl - 1.0) - 1.0));
+      d[i] = a[i - 2] * b[i - 2] * d[i - 2];
+      alpha[i - 2] = a[i - 2] * d[i - 1] / d[i];
     }
     if (m > 0) seed_[um] = std::sqrt((2.0 * m + 1.0) / (2.0 * m));
     sectoral_[um] = m == 0 ? kInvSqrtFourPi : sectoral_[um - 1] * seed_[um];

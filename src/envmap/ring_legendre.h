@@ -13,8 +13,16 @@
 // "basis recurrence"), never a factorial:
 //   P̄_mm = P̄_m-1,m-1 sqrt((2m+1)/(2m)) s,   P̄_m+1,m = sqrt(2m+3) z P̄_mm,
 //   P̄_lm = a_lm (z P̄_l-1,m - b_lm P̄_l-2,m),
-// with s = sin theta, and z p formed as p - u p from u = 1 - z = s^2 / (1 + z) in blocks
-// that hold a ring with z > 1/2 (near the poles z has only absolute precision; sh/basis.h).
+// with s = sin theta. The kernel runs it scaled: Q_lm = P̄_lm / d_lm with d_mm = d_m+1,m = 1
+// and d_lm = a_lm b_lm d_l-2,m, so that
+//   Q_lm = alpha_lm z Q_l-1,m - Q_l-2,m,   alpha_lm = a_lm d_l-1,m / d_lm,
+// one multiply and one fused multiply-add a step instead of four operations (the form
+// ducc0 and libsharp use); the sums are of Q, and the caller multiplies A_lm by d_lm
+// (LegendreTables::scale). d stays within [0.2, 1.13] up to lmax 2048. Each rounded d or
+// alpha perturbs only its own step's coefficient (d_lm Q_lm satisfies P̄'s recurrence with
+// b_lm off by one rounding), so the error is that of the unscaled recurrence. z p is
+// formed as p - u p from u = 1 - z = s^2 / (1 + z) in blocks that hold a ring with z > 1/2
+// (near the poles z has only absolute precision; sh/basis.h).
 // Each ring carries a binary exponent e (0 or a negative multiple of 600): a seed falling
 // below 2^-60 is scaled up by 2^600, the recurrence runs on scaled values and is scaled
 // back once it exceeds 2^540 (tested every degree). A ring contributes while e = 0, so
@@ -53,9 +61,12 @@ class LegendreTables {
   /// Precondition: 0 <= lmax <= sh::kMaxLmax.
   explicit LegendreTables(int lmax);
   int lmax() const noexcept { return lmax_; }
-  /// a_lm, b_lm for l = m + 2 .. lmax, at [l - m - 2].
+  /// a_lm, b_lm and alpha_lm for l = m + 2 .. lmax, at [l - m - 2].
   const double* a(int m) const noexcept { return a_.data() + offset_[static_cast<std::size_t>(m)]; }
   const double* b(int m) const noexcept { return b_.data() + offset_[static_cast<std::size_t>(m)]; }
+  const double* alpha(int m) const noexcept { return alpha_.data() + offset_[static_cast<std::size_t>(m)]; }
+  /// d_lm for l = m .. lmax, at [l - m]: the sums of order m times these are those of P̄.
+  const double* scale(int m) const noexcept { return scale_.data() + sums_[static_cast<std::size_t>(m)] / 6; }
   /// sqrt((2m+1)/(2m)) (m >= 1), and P̄_mm / s^m = K_m as a plain double (it grows as m^(1/4)).
   double seed(int m) const noexcept { return seed_[static_cast<std::size_t>(m)]; }
   double sectoral(int m) const noexcept { return sectoral_[static_cast<std::size_t>(m)]; }
@@ -68,7 +79,7 @@ class LegendreTables {
  private:
   int lmax_;
   std::vector<std::size_t> offset_, sums_;
-  std::vector<double> a_, b_, seed_, sectoral_, first_;
+  std::vector<double> a_, b_, alpha_, scale_, seed_, sectoral_, first_;
 };
 
 /// One chunk of ring pairs in structure-of-arrays form. `rings` is a multiple of
@@ -93,7 +104,8 @@ struct RingChunk {
 /// reach higher orders. Cost O(lmax log lmax).
 int ring_live_until(const LegendreTables& tables, double z, double s);
 
-/// Adds to `sums` the sums above for every m in [m0, m1) and l in [m, lmax], m-major:
+/// Adds to `sums` the sums above, of Q_lm = P̄_lm / d_lm (multiply by tables.scale(m)[l - m]
+/// for those of P̄), for every m in [m0, m1) and l in [m, lmax], m-major:
 /// order m's degree l at sums[tables.sums_offset(m) + 6 (l - m) + i], i = 0..5 the real
 /// parts of channels 0..2, then the imaginary parts (order m's sums are contiguous, so a
 /// task streams through its own part). Order m reads bin bin_of_m[m]. The m-ranges of

@@ -99,17 +99,18 @@ void seed_degree(const RingChunk& c, const Work& w, int m, const double* g, doub
   add_sums(acc, out);
 }
 
-// D consecutive degrees of one block: each step new = a_i (t(now) - b_i before) with
-// t(p) = p - u p (kPolar) or z p, then the block's sums of degree i, from G of parity
-// i mod 2 (g0 for even i, g1 for odd). kSlow: the block has scaled rings, tested after
-// every step and masked in the sums.
+// D consecutive degrees of one block: each step new = alpha_i t(now) - before (the scaled
+// recurrence of ring_legendre.h) with t(p) = z p, one multiply and one fused multiply-add,
+// or p - u p (kPolar), formed as q - q u with q = alpha_i p; then the block's sums of
+// degree i, from G of parity i mod 2 (g0 for even i, g1 for odd). kSlow: the block has
+// scaled rings, tested after every step and masked in the sums.
 template <int D, bool kPolar, bool kSlow>
-[[gnu::always_inline]] inline void block_steps(Work& w, std::size_t k, Pair& v, const V8& zu, const double* a,
-                                               const double* b, const double* g0, const double* g1, std::size_t n,
+[[gnu::always_inline]] inline void block_steps(Work& w, std::size_t k, Pair& v, const V8& zu, const double* alpha,
+                                               const double* g0, const double* g1, std::size_t n,
                                                Sums* acc) noexcept {
   SHBAKE_UNROLL for (int i = 0; i < D; ++i) {
-    const V8 t = kPolar ? v.now - zu * v.now : zu * v.now;
-    v = Pair{a[i] * (t - b[i] * v.before), v.now};
+    const V8 q = alpha[i] * v.now;
+    v = Pair{kPolar ? fma8(-q, zu, q) - v.before : fma8(q, zu, -v.before), v.now};
     const double* g = i % 2 ? g1 : g0;
     if constexpr (kSlow) {
       if (w.state[k] != kAllLive && any_above(v.now, kHigh)) v = rescale(w, k, v);
@@ -122,10 +123,10 @@ template <int D, bool kPolar, bool kSlow>
 }
 
 // Degrees l .. l+D-1 for every block (D = 1 or 4, registers permitting), the recurrence
-// values in pb (latest) and pa (the one before) on entry and exit; a and b hold the D
+// values in pb (latest) and pa (the one before) on entry and exit; alpha holds the D
 // steps' factors, g0 the data of degree l's parity and g1 of the other, out 6 D sums.
 template <int D>
-[[gnu::always_inline]] inline void degrees(const RingChunk& c, Work& w, int m, const double* a, const double* b,
+[[gnu::always_inline]] inline void degrees(const RingChunk& c, Work& w, int m, const double* alpha,
                                            const double* g0, const double* g1, double* out) noexcept {
   const auto n = static_cast<std::size_t>(c.rings);
   const V8 zero = splat8(0.0);
@@ -139,10 +140,10 @@ template <int D>
     Pair v{load8(pb + o), load8(pa + o)};
     const bool polar = w.polar[k] != 0, slow = w.state[k] != kAllLive;
     const V8 zu = load8((polar ? c.u : c.z) + o);
-    if (polar && slow) block_steps<D, true, true>(w, k, v, zu, a, b, g0 + o, g1 + o, n, acc);
-    if (polar && !slow) block_steps<D, true, false>(w, k, v, zu, a, b, g0 + o, g1 + o, n, acc);
-    if (!polar && slow) block_steps<D, false, true>(w, k, v, zu, a, b, g0 + o, g1 + o, n, acc);
-    if (!polar && !slow) block_steps<D, false, false>(w, k, v, zu, a, b, g0 + o, g1 + o, n, acc);
+    if (polar && slow) block_steps<D, true, true>(w, k, v, zu, alpha, g0 + o, g1 + o, n, acc);
+    if (polar && !slow) block_steps<D, true, false>(w, k, v, zu, alpha, g0 + o, g1 + o, n, acc);
+    if (!polar && slow) block_steps<D, false, true>(w, k, v, zu, alpha, g0 + o, g1 + o, n, acc);
+    if (!polar && !slow) block_steps<D, false, false>(w, k, v, zu, alpha, g0 + o, g1 + o, n, acc);
     store8(pb + o, v.now);
     store8(pa + o, v.before);
   }
@@ -182,18 +183,19 @@ void kernel(const LegendreTables& t, const RingChunk& c, int m0, int m1,
     double* sums = out.data() + t.sums_offset(m);
     seed_degree(c, w, m, even, sums);
     if (m == lmax) continue;
-    // l = m + 1: P̄_m+1,m = sqrt(2m+3) t(P̄_mm), the general step with b = 0 (pa is 0).
-    const double first = t.first(m), none = 0.0;
-    degrees<1>(c, w, m, &first, &none, odd, even, sums + 6);
+    // l = m + 1: P̄_m+1,m = sqrt(2m+3) t(P̄_mm), the general step with alpha = sqrt(2m+3)
+    // (pa is 0; the scale is 1 at l = m and m + 1).
+    const double first = t.first(m);
+    degrees<1>(c, w, m, &first, odd, even, sums + 6);
     int l = m + 2;
     for (; l + 3 <= lmax; l += 4) {
       const std::size_t i = static_cast<std::size_t>(l - m - 2);
-      degrees<4>(c, w, m, t.a(m) + i, t.b(m) + i, (l - m) % 2 ? odd : even, (l - m) % 2 ? even : odd,
+      degrees<4>(c, w, m, t.alpha(m) + i, (l - m) % 2 ? odd : even, (l - m) % 2 ? even : odd,
                  sums + 6 * static_cast<std::size_t>(l - m));
     }
     for (; l <= lmax; ++l) {
       const std::size_t i = static_cast<std::size_t>(l - m - 2);
-      degrees<1>(c, w, m, t.a(m) + i, t.b(m) + i, (l - m) % 2 ? odd : even, (l - m) % 2 ? even : odd,
+      degrees<1>(c, w, m, t.alpha(m) + i, (l - m) % 2 ? odd : even, (l - m) % 2 ? even : odd,
                  sums + 6 * static_cast<std::size_t>(l - m));
     }
   }
