@@ -45,10 +45,10 @@ add_dependencies(bench_decode shbake)
 add_executable(bench_kernel bench_kernel.cpp bench_util.cpp)
 target_include_directories(bench_kernel PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(bench_kernel PRIVATE shbake_core shbake_test_warnings shbake_fp)
-# The shbake side of bench/ducc_compare (shbake against ducc0, side by side).
+# The shbake side of bench/peers (shbake against cmgen, ducc0 and the streaming read).
 add_executable(bench_ducc bench_ducc.cpp bench_util.cpp)
 target_include_directories(bench_ducc PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(bench_ducc PRIVATE shbake_core shbake_test_warnings shbake_fp)
+target_link_libraries(bench_ducc PRIVATE shbake_core shbake_test_warnings shbake_fp PkgConfig::OIIO)
 # Needs the GL renderer of the tests (tests/render/gl_render) and glslangValidator.
 if(TARGET gl_render AND SHBAKE_GLSLANG_VALIDATOR)
   add_executable(bench_glossy_shader bench_glossy_shader.cpp bench_util.cpp)
