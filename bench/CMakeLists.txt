@@ -22,13 +22,19 @@ target_link_libraries(bench_irradiance PRIVATE shbake_core shbake_test_warnings 
 target_compile_definitions(bench_irradiance PRIVATE
   SHBAKE_BENCH_HDRI_DIR="${PROJECT_SOURCE_DIR}/../shared/hdri"
   SHBAKE_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_executable(bench_tradeoff bench_tradeoff.cpp tradeoff_maps.cpp cmgen_compare.cpp plot_png.cpp bench_util.cpp)
+add_executable(bench_tradeoff bench_tradeoff.cpp tradeoff_maps.cpp map_files.cpp cmgen_compare.cpp plot_png.cpp bench_util.cpp)
 target_include_directories(bench_tradeoff PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(bench_tradeoff PRIVATE shbake_core shbake_test_warnings shbake_fp PkgConfig::OIIO)
 target_compile_definitions(bench_tradeoff PRIVATE
   SHBAKE_BENCH_HDRI_DIR="${PROJECT_SOURCE_DIR}/../shared/hdri"
   SHBAKE_BENCH_EXE="$<TARGET_FILE:shbake>")
 add_dependencies(bench_tradeoff shbake)
+add_executable(bench_representations bench_representations.cpp map_files.cpp plot_png.cpp bench_util.cpp)
+target_include_directories(bench_representations PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(bench_representations PRIVATE shbake_core shbake_test_warnings shbake_fp PkgConfig::OIIO)
+target_compile_definitions(bench_representations PRIVATE
+  SHBAKE_BENCH_HDRI_DIR="${PROJECT_SOURCE_DIR}/../shared/hdri"
+  SHBAKE_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(bench_brdf bench_brdf.cpp bench_util.cpp)
 target_include_directories(bench_brdf PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(bench_brdf PRIVATE shbake_core shbake_test_warnings shbake_fp)

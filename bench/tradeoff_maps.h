@@ -14,19 +14,10 @@
 #include "core/vec3.h"
 #include "envmap/layout.h"
 #include "envmap/quality.h"
+#include "map_files.h"
 #include "sh/coeffs.h"
 
 namespace shbake::bench {
-
-struct MapFile {
-  std::string path;
-  std::string name;  ///< group/file
-  bake::LayoutChoice layout = bake::LayoutChoice::automatic;
-};
-
-/// The .exr and .hdr files of `groups` (folders of root), sorted by name within a group.
-/// WavyLinesSphere.exr, a picture of a mirror ball, gets --layout mirrorball.
-std::vector<MapFile> map_files(const std::filesystem::path& root, const std::vector<std::string>& groups);
 
 struct Decoded {
   std::unique_ptr<envmap::Layout> layout;
