@@ -71,7 +71,7 @@ set(SHBAKE_TEST_SOURCES
   unit/envmap/downsample_test.cpp
   unit/envmap/project_extremes_test.cpp
   unit/bake/irradiance_bruteforce_test.cpp
-  unit/bake/irradiance_reference_test.cpp
+  unit/envmap/irradiance_reference_test.cpp
   unit/bake/irradiance_check_test.cpp
   unit/bake/verify_test.cpp
   unit/bake/window_hdri_test.cpp
@@ -109,6 +109,7 @@ set(SHBAKE_TEST_SOURCES
   cli/brdf_cli_test.cpp
   cli/docs_test.cpp
   cli/doc_links_test.cpp
+  cli/layers_test.cpp
   cli/build_cli_test.cpp
   cli/completion_cli_test.cpp
   cli/errors_cli_test.cpp
@@ -158,7 +159,7 @@ set(SHBAKE_THREAD_TEST_SOURCES
   unit/envmap/project_test.cpp
   unit/envmap/downsample_test.cpp
   unit/envmap/project_extremes_test.cpp
-  unit/bake/irradiance_reference_test.cpp
+  unit/envmap/irradiance_reference_test.cpp
   unit/bake/verify_test.cpp
   unit/bake/project_map_test.cpp
   unit/bake/projection_method_test.cpp

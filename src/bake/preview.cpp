@@ -181,11 +181,11 @@ std::array<double, 3> heat_color(double relative_error) noexcept {
 
 std::int64_t preview_memory(const PreviewOptions& options, std::int64_t texture_bytes) noexcept {
   const std::int64_t w = options.width, s = options.sphere_size;
-  const std::int64_t leaves = std::int64_t{2} << (2 * std::clamp(options.max_level, 0, kMaxReferenceLevel));
+  const std::int64_t leaves = std::int64_t{2} << (2 * std::clamp(options.max_level, 0, envmap::kMaxReferenceLevel));
   std::int64_t bytes = kLatLongTexelBytes * w * (w / 2) + kSpherePixelBytes * 2 * s * s + kReferenceLeafBytes * leaves;
   if (options.material) {
-    const std::int64_t cells = std::int64_t{2} << (2 * std::clamp(options.glossy_level, 0, kMaxGlossyLevel));
-    bytes += kSpherePixelBytes * 2 * s * s + texture_bytes + kGlossyCellBytes * cells;
+    const std::int64_t cells = std::int64_t{2} << (2 * std::clamp(options.glossy_level, 0, brdf::kMaxGlossyLevel));
+    bytes += kSpherePixelBytes * 2 * s * s + texture_bytes + brdf::kGlossyCellBytes * cells;
   }
   return bytes;
 }
@@ -214,7 +214,7 @@ PreviewResult make_preview(const MapInput& input, const std::optional<std::strin
                            const PreviewOptions& options) {
   check_size("--width", options.width, 8, 16384, true);
   check_size("--sphere-size", options.sphere_size, 8, 8192, false);
-  check_size("--glossy-reference-level", options.glossy_level, 0, kMaxGlossyLevel, false);
+  check_size("--glossy-reference-level", options.glossy_level, 0, brdf::kMaxGlossyLevel, false);
   std::optional<io::BrdfSidecar> sidecar;
   if (options.material) sidecar = io::read_brdf_sidecar(*options.material);
   const std::int64_t texture_bytes = sidecar ? io::brdf_layers_memory(*sidecar) : 0;
@@ -237,7 +237,7 @@ PreviewResult make_preview(const MapInput& input, const std::optional<std::strin
   const int lmax = file ? file->coeffs.lmax() : options.lmax.value_or(sidecar ? sidecar->lmax : 2);
   brdf::LobeTable brdf_texels;
   std::optional<brdf::Material> material;
-  std::optional<GlossyCells> cells;
+  std::optional<brdf::GlossyCells> cells;
   if (sidecar) {
     check_glossy_lighting(*sidecar, file, lmax);
     brdf_texels = io::read_brdf_layers(*sidecar, exec.cancel);
@@ -353,7 +353,7 @@ PreviewResult make_preview(const MapInput& input, const std::optional<std::strin
       const auto m = pyramid.value(x, y);
       const auto f = fn.stored(d, scratch);
       const auto e = fn.irradiance(d, scratch);
-      const IrradianceEstimate r = pass.reference.evaluate(base);
+      const envmap::IrradianceEstimate r = pass.reference.evaluate(base);
       for (std::size_t c = 0; c < 3; ++c) {
         map_im.exact[3 * p + c] = static_cast<float>(m[c]);
         rec_im.exact[3 * p + c] = static_cast<float>(f[c]);
@@ -418,7 +418,7 @@ PreviewResult make_preview(const MapInput& input, const std::optional<std::strin
       const std::size_t p = jr * static_cast<std::size_t>(2 * s) + static_cast<std::size_t>(i);
       const Vec3 d = frame * n;
       const auto e = fn.irradiance(d, scratch);
-      const IrradianceEstimate r = pass.reference.evaluate(n);
+      const envmap::IrradianceEstimate r = pass.reference.evaluate(n);
       std::array<double, 3> diff{};
       for (std::size_t c = 0; c < 3; ++c) {
         sph_irr.exact[4 * p + c] = static_cast<float>(e[c] / kPi);

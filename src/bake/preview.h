@@ -21,7 +21,7 @@
 //  latlong_map                  map radiance
 //  latlong_reconstruction       f(d), the SH radiance (radiance files and projections)
 //  latlong_irradiance           E(n) / pi of the SH (with an irradiance file's lights)
-//  latlong_irradiance_reference E_ref(n) / pi, brute force (bake/irradiance_reference.h)
+//  latlong_irradiance_reference E_ref(n) / pi, brute force (envmap/irradiance_reference.h)
 //  latlong_irradiance_error     |E - E_ref| / max(E_ref, kRelativeFloor * peak) per channel,
 //                               peak = max of E_ref over the lat-long texels
 //  spheres_irradiance, spheres_irradiance_reference, spheres_irradiance_error: the same
@@ -31,7 +31,7 @@
 //  spheres_glossy               G = sum (R L)_lm B_lm(w_o), the run-time shaders' formula
 //                               (brdf/glossy_shading.h) on the texture's stored texels
 //  spheres_glossy_reference     G_ref, brute force over the map's cells
-//                               (bake/glossy_reference.h, 2^(k+1) x 2^k, k = glossy_level)
+//                               (brdf/glossy_reference.h, 2^(k+1) x 2^k, k = glossy_level)
 //  spheres_glossy_error         |G - G_ref| / max(G_ref, kRelativeFloor * peak) per channel,
 //                               peak = max of G_ref over the disks
 //
@@ -51,7 +51,7 @@
 #include <string_view>
 #include <vector>
 
-#include "bake/glossy_reference.h"
+#include "brdf/glossy_reference.h"
 #include "bake/project_map.h"
 #include "bake/verify.h"
 #include "core/parallel.h"
@@ -79,7 +79,7 @@ inline constexpr std::array<std::string_view, 11> kPreviewImageNames{
 //  * the brute-force cells: kReferenceLeafBytes per leaf at the finest level;
 //  * with a BRDF texture: the glossy spheres, three more images (kSpherePixelBytes per
 //    sphere pixel again), the texture (io::brdf_layers_memory) and the glossy cells
-//    (kGlossyCellBytes each).
+//    (brdf::kGlossyCellBytes each).
 // Measured peak resident memory grows by 115 bytes per lat-long texel at W = 4096 and 78
 // per sphere pixel at S = 2048 (tests/cli/preview_cli_test.cpp checks the bounds).
 inline constexpr std::int64_t kLatLongTexelBytes = 130;
@@ -99,12 +99,12 @@ struct PreviewOptions {
   /// texture's lmax with one.
   std::optional<int> lmax;
   std::optional<double> exposure;  ///< stops; unset: auto
-  int max_level = 7;      ///< finest brute-force cell grid (bake/irradiance_reference.h)
+  int max_level = 7;      ///< finest brute-force cell grid (envmap/irradiance_reference.h)
   std::int64_t max_memory = kDefaultPreviewMemory;  ///< bytes preview_memory may reach
   /// The sidecar JSON of a BRDF texture `shbake brdf` wrote (io/brdf_texture_read.h): adds
   /// the glossy spheres. The lighting (SH file or projection) needs lmax >= the texture's.
   std::optional<std::string> material;
-  int glossy_level = 5;   ///< glossy reference cells 2^(k+1) x 2^k; 0 .. kMaxGlossyLevel
+  int glossy_level = 5;   ///< glossy reference cells 2^(k+1) x 2^k; 0 .. brdf::kMaxGlossyLevel
   Exec exec;
 };
 
@@ -112,7 +112,7 @@ struct PreviewOptions {
 /// these options (the map streams in strips and is not counted, nor is the projection of
 /// a map without an SH file): kLatLongTexelBytes W W/2 + kSpherePixelBytes 2 S^2 +
 /// kReferenceLeafBytes 2^(2 max_level + 1), and with options.material
-/// kSpherePixelBytes 2 S^2 + texture_bytes + kGlossyCellBytes 2^(2 glossy_level + 1).
+/// kSpherePixelBytes 2 S^2 + texture_bytes + brdf::kGlossyCellBytes 2^(2 glossy_level + 1).
 std::int64_t preview_memory(const PreviewOptions& options, std::int64_t texture_bytes = 0) noexcept;
 
 struct PreviewResult {

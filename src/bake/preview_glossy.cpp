@@ -37,7 +37,7 @@ GlossySpheres render_glossy_spheres(const GlossyScene& scene, int s, const Exec&
       const Vec3 nf = scene.frame * n;
       const Vec3 vf = scene.frame * Vec3{0.0, 0.0, back ? -1.0 : 1.0};
       const std::vector<double> g = shader.shade(nf, vf);
-      const std::array<double, 3> r = brute_force_glossy(*scene.material, scene.samples, nf, vf);
+      const std::array<double, 3> r = brdf::brute_force_glossy(*scene.material, scene.samples, nf, vf);
       const std::size_t p = 4 * (jr * static_cast<std::size_t>(2 * s) + static_cast<std::size_t>(i));
       for (std::size_t c = 0; c < 3; ++c) {
         out.shaded.exact[p + c] = static_cast<float>(g[c]);

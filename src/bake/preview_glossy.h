@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The glossy spheres of `shbake preview` with a BRDF texture (bake/preview.h): the SH
 // glossy shading of the shipped shaders (brdf/glossy_shading.h on the texture's stored
-// texels) and its brute-force reference (bake/glossy_reference.h), at the normals of the
+// texels) and its brute-force reference (brdf/glossy_reference.h), at the normals of the
 // spheres view, each view seen by its own orthographic camera: v = +Z for the left disk,
 // v = -Z for the right. Normals, v and the lighting are taken in the SH file's frame
 // (n_f = Q A n), as a shader fed that file's coefficients computes them. Internal to
@@ -10,7 +10,7 @@
 
 #include <string>
 
-#include "bake/glossy_reference.h"
+#include "brdf/glossy_reference.h"
 #include "brdf/glossy_shading.h"
 #include "core/mat3.h"
 #include "core/parallel.h"
@@ -32,7 +32,7 @@ struct GlossyScene {
   const sh::ShCoeffs* lighting = nullptr;   ///< file-frame radiance coefficients
   brdf::ParaboloidTexture texture;          ///< the stored texels
   const brdf::Material* material = nullptr; ///< for the reference
-  RadianceSamples samples;                  ///< the map's cells, in the file frame
+  brdf::RadianceSamples samples;            ///< the map's cells, in the file frame
   Mat3 frame;                               ///< base frame to file frame (Q A)
   double relative_floor = 0.0;
 };

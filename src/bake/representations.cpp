@@ -70,7 +70,7 @@ io::RepresentationsReport measure_representations(const MapInput& input, const s
   report.relative_floor = options.relative_floor;
   report.reference_columns = pass.reference.leaf_columns();
   report.reference_rows = pass.reference.leaf_rows();
-  std::vector<IrradianceEstimate> est(samples.size());
+  std::vector<envmap::IrradianceEstimate> est(samples.size());
   pass.reference.evaluate(samples.dirs, est, options.exec);
   std::vector<double> reference(samples.size() * 3);
   std::array<double, 3> peak{};

@@ -4,7 +4,7 @@
 // (docs/numerics.md#representation-error).
 //
 // One read of the map projects it (at the highest degree any candidate needs, at least 2)
-// and bins its texels into the brute-force reference of bake/irradiance_reference.h, in the
+// and bins its texels into the brute-force reference of envmap/irradiance_reference.h, in the
 // frame `axes` gives (bake/verify.h read_map_in_frame). The reference irradiance E_ref is
 // evaluated at the samples of sh/sphere_samples.h. With "+sun" candidates the map is read
 // twice more (bake/irradiance.h, sun extraction): the residual's coefficients and the

@@ -104,7 +104,7 @@ MapPass read_map_in_frame(const MapInput& input, int lmax, const ShFile* file, i
     if (file->frame_rotation) options.rotation = *file->frame_rotation;
     frame = file->frame();
   }
-  std::optional<IrradianceReference> reference;
+  std::optional<envmap::IrradianceReference> reference;
   std::vector<Vec3> base, framed;
   std::vector<double> omega;
   ProjectedMap projected = project_map(
@@ -112,7 +112,7 @@ MapPass read_map_in_frame(const MapInput& input, int lmax, const ShFile* file, i
         const int width = layout.width();
         if (!reference) {
           const std::int64_t texels = std::int64_t{width} * std::int64_t{layout.height()};
-          reference.emplace(IrradianceReference::level_for(texels, max_level));
+          reference.emplace(envmap::IrradianceReference::level_for(texels, max_level));
         }
         const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(rows);
         base.resize(n);
@@ -246,7 +246,7 @@ VerifyResult verify_map(const MapInput& input, const std::string& sh_path, const
 
   // Irradiance over the Fibonacci sphere.
   const std::vector<Vec3> normals = fibonacci_sphere(options.normals);
-  std::vector<IrradianceEstimate> ref(normals.size());
+  std::vector<envmap::IrradianceEstimate> ref(normals.size());
   std::vector<std::array<double, 3>> sh_e(normals.size());
   pass.reference.evaluate(normals, ref, options.exec);
   parallel_for(options.exec, (normals.size() + kNormalPart - 1) / kNormalPart, [&](std::size_t part) {
@@ -261,7 +261,7 @@ VerifyResult verify_map(const MapInput& input, const std::string& sh_path, const
   io::IrradianceErrorRecord& e = doc.irradiance;
   e.normals = options.normals;
   e.relative_floor = kRelativeFloor;
-  for (const IrradianceEstimate& r : ref) {
+  for (const envmap::IrradianceEstimate& r : ref) {
     for (std::size_t c = 0; c < 3; ++c) e.peak[c] = std::max(e.peak[c], r.value[c]);
   }
   std::array<double, 3> rel_sum{};

@@ -26,7 +26,7 @@
 //  * irradiance: E(n) = sum_lm A_l c_lm Y_lm(n) for radiance files; for irradiance files
 //    the file's E_lm (times pi for irradiance_over_pi) plus every light,
 //    irradiance max(0, n . direction). E_ref(n) is the brute force of
-//    bake/irradiance_reference.h. Over N Fibonacci normals
+//    envmap/irradiance_reference.h. Over N Fibonacci normals
 //    n_k = (r cos(k g), r sin(k g), z), z = 1 - (2k + 1)/N, r = sqrt(1 - z^2),
 //    g = pi (3 - sqrt 5): relative error |E - E_ref| / max(E_ref, kRelativeFloor * peak)
 //    (peak = max_k E_ref), its max and mean, and max |E - E_ref| / peak.
@@ -46,7 +46,7 @@
 #include <string>
 #include <vector>
 
-#include "bake/irradiance_reference.h"
+#include "envmap/irradiance_reference.h"
 #include "bake/project_map.h"
 #include "core/axes.h"
 #include "core/mat3.h"
@@ -133,7 +133,7 @@ using TexelObserver =
 
 struct MapPass {
   ProjectedMap projected;          ///< the map's projection at the requested lmax and frame
-  IrradianceReference reference;   ///< texels binned in the file frame, finished
+  envmap::IrradianceReference reference;   ///< texels binned in the file frame, finished
 };
 
 /// Reads the map once as project_map does (same options, same errors), projecting it at

@@ -110,11 +110,11 @@ Command setup_preview(CLI::App& parent) {
       ->type_name("SIDECAR");
   app->add_option("--glossy-reference-level", args->options.glossy_level,
                   "Cell grid of the glossy brute force, 2^(k+1) x 2^k cells (its cost grows as 4^k)")
-      ->transform(integer_in(0, bake::kMaxGlossyLevel))
+      ->transform(integer_in(0, brdf::kMaxGlossyLevel))
       ->default_str(std::to_string(args->options.glossy_level));
   app->add_option("--reference-level", args->options.max_level,
                   "Finest cell grid of the brute-force irradiance, 2^(k+1) x 2^k cells")
-      ->transform(integer_in(0, bake::kMaxReferenceLevel))
+      ->transform(integer_in(0, envmap::kMaxReferenceLevel))
       ->default_str(std::to_string(args->options.max_level));
   app->add_option_function<std::int64_t>(
          "--max-memory", [args](std::int64_t mib) { args->options.max_memory = mib << 20; },

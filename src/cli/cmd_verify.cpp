@@ -95,7 +95,7 @@ Command setup_verify(CLI::App& parent) {
       ->default_str(std::to_string(args->options.normals));
   app->add_option("--reference-level", args->options.max_level,
                   "Finest cell grid of the brute-force irradiance, 2^(k+1) x 2^k cells")
-      ->transform(integer_in(0, bake::kMaxReferenceLevel))
+      ->transform(integer_in(0, envmap::kMaxReferenceLevel))
       ->default_str(std::to_string(args->options.max_level));
   app->add_option_function<double>(
          "--max-error", [args](double v) { args->max_error = v; },

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "core/vec3.h"
+#include "envmap/light.h"
 #include "io/coeff_json.h"
 #include "sh/coeffs.h"
 #include "sh/irradiance.h"
@@ -41,15 +42,8 @@ struct WindowRecord {
   std::vector<double> rms_change; ///< per channel: RMS over the sphere of the change
 };
 
-struct LightRecord {
-  Vec3 direction;                    ///< flux-weighted centroid, unit, in the output frame
-  double solid_angle = 0;            ///< sr, sum of the removed texels' solid angles
-  double angular_radius = 0;         ///< radians, of the cap with that solid angle
-  std::array<double, 3> radiance{};  ///< mean radiance over the solid angle
-  std::array<double, 3> irradiance{};///< at normal incidence: sum of L (d . direction) dOmega
-  std::int64_t texels = 0;
-  double flux_fraction = 0;          ///< share of the map's luminous flux
-};
+/// The file's "lights" entries: the math layer's record (envmap/light.h).
+using LightRecord = envmap::LightRecord;
 
 struct SunExtractionRecord {
   double threshold_ratio = 0;

@@ -53,7 +53,7 @@ struct IrradianceErrorRecord {
   Rgb3 max_over_peak{};       ///< max |E - E_ref| / peak
   std::array<Vec3, 3> worst_direction{};  ///< where max_relative is reached (file frame)
   std::int64_t floored = 0;   ///< normal-channel pairs whose E_ref is below floor * peak
-  // The brute-force reference (bake/irradiance_reference.h).
+  // The brute-force reference (envmap/irradiance_reference.h).
   int reference_columns = 0;  ///< leaf cells
   int reference_rows = 0;
   std::int64_t reference_occupied = 0;

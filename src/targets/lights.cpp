@@ -38,7 +38,7 @@ double light_scale(Target t, double data_scale) noexcept {
   return 1.0;
 }
 
-EngineLight engine_light(Target t, double data_scale, const io::LightRecord& light) {
+EngineLight engine_light(Target t, double data_scale, const envmap::LightRecord& light) {
   EngineLight out;
   out.to_light = normalize(light.direction);
   out.angular_radius = light.angular_radius;
@@ -51,8 +51,8 @@ EngineLight engine_light(Target t, double data_scale, const io::LightRecord& lig
   return out;
 }
 
-io::LightRecord light_from_engine(Target t, double data_scale, const EngineLight& light) {
-  io::LightRecord out;
+envmap::LightRecord light_from_engine(Target t, double data_scale, const EngineLight& light) {
+  envmap::LightRecord out;
   out.direction = normalize(light.to_light);
   const double s = light_scale(t, data_scale);
   for (std::size_t c = 0; c < 3; ++c) out.irradiance[c] = light.color[c] * light.intensity / s;

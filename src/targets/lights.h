@@ -18,7 +18,6 @@
 #include <array>
 
 #include "core/vec3.h"
-#include "io/irradiance_json.h"
 #include "targets/targets.h"
 
 namespace shbake::targets {
@@ -36,13 +35,13 @@ struct EngineLight {
 double light_scale(Target t, double data_scale) noexcept;
 
 /// `light` (direction in the engine frame) as the engine's directional light.
-EngineLight engine_light(Target t, double data_scale, const io::LightRecord& light);
+EngineLight engine_light(Target t, double data_scale, const envmap::LightRecord& light);
 
 /// The inverse of engine_light: the record of a light the engine form describes, direction
 /// normalize(to_light), irradiance color * intensity / light_scale(t, data_scale), the
 /// angular radius and the solid angle 4 pi sin^2(r / 2) of that cap (what engine_light's
 /// record gave r from). The engine forms hold no mean radiance or texel count: those stay 0.
-io::LightRecord light_from_engine(Target t, double data_scale, const EngineLight& light);
+envmap::LightRecord light_from_engine(Target t, double data_scale, const EngineLight& light);
 
 /// IEC 61966-2-1 sRGB encoding of a linear value in [0, 1] (for engines whose light colour
 /// is entered sRGB-encoded: three.js ObjectLoader colour strings, Godot, Unity's inspector),

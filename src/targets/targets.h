@@ -31,8 +31,9 @@
 #include "core/axes.h"
 #include "core/mat3.h"
 #include "core/vec3.h"
-#include "io/irradiance_json.h"
+#include "envmap/light.h"
 #include "sh/coeffs.h"
+#include "sh/irradiance.h"
 
 namespace shbake::targets {
 
@@ -66,7 +67,7 @@ struct TargetInput {
   sh::ShCoeffs radiance{0, 3};  ///< L_lm after sun removal and window, at the output lmax
   std::string axes = "x,y,z";   ///< frame of `radiance` and of the lights
   bool divide_by_pi = false;
-  std::vector<io::LightRecord> lights;
+  std::vector<envmap::LightRecord> lights;
 };
 
 /// The converted numbers.
@@ -76,7 +77,7 @@ struct EngineData {
   std::string frame_axes;        ///< base frame -> engine frame, as a spec
   int handedness = 1;            ///< +1 right, -1 left (relative to the right-handed base)
   sh::ShCoeffs coeffs{0, 3};     ///< the numbers the engine stores, index-major
-  std::vector<io::LightRecord> lights;  ///< directions in the engine frame
+  std::vector<envmap::LightRecord> lights;  ///< directions in the engine frame
   sh::ShCoeffs radiance{0, 3};   ///< L_U in the engine frame (shbake's basis)
   double scale = 1.0;            ///< 1 if the engine's result is E, 1/pi if E/pi
 };

@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "bake/glossy_reference.h"
+#include "brdf/glossy_reference.h"
 #include "brdf/glossy_shading.h"
 #include "brdf/lobe_quadrature.h"
 #include "envmap/direction_grid.h"
@@ -104,7 +104,7 @@ TEST_CASE("the glossy render test fails on a broken rotation sign, frame axis or
 TEST_CASE("glossy shading on a real driver agrees with brute-force integration over the map",
           "[render][glossy][brute-force]") {
   // Per pixel: brute = sum over the map's texels of L(w) f(W w, W v) max(0, n . w) dw
-  // (bake::brute_force_glossy, what preview --material draws as its reference),
+  // (brdf::brute_force_glossy, what preview --material draws as its reference),
   // against the GPU's value. Allowed: the GPU-vs-CPU bound above, plus
   //  * truncation: sum_{l <= lmax} L_lm B_lm(w_o) differs from the texel sum by the texel sum
   //    of L h with h = g - g_lmax (g = f max(0, cos) in the local frame, g_lmax its SH up to
@@ -138,7 +138,7 @@ TEST_CASE("glossy shading on a real driver agrees with brute-force integration o
         for (int c = 0; c < 3; ++c) light_norm[c] += map.rgb[3 * k + static_cast<std::size_t>(c)] * map.rgb[3 * k + static_cast<std::size_t>(c)] * map.omega[k];
       }
       const std::vector<double> rgb(map.rgb.begin(), map.rgb.end());
-      const shbake::bake::RadianceSamples texels{map.dirs, map.omega, rgb};
+      const shbake::brdf::RadianceSamples texels{map.dirs, map.omega, rgb};
       int checked = 0;
       double worst = 0.0;
       std::vector<double> y(static_cast<std::size_t>(nc)), fv(static_cast<std::size_t>(bc));
@@ -151,7 +151,7 @@ TEST_CASE("glossy shading on a real driver agrees with brute-force integration o
           const shbake::Mat3 w = shbake::envmap::tangent_frame(n);
           const Vec3 wo = w * Vec3{0.0, 0.0, 1.0};
           const shbake::brdf::LobeProjection exact = projector.project(wo);
-          const std::array<double, 3> brute = shbake::bake::brute_force_glossy(material, texels, n, Vec3{0.0, 0.0, 1.0});
+          const std::array<double, 3> brute = shbake::brdf::brute_force_glossy(material, texels, n, Vec3{0.0, 0.0, 1.0});
           double h2[3] = {0, 0, 0};
           for (std::size_t k = 0; k < map.dirs.size(); ++k) {
             const Vec3 wi = w * map.dirs[k];

@@ -2,7 +2,7 @@
 // bake/irradiance_check: the error estimate `shbake irradiance` records (and warns on)
 // against the full brute force, on real maps with a strong sun and on synthetic ones.
 //
-// The full brute force is bake::IrradianceReference at level 9 (1024 x 512 cells, bound
+// The full brute force is envmap::IrradianceReference at level 9 (1024 x 512 cells, bound
 // ~1e-5 relative on these maps) on the map's luminance, at verify's 16384 Fibonacci
 // normals: the figure `shbake verify` would report for the luminance. The estimate uses
 // 256 normals and at most 512 texel blocks; measured on the 18 Poly Haven 1k maps it is
@@ -16,7 +16,7 @@
 
 #include "bake/irradiance.h"
 #include "bake/irradiance_check.h"
-#include "bake/irradiance_reference.h"
+#include "envmap/irradiance_reference.h"
 #include "bake/verify.h"
 #include "envmap/latlong.h"
 #include "sh/evaluate.h"
@@ -42,13 +42,13 @@ double full_mean_relative(const std::string& path, const IrradianceBake& bake) {
   const auto& w = shbake::bake::ErrorCheckOptions{}.luminance_weights;
   shbake::bake::MapInput in;
   in.path = path;
-  std::optional<shbake::bake::IrradianceReference> ref;
+  std::optional<shbake::envmap::IrradianceReference> ref;
   std::vector<Vec3> dirs;
   std::vector<double> omega;
   std::vector<float> y3;
   shbake::bake::scan_map(in, [&](const shbake::envmap::Layout& l, int y0, int rows, std::span<const float> rgb) {
     const auto width = static_cast<std::size_t>(l.width());
-    if (!ref) ref.emplace(shbake::bake::IrradianceReference::level_for(std::int64_t{l.width()} * l.height(), 9));
+    if (!ref) ref.emplace(shbake::envmap::IrradianceReference::level_for(std::int64_t{l.width()} * l.height(), 9));
     dirs.resize(width * static_cast<std::size_t>(rows));
     omega.resize(dirs.size());
     y3.resize(3 * dirs.size());
@@ -64,7 +64,7 @@ double full_mean_relative(const std::string& path, const IrradianceBake& bake) {
   });
   ref->finish();
   const auto normals = shbake::bake::fibonacci_sphere(16384);
-  std::vector<shbake::bake::IrradianceEstimate> e(normals.size());
+  std::vector<shbake::envmap::IrradianceEstimate> e(normals.size());
   ref->evaluate(normals, e, shbake::Exec{2});
   const auto sh = shbake::sh::irradiance_from_radiance(bake.radiance);
   double peak = 0.0, bound = 0.0, sum = 0.0;

@@ -139,7 +139,7 @@ TEST_CASE("light_from_engine inverts engine_light for every target", "[targets][
   for (const auto& info : shbake::targets::all_targets()) {
     for (const double data_scale : {1.0, 1.0 / shbake::kPi}) {
       for (const Vec3 d : dirs) {
-        shbake::io::LightRecord rec;
+        shbake::envmap::LightRecord rec;
         rec.direction = d;
         rec.irradiance = {u(rng), u(rng), u(rng)};
         rec.angular_radius = 0.004 * u(rng);

@@ -73,7 +73,7 @@ Rgb3 native(const ShCoeffs& radiance, Vec3 base_dir, double scale) {
 }
 
 // The target file of `radiance` (and of `lights`, as --extract-sun records them).
-std::string export_text(Target t, const ShCoeffs& radiance, const std::vector<shbake::io::LightRecord>& lights = {},
+std::string export_text(Target t, const ShCoeffs& radiance, const std::vector<shbake::envmap::LightRecord>& lights = {},
                         bool divide_by_pi = false) {
   shbake::targets::TargetInput in;
   in.radiance = radiance;
@@ -504,7 +504,7 @@ namespace {
 
 constexpr double kDeg = kPi / 180;
 
-std::string export_with_light(Target t, const shbake::io::LightRecord& light, bool divide_by_pi = false) {
+std::string export_with_light(Target t, const shbake::envmap::LightRecord& light, bool divide_by_pi = false) {
   return export_text(t, test_radiance(2, 3), {light}, divide_by_pi);
 }
 
@@ -522,7 +522,7 @@ void check_vec(Vec3 a, Vec3 b) {
 }  // namespace
 
 TEST_CASE("lights: Unity Unreal Godot and DirectX carry the sun in their own units", "[targets][sun]") {
-  shbake::io::LightRecord light;
+  shbake::envmap::LightRecord light;
   light.direction = shbake::normalize(Vec3{0.3, 0.5, -0.8});  // base frame
   light.angular_radius = 0.01;
   light.solid_angle = 2 * kPi * (1 - std::cos(0.01));

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "bake/glossy_reference.h"
+#include "brdf/glossy_reference.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include "envmap/direction_grid.h"
 #include "envmap/latlong.h"
 
-namespace shbake::bake {
+namespace shbake::brdf {
 
 std::array<double, 3> brute_force_glossy(const brdf::Material& material, const RadianceSamples& samples, Vec3 n,
                                          Vec3 v) {
@@ -64,4 +64,4 @@ void GlossyCells::finish(const Mat3& frame) {
   std::vector<std::array<double, 7>>().swap(sums_);
 }
 
-}  // namespace shbake::bake
+}  // namespace shbake::brdf

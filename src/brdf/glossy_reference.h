@@ -28,7 +28,7 @@
 #include "core/mat3.h"
 #include "core/vec3.h"
 
-namespace shbake::bake {
+namespace shbake::brdf {
 
 /// Radiance samples: unit directions, solid angles and R, G, B radiances (3 per sample).
 struct RadianceSamples {
@@ -69,4 +69,4 @@ class GlossyCells {
   std::vector<double> rgb_;
 };
 
-}  // namespace shbake::bake
+}  // namespace shbake::brdf

@@ -28,7 +28,7 @@
 // So the value differs from the texel sum by at most `bound` (plus rounding of double
 // sums); only finest cells crossing the great circle n . d = 0 contribute to it. Measured:
 // 1.3e-4 of E at level 8 on the 1024 x 512 studio sample (four texels a cell), 2.4e-5
-// actual (tests/unit/bake/irradiance_reference_test.cpp). The cost per normal is the number
+// actual (tests/unit/envmap/irradiance_reference_test.cpp). The cost per normal is the number
 // of cells met on the way down, O(2^leaf_level), not O(texels).
 //
 // Determinism: texels are added to cells in the order given (the map's row order); cell
@@ -44,7 +44,7 @@
 #include "core/parallel.h"
 #include "core/vec3.h"
 
-namespace shbake::bake {
+namespace shbake::envmap {
 
 /// Finest level accepted: 2^(k+1) x 2^k leaves. Memory is 235 bytes per leaf (176 per cell
 /// of every level): k = 8 takes 31 MB, k = 9 123 MB.
@@ -114,4 +114,4 @@ class IrradianceReference {
   bool finished_ = false;
 };
 
-}  // namespace shbake::bake
+}  // namespace shbake::envmap

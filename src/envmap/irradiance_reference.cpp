@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "bake/irradiance_reference.h"
+#include "envmap/irradiance_reference.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include "core/constants.h"
 #include "core/error.h"
 
-namespace shbake::bake {
+namespace shbake::envmap {
 namespace {
 
 constexpr std::size_t kAddPart = 4096;  // texels per part of the parallel cell-index pass
@@ -184,4 +184,4 @@ void IrradianceReference::evaluate(std::span<const Vec3> normals, std::span<Irra
   });
 }
 
-}  // namespace shbake::bake
+}  // namespace shbake::envmap

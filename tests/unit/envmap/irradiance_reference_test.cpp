@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// bake::IrradianceReference against the direct texel loop of tests/support/sphere.h
+// envmap::IrradianceReference against the direct texel loop of tests/support/sphere.h
 // (LatLongTexels::integrate with the clamped cosine, long double, its own directions and
 // solid angles): the two compute the same texel sum, so they must agree to within the
 // bound the reference reports, on any map and at any cell level; and the bound must be
@@ -10,7 +10,7 @@
 #include <cmath>
 #include <vector>
 
-#include "bake/irradiance_reference.h"
+#include "envmap/irradiance_reference.h"
 #include "core/constants.h"
 #include "envmap/latlong.h"
 #include "support/maps.h"
@@ -19,7 +19,7 @@
 
 namespace t = shbake::test;
 using shbake::Vec3;
-using shbake::bake::IrradianceReference;
+using shbake::envmap::IrradianceReference;
 
 namespace {
 
