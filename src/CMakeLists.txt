@@ -1,6 +1,4 @@
 configure_file(core/version.h.in "${CMAKE_CURRENT_BINARY_DIR}/generated/core/version.h" @ONLY)
-
-
 set(shbake_generated "${CMAKE_CURRENT_BINARY_DIR}/generated")
 
 # Layers (docs/hacking.md, "Layers"). Each folder compiles against an include root of its own,
@@ -202,6 +200,7 @@ add_library(shbake_core INTERFACE)
 target_include_directories(shbake_core INTERFACE "${shbake_layer_roots}/cli" "${shbake_generated}")
 target_compile_features(shbake_core INTERFACE cxx_std_20)
 target_link_libraries(shbake_core INTERFACE shbake_bake)
+
 # Build time under sanitizers (CI builds three of them): the row kernel's unit loop,
 # compiled three times with everything inlined, took 95 s under GCC's ASan + UBSan at -O2
 # and 27 s at -O1 (arithmetic and results are the same: explicit fused multiply-adds,
