@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "bake/glossy_reference.h"
+#include "brdf/glossy_reference.h"
 #include "brdf/glossy_shading.h"
 #include "brdf/lobe_quadrature.h"
 #include "envmap/direction_grid.h"
@@ -162,7 +162,7 @@ TEST_CASE("the glossy render test fails on a broken rotation sign, frame axis or
 TEST_CASE("glossy shading on a real driver agrees with brute-force integration over the map",
           "[render][glossy][brute-force]") {
   // Per pixel: brute = sum over the map's texels of L(w) f(W w, W v) max(0, n . w) dw
-  // (bake::brute_force_glossy, what preview --material draws as its reference),
+  // (brdf::brute_force_glossy, what preview --material draws as its reference),
   // against the GPU's value. Allowed: the GPU-vs-CPU bound above plus
   // t::BruteForceBound's truncation, interpolation and quadrature terms (support/glossy_bound.h).
   t::TempDir dir;
@@ -182,7 +182,7 @@ TEST_CASE("glossy shading on a real driver agrees with brute-force integration o
       const t::BruteForceBound allowance(map, b, m);
       shbake::brdf::GlossyShader shader(b.lighting, {&b.texels, t::kTextureResolution});
       const std::vector<double> rgb(map.rgb.begin(), map.rgb.end());
-      const shbake::bake::RadianceSamples texels{map.dirs, map.omega, rgb};
+      const shbake::brdf::RadianceSamples texels{map.dirs, map.omega, rgb};
       const Vec3 v{0.0, 0.0, 1.0};
       int checked = 0;
       double worst = 0.0;
@@ -192,7 +192,7 @@ TEST_CASE("glossy shading on a real driver agrees with brute-force integration o
           if (!t::shader_normal(px, py, t::kBruteSphere, n)) continue;
           const t::PixelBound gpu_bound = t::cpu_reference(shader, b, n, weight_error);
           const t::BruteAllowance a = allowance.at(n, v, shader.local_lighting(n));
-          const std::array<double, 3> brute = shbake::bake::brute_force_glossy(allowance.material(), texels, n, v);
+          const std::array<double, 3> brute = shbake::brdf::brute_force_glossy(allowance.material(), texels, n, v);
           for (int c = 0; c < 3; ++c) {
             const auto cc = static_cast<std::size_t>(c);
             const double allowed = gpu_bound.bound[cc] + a.total(c);

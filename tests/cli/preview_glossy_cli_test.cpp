@@ -126,7 +126,7 @@ TEST_CASE("preview --material: the glossy sphere is the CPU shading of the store
 TEST_CASE("preview --material: the glossy sphere lies within the truncation bound of preview's own brute force",
           "[cli][preview][glossy][brute-force]") {
   // --glossy-reference-level 6 bins the 128 x 64 map into 128 x 64 cells, one texel each
-  // (bake/glossy_reference.h), so spheres_glossy_reference is the texel sum of L f max(0, cos)
+  // (brdf/glossy_reference.h), so spheres_glossy_reference is the texel sum of L f max(0, cos)
   // dw. Between it and spheres_glossy (the SH formula on the stored texels) lie the
   // truncation of the lobe at the texture's lmax, the texture's interpolation and half
   // rounding, and the quadrature tolerance: t::BruteForceBound, the render tests' allowance;
