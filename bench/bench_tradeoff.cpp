@@ -119,7 +119,7 @@ std::string quality_str(envmap::Quality q) { return std::string(envmap::quality_
 struct Row {
   std::string map;
   bool headline = false;  // one of the Poly Haven 1k maps
-  bool latlong = false;   // the source layout is lat-long
+  std::string layout;     // the source layout's name (envmap::Layout::name)
   envmap::Quality quality{};
   int lmax = 0;
   StageRun run{};
@@ -151,8 +151,10 @@ struct Aggregate {
 
 using Key = std::pair<int, int>;  // (quality, lmax)
 
-const char* const kKinds[] = {"lat-long", "other layouts"};
-int kind_of(bool latlong) { return latlong ? 0 : 1; }
+// The bars of issue 20 a preset must meet against reference, on every layout, to be kept:
+// draft 3 times and balanced 1.5 times as fast.
+constexpr double kDraftBar = 3.0;
+constexpr double kBalancedBar = 1.5;
 
 Panel error_panel(const std::string& title, const std::string& y_label, const std::vector<int>& lmaxes,
                   std::map<Key, Aggregate>& agg, bool coefficients) {
@@ -246,6 +248,7 @@ int main(int argc, char** argv) {
 
   // Part 1.
   std::vector<Row> rows;
+  std::map<std::pair<std::string, int>, std::string> auto_choice;  // (layout, lmax) -> what auto resolves to
   std::vector<std::string> notes;
   const std::vector<MapFile> maps = map_files(root, groups);
   std::ofstream csv(out_dir + "/tradeoff.csv");
@@ -269,9 +272,11 @@ int main(int argc, char** argv) {
         }
       }
       const StageRun& reference = runs[2];
+      auto_choice[{std::string(d.layout->name()), lmax}] =
+          quality_str(envmap::resolve_quality(envmap::kDefaultQuality, *d.layout));
       for (int qi = 0; qi < 3; ++qi) {
         const envmap::Quality q = kQualities[qi];
-        Row r{m.name, m.name.rfind(kHeadlineGroup, 0) == 0, d.layout->name() == "latlong", q, lmax};
+        Row r{m.name, m.name.rfind(kHeadlineGroup, 0) == 0, std::string(d.layout->name()), q, lmax};
         r.run = runs[qi];
         r.coeff_err = coeff_error(r.run.coeffs, reference.coeffs);
         r.irr = irradiance_error(r.run.coeffs, reference.coeffs, truth);
@@ -290,12 +295,13 @@ int main(int argc, char** argv) {
   }
   csv.close();
 
-  std::map<Key, Aggregate> headline, all, by_kind[2];
+  std::map<Key, Aggregate> headline, all;
+  std::map<std::string, std::map<Key, Aggregate>> by_layout;
   bool have_headline = false;
   for (const Row& r : rows) {
     const Key k{static_cast<int>(r.quality), r.lmax};
     all[k].add(r);
-    by_kind[kind_of(r.latlong)][k].add(r);
+    by_layout[r.layout][k].add(r);
     if (r.headline) {
       headline[k].add(r);
       have_headline = true;
@@ -332,58 +338,40 @@ int main(int argc, char** argv) {
   t2.print(markdown);
   for (const std::string& n : notes) std::printf("note: %s\n", n.c_str());
 
-  // Each setting per kind of layout: mean time per map, worst error.
-  std::printf("\nPer kind of layout: time per map (mean over that kind's maps) and worst irradiance error\n\n");
-  Table t3({"layout", "maps", "quality", "lmax", "maps on the grid", "time ms/map", "speed-up", "irr err max"});
-  for (int kind = 0; kind < 2; ++kind) {
+  // Per layout, side by side: each preset's time against the reference's on the same maps
+  // in the same run, its speed-up and its worst irradiance error; then its worst speed-up
+  // over the degrees above kExactLmax (at and below it every setting runs the same code).
+  std::printf("\nPer layout, side by side (one run): time per map (mean over the layout's maps), speed-up over "
+              "reference (its total time / the setting's) and worst irradiance error; auto: what the "
+              "compiled-in default resolves to\n\n");
+  Table t3({"layout", "maps", "lmax", "reference ms", "draft ms", "draft speed-up", "draft irr err", "balanced ms",
+            "balanced speed-up", "balanced irr err", "auto"});
+  std::map<std::string, std::pair<double, double>> worst_speedup;  // layout -> (draft, balanced), min over lmax
+  for (auto& [layout, agg] : by_layout) {
     for (int lmax : lmaxes) {
-      const double ref_time = by_kind[kind][{static_cast<int>(envmap::Quality::reference), lmax}].time_sum;
-      for (envmap::Quality q : kQualities) {
-        const auto it = by_kind[kind].find({static_cast<int>(q), lmax});
-        if (it == by_kind[kind].end()) continue;
-        const Aggregate& a = it->second;
-        t3.add({kKinds[kind], std::to_string(a.maps), quality_str(q), std::to_string(lmax),
-                std::to_string(a.reduced) + " of " + std::to_string(a.maps), fmt(1e3 * a.time_sum / a.maps, 1),
-                fmt(ref_time / a.time_sum, 2) + "x", q == envmap::Quality::reference ? "0" : sci(a.irr_max)});
+      const Aggregate& ref = agg[{static_cast<int>(envmap::Quality::reference), lmax}];
+      const Aggregate& dr = agg[{static_cast<int>(envmap::Quality::draft), lmax}];
+      const Aggregate& ba = agg[{static_cast<int>(envmap::Quality::balanced), lmax}];
+      const double sd = ref.time_sum / dr.time_sum, sb = ref.time_sum / ba.time_sum;
+      if (lmax > envmap::kExactLmax) {
+        auto [it, fresh] = worst_speedup.try_emplace(layout, sd, sb);
+        if (!fresh) it->second = {std::min(it->second.first, sd), std::min(it->second.second, sb)};
       }
+      t3.add({layout, std::to_string(ref.maps), std::to_string(lmax), fmt(1e3 * ref.time_sum / ref.maps, 1),
+              fmt(1e3 * dr.time_sum / dr.maps, 1), fmt(sd, 2) + "x", sci(dr.irr_max),
+              fmt(1e3 * ba.time_sum / ba.maps, 1), fmt(sb, 2) + "x", sci(ba.irr_max), auto_choice[{layout, lmax}]});
     }
   }
   t3.print(markdown);
-
-  // The default (see the top of this file): which settings qualify on every map, then per
-  // kind of layout the fastest of those.
-  std::printf("\n");
-  std::vector<envmap::Quality> qualifying;
-  for (envmap::Quality q : kQualities) {
-    double worst = 0;
-    for (int lmax : lmaxes) worst = std::max(worst, all[{static_cast<int>(q), lmax}].irr_max);
-    std::printf("%-9s worst irradiance error over all %zu maps and degrees %s%s\n", quality_str(q).c_str(),
-                maps.size(), sci(worst).c_str(), worst < kTarget ? " (below 0.1 %: qualifies)" : "");
-    if (worst < kTarget) qualifying.push_back(q);
+  std::printf("\nThe bars: draft >= %.1fx and balanced >= %.1fx as fast as reference at every lmax above %d\n\n",
+              kDraftBar, kBalancedBar, envmap::kExactLmax);
+  Table t4({"layout", "draft worst speed-up", "draft meets its bar", "balanced worst speed-up",
+            "balanced meets its bar"});
+  for (const auto& [layout, w] : worst_speedup) {
+    t4.add({layout, fmt(w.first, 2) + "x", w.first >= kDraftBar ? "yes" : "no", fmt(w.second, 2) + "x",
+            w.second >= kBalancedBar ? "yes" : "no"});
   }
-  const envmap::LatLongLayout latlong_probe(2, 1);
-  const envmap::CubeLayout cube_probe(envmap::CubeArrangement::strip_v, 1, envmap::CubeConvention::openexr);
-  const envmap::Layout* probes[] = {&latlong_probe, &cube_probe};
-  bool differ = false;
-  for (int kind = 0; kind < 2; ++kind) {
-    if (by_kind[kind].empty()) continue;
-    std::vector<std::pair<double, envmap::Quality>> times;
-    for (envmap::Quality q : qualifying) {
-      double total = 0;
-      for (int lmax : lmaxes) total += by_kind[kind][{static_cast<int>(q), lmax}].time_sum;
-      std::printf("%s: %-9s total %.3f s over %d maps and %zu degrees\n", kKinds[kind], quality_str(q).c_str(),
-                  total, by_kind[kind].begin()->second.maps, lmaxes.size());
-      times.push_back({total, q});
-    }
-    std::sort(times.begin(), times.end());
-    const std::string chosen = times.empty() ? "none" : quality_str(times.front().second);
-    const std::string compiled = quality_str(envmap::resolve_quality(envmap::kDefaultQuality, *probes[kind]));
-    differ = differ || chosen != compiled;
-    std::printf("default for %s by this measurement (fastest qualifying): %s; compiled-in %s: %s%s\n",
-                kKinds[kind], chosen.c_str(), quality_str(envmap::kDefaultQuality).c_str(), compiled.c_str(),
-                chosen == compiled ? "" : "  <-- they differ");
-  }
-  if (differ) std::printf("(see envmap/quality.h, kDefaultQuality: ties within the noise need a judgement)\n");
+  t4.print(markdown);
   std::printf("\n");
 
   std::vector<Panel> panels;
@@ -393,10 +381,11 @@ int main(int argc, char** argv) {
                                lmaxes, headline, false));
   panels.push_back(error_panel("quality x lmax, " + set + ": coefficients", "worst coefficient error / L00",
                                lmaxes, headline, true));
-  if (!by_kind[1].empty()) {
-    const int n_other = by_kind[1].begin()->second.maps;
-    panels.push_back(error_panel("quality x lmax, " + std::to_string(n_other) + " maps of other layouts: irradiance",
-                                 "worst irradiance error vs reference", lmaxes, by_kind[1], false));
+  for (auto& [layout, agg] : by_layout) {
+    if (layout == "latlong") continue;
+    const int n = agg.begin()->second.maps;
+    panels.push_back(error_panel("quality x lmax, " + std::to_string(n) + " " + layout + " maps: irradiance",
+                                 "worst irradiance error vs reference", lmaxes, agg, false));
   }
 
   // Part 2.
