@@ -1,27 +1,29 @@
 // SPDX-License-Identifier: MIT
-// The speed/accuracy trade of --quality, measured; and shbake against Filament's cmgen.
+// The speed/accuracy trade of a reduced integration grid, measured; and shbake against
+// Filament's cmgen.
 //
 // Part 1, quality: every map of the chosen folders of ../shared/hdri (default all six, 59
 // files) is decoded once into memory as `shbake project` reads it, then projected from
 // memory by the projection stage of `shbake project` (bake::QualityIntegrator, strips of 64
-// rows, all threads) at each quality and lmax in {2, 4, 8, 16, 32}. Per map, quality and lmax:
+// rows, all threads) at each setting and lmax in {2, 4, 8, 16, 32}. The settings: reference
+// (every texel), and the grids of the draft and balanced presets, max(4 (lmax + 1), 64) and
+// max(12 (lmax + 1), 128) rows, given as max_resolution (the presets are not offered,
+// envmap/quality.h, because of what this measures). Per map, setting and lmax:
 //   time      best of --repeats runs (1 at lmax >= 16), decoding excluded; the settings
 //             take turns (round-robin), so load bursts fall on all of them;
 //   heap      the stage's peak heap growth (this program counts every operator new);
 //   coeff err max over channels and coefficients of |L - L_ref| / |L_00,ref|, L_ref the
-//             reference quality's result at the same lmax;
+//             reference's result at the same lmax;
 //   irr err   over 400 Fibonacci normals n and the channels, |E(n) - E_ref(n)| / E_true(n):
 //             E and E_ref the irradiance of L and L_ref (sum A_l L_lm Y_lm(n)), E_true the
 //             map's own irradiance (sum over every texel of L max(0, n.d) dOmega, positive
 //             where an SH reconstruction may not be); its maximum and its mean.
 // Tables: the Poly Haven 1k maps (all 1024 x 512, so times per map compare), the worst case
-// over every map read, and each setting per kind of layout (lat-long maps, whose exact path
-// is the row kernel or the separable transform, and every other layout, whose exact path is
-// per-texel). The default: a setting qualifies when its irr err stays below 0.1 % on every
-// map read at every lmax (a grid's error depends on the content, not on how the source
-// stores it); for each kind of layout the default is the qualifying setting with the least
-// total time over that kind's maps and degrees. The program prints that choice next to
-// what the compiled-in envmap::kDefaultQuality (auto) resolves to, and its own run time.
+// over every map read, and per source layout (envmap::Layout::name: latlong, strip-v,
+// mirrorball, ...) the settings side by side: time per map, speed-up over reference (total
+// over the layout's maps) and worst error, with what the compiled-in default (auto)
+// resolves to; then each grid's worst speed-up over lmax > 4 against the bars a preset
+// had to meet on every layout (issue 20: draft 3x, balanced 1.5x).
 //
 // Part 2 (cmgen_compare.h): `shbake project --lmax 2` against `cmgen --sh=3` on the 18
 // Poly Haven 1k maps, end to end.
@@ -111,16 +113,30 @@ constexpr double kTarget = 1e-3;       // the 0.1 % irradiance bar of the defaul
 constexpr double kFloorError = 1e-7;   // where an error of 0 is drawn on the log plot
 const char* const kHeadlineGroup = "polyhaven-1k-hdr";
 
-const envmap::Quality kQualities[] = {envmap::Quality::draft, envmap::Quality::balanced,
-                                      envmap::Quality::reference};
+// The settings measured: the grids of the draft and balanced presets, which the tool does
+// not offer (envmap/quality.h) because these measurements do not pay for them, run through
+// max_resolution (the same grid, the same 8-texel rule and memory cap); and the reference.
+enum class Setting { draft, balanced, reference };
+const Setting kQualities[] = {Setting::draft, Setting::balanced, Setting::reference};
 
-std::string quality_str(envmap::Quality q) { return std::string(envmap::quality_name(q)); }
+std::string quality_str(Setting q) {
+  return q == Setting::draft ? "draft" : q == Setting::balanced ? "balanced" : "reference";
+}
+
+// draft: max(4 (lmax + 1), 64) rows; balanced: max(12 (lmax + 1), 128).
+envmap::QualityOptions options_for(Setting q, int lmax) {
+  envmap::QualityOptions o;
+  o.quality = envmap::Quality::reference;
+  if (q == Setting::draft) o.max_resolution = std::max(4 * (lmax + 1), 64);
+  if (q == Setting::balanced) o.max_resolution = std::max(12 * (lmax + 1), 128);
+  return o;
+}
 
 struct Row {
   std::string map;
   bool headline = false;  // one of the Poly Haven 1k maps
   std::string layout;     // the source layout's name (envmap::Layout::name)
-  envmap::Quality quality{};
+  Setting quality{};
   int lmax = 0;
   StageRun run{};
   double coeff_err = 0;
@@ -264,7 +280,7 @@ int main(int argc, char** argv) {
       StageRun runs[3];
       for (int rep = 0; rep < reps; ++rep) {
         for (int qi = 0; qi < 3; ++qi) {
-          StageRun one = run_stage(d, lmax, kQualities[qi], 1);
+          StageRun one = run_stage(d, lmax, options_for(kQualities[qi], lmax), 1);
           if (rep == 0 || one.seconds < runs[qi].seconds) {
             one.heap_mib = std::max(one.heap_mib, runs[qi].heap_mib);
             runs[qi] = std::move(one);
@@ -273,9 +289,9 @@ int main(int argc, char** argv) {
       }
       const StageRun& reference = runs[2];
       auto_choice[{std::string(d.layout->name()), lmax}] =
-          quality_str(envmap::resolve_quality(envmap::kDefaultQuality, *d.layout));
+          std::string(envmap::quality_name(envmap::resolve_quality(envmap::kDefaultQuality, *d.layout, lmax)));
       for (int qi = 0; qi < 3; ++qi) {
-        const envmap::Quality q = kQualities[qi];
+        const Setting q = kQualities[qi];
         Row r{m.name, m.name.rfind(kHeadlineGroup, 0) == 0, std::string(d.layout->name()), q, lmax};
         r.run = runs[qi];
         r.coeff_err = coeff_error(r.run.coeffs, reference.coeffs);
@@ -315,10 +331,10 @@ int main(int argc, char** argv) {
   Table t1({"quality", "lmax", "grid", "time ms/map", "speed-up", "heap MiB", "coeff err", "irr err max",
             "irr err mean"});
   for (int lmax : lmaxes) {
-    const double ref_time = headline[{static_cast<int>(envmap::Quality::reference), lmax}].time_sum;
-    for (envmap::Quality q : kQualities) {
+    const double ref_time = headline[{static_cast<int>(Setting::reference), lmax}].time_sum;
+    for (Setting q : kQualities) {
       const Aggregate& a = headline[{static_cast<int>(q), lmax}];
-      const bool ref = q == envmap::Quality::reference;
+      const bool ref = q == Setting::reference;
       t1.add({quality_str(q), std::to_string(lmax), a.grid, fmt(1e3 * a.time_sum / a.maps, 1),
               fmt(ref_time / a.time_sum, 1) + "x", fmt(a.heap, 1), ref ? "0" : sci(a.coeff),
               ref ? "0" : sci(a.irr_max), ref ? "0" : sci(a.irr_mean_sum / a.maps)});
@@ -329,7 +345,7 @@ int main(int argc, char** argv) {
   std::printf("\nWorst case over all %zu maps read (%zu folders)\n\n", maps.size(), groups.size());
   Table t2({"quality", "lmax", "maps on the grid", "coeff err", "irr err max", "worst map", "irr err mean"});
   for (int lmax : lmaxes) {
-    for (envmap::Quality q : {envmap::Quality::draft, envmap::Quality::balanced}) {
+    for (Setting q : {Setting::draft, Setting::balanced}) {
       const Aggregate& a = all[{static_cast<int>(q), lmax}];
       t2.add({quality_str(q), std::to_string(lmax), std::to_string(a.reduced) + " of " + std::to_string(a.maps),
               sci(a.coeff), sci(a.irr_max), a.irr_max > 0 ? a.worst_map : "", sci(a.irr_mean_sum / a.maps)});
@@ -349,9 +365,9 @@ int main(int argc, char** argv) {
   std::map<std::string, std::pair<double, double>> worst_speedup;  // layout -> (draft, balanced), min over lmax
   for (auto& [layout, agg] : by_layout) {
     for (int lmax : lmaxes) {
-      const Aggregate& ref = agg[{static_cast<int>(envmap::Quality::reference), lmax}];
-      const Aggregate& dr = agg[{static_cast<int>(envmap::Quality::draft), lmax}];
-      const Aggregate& ba = agg[{static_cast<int>(envmap::Quality::balanced), lmax}];
+      const Aggregate& ref = agg[{static_cast<int>(Setting::reference), lmax}];
+      const Aggregate& dr = agg[{static_cast<int>(Setting::draft), lmax}];
+      const Aggregate& ba = agg[{static_cast<int>(Setting::balanced), lmax}];
       const double sd = ref.time_sum / dr.time_sum, sb = ref.time_sum / ba.time_sum;
       if (lmax > envmap::kExactLmax) {
         auto [it, fresh] = worst_speedup.try_emplace(layout, sd, sb);

@@ -235,7 +235,7 @@ bool compare_with_cmgen(const CmgenSettings& s, std::vector<Panel>& panels) {
   for (const MapFile& m : maps) {
     const Decoded d = decode(m);
     const TrueIrradiance truth = true_irradiance(d, s.normals);
-    const sh::ShCoeffs reference = run_stage(d, 2, envmap::Quality::reference, 1).coeffs;
+    const sh::ShCoeffs reference = run_stage(d, 2, envmap::QualityOptions{}, 1).coeffs;
     const std::string json = tmp + "/out.json", exr = tmp + "/same.exr";
     std::vector<Proc> procs;
     std::vector<std::optional<sh::ShCoeffs>> coeffs;

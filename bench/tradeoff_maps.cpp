@@ -91,11 +91,9 @@ Decoded decode(const MapFile& m) {
   return d;
 }
 
-StageRun run_stage(const Decoded& d, int lmax, envmap::Quality q, int repeats) {
+StageRun run_stage(const Decoded& d, int lmax, const envmap::QualityOptions& quality, int repeats) {
   envmap::ProjectOptions opt;
   opt.lmax = lmax;
-  envmap::QualityOptions quality;
-  quality.quality = q;
   StageRun out;
   const auto w = static_cast<std::size_t>(d.layout->width());
   const int h = d.layout->height();

@@ -51,8 +51,8 @@ std::size_t heap_now() noexcept;
 std::size_t heap_peak() noexcept;
 void reset_heap_peak() noexcept;
 
-/// The projection stage at lmax and quality q from memory, strips of 64 rows, all threads.
-StageRun run_stage(const Decoded& d, int lmax, envmap::Quality q, int repeats);
+/// The projection stage at lmax and `quality` from memory, strips of 64 rows, all threads.
+StageRun run_stage(const Decoded& d, int lmax, const envmap::QualityOptions& quality, int repeats);
 
 /// n nearly uniform normals on a Fibonacci spiral.
 std::vector<Vec3> fibonacci(int n);

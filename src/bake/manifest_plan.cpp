@@ -57,8 +57,7 @@ T pick(const Problems& p, const std::string& at, const std::string& value,
 
 std::vector<std::pair<std::string, envmap::Quality>> quality_choices() {
   std::vector<std::pair<std::string, envmap::Quality>> out;
-  for (const envmap::Quality q : {envmap::Quality::automatic, envmap::Quality::draft,
-                                  envmap::Quality::balanced, envmap::Quality::reference}) {
+  for (const envmap::Quality q : {envmap::Quality::automatic, envmap::Quality::reference}) {
     out.emplace_back(envmap::quality_name(q), q);
   }
   return out;
@@ -227,6 +226,10 @@ Plan make_plan(const io::ManifestDocument& doc, const PlanContext& context) {
   plan.allow_outside = context.allow_outside;
   // The command line's default when the manifest names none (envmap::kDefaultQuality).
   plan.quality = doc.quality.value_or(std::string(envmap::quality_name(envmap::kDefaultQuality)));
+  if (const std::string_view hint = envmap::removed_quality_hint(plan.quality); !hint.empty()) {
+    p.fail("quality", "'" + plan.quality + "' " + std::string(hint) +
+                          "; use 'auto' or 'reference' (the same bake), or max_resolution N for a coarser grid");
+  }
   const envmap::Quality quality = pick(p, "quality", plan.quality, quality_choices());
 
   io::ColorOptions color;

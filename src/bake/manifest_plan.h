@@ -139,13 +139,14 @@ struct PlanContext {
   bool allow_outside = false;
 };
 
-/// The qualities this version knows: auto, draft, balanced and reference (envmap/quality.h;
+/// The qualities this version knows: auto and reference (envmap/quality.h;
 /// the manifest's `quality`, the command line's default when it names none).
 std::vector<std::string> known_qualities();
 
 /// Builds the plan. Throws Error(invalid_input) naming the manifest and the field for
 /// unknown names (layout, model, target, material), duplicate names, parameters that do
-/// not apply to a model, an unknown quality; Error(limit) when a material's degree choice
+/// not apply to a model, an unknown or removed quality (draft, balanced: the message says what
+/// to use instead); Error(limit) when a material's degree choice
 /// fails (no lmax <= max_lmax meets max_error: the message names the material); others as
 /// bake::make_material and bake::choose_texture_lmax.
 Plan make_plan(const io::ManifestDocument& doc, const PlanContext& context);

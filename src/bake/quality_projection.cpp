@@ -57,7 +57,7 @@ sh::ShCoeffs QualityIntegrator::result() const {
 
 void QualityIntegrator::record(io::ProjectionRecord& record) const {
   record.method = std::string(projection_method_name(method()));
-  record.quality = std::string(envmap::quality_name(envmap::resolve_quality(quality_.quality, layout_)));
+  record.quality = std::string(envmap::quality_name(envmap::resolve_quality(quality_.quality, layout_, options_.lmax)));
   record.grid = reduced_ ? "latlong" : "source";
   record.grid_width = reduced_ ? reduced_->width() : layout_.width();
   record.grid_height = reduced_ ? reduced_->height() : layout_.height();

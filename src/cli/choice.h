@@ -2,6 +2,7 @@
 // An option that takes one of a fixed set of words and stores the matching enum value.
 // Help shows the words in the order given ("auto|latlong"), the first being the default
 // unless the target already holds another listed value. add_choice_list takes several.
+// A retired word (one this version no longer takes) is refused with its own reason.
 #pragma once
 
 #include <algorithm>
@@ -12,6 +13,12 @@
 #include <CLI/CLI.hpp>
 
 namespace shbake::cli {
+
+/// A word an option no longer takes, and what its error says after "'word' ".
+struct RetiredChoice {
+  std::string word, reason;
+};
+
 namespace detail {
 
 template <class T>
@@ -21,13 +28,17 @@ std::string choice_words(const std::vector<std::pair<std::string, T>>& choices) 
   return words;
 }
 
-// Accepts exactly the words of `choices`.
+// Accepts exactly the words of `choices`; a retired word gets its own reason.
 template <class T>
-CLI::Validator choice_check(const std::vector<std::pair<std::string, T>>& choices) {
+CLI::Validator choice_check(const std::vector<std::pair<std::string, T>>& choices,
+                            const std::vector<RetiredChoice>& retired = {}) {
   return CLI::Validator(
-      [choices, words = choice_words(choices)](std::string& given) {
+      [choices, retired, words = choice_words(choices)](std::string& given) {
         for (const auto& c : choices) {
           if (c.first == given) return std::string();
+        }
+        for (const RetiredChoice& r : retired) {
+          if (r.word == given) return "'" + given + "' " + r.reason;
         }
         return "'" + given + "' is not one of " + words;
       },
@@ -38,7 +49,8 @@ CLI::Validator choice_check(const std::vector<std::pair<std::string, T>>& choice
 
 template <class T>
 CLI::Option* add_choice(CLI::App& app, const std::string& name, T& target,
-                        std::vector<std::pair<std::string, T>> choices, const std::string& help) {
+                        std::vector<std::pair<std::string, T>> choices, const std::string& help,
+                        const std::vector<RetiredChoice>& retired = {}) {
   std::string current;
   for (const auto& [word, value] : choices) {
     if (value == target && current.empty()) current = word;
@@ -51,7 +63,7 @@ CLI::Option* add_choice(CLI::App& app, const std::string& name, T& target,
         }
       },
       help);
-  opt->check(detail::choice_check(choices));
+  opt->check(detail::choice_check(choices, retired));
   opt->type_name(detail::choice_words(choices));
   opt->default_str(current);
   return opt;

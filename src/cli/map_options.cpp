@@ -85,25 +85,21 @@ void add_color_options(CLI::App& app, io::ColorOptions& color) {
 
 void add_quality_options(CLI::App& app, envmap::QualityOptions& quality) {
   quality.quality = envmap::kDefaultQuality;
+  std::vector<RetiredChoice> retired;
+  for (const char* name : {"draft", "balanced"}) {
+    retired.push_back({name, std::string(envmap::removed_quality_hint(name)) +
+                                 " (docs/performance.md#tradeoff); use --quality reference (what auto gives), "
+                                 "or --max-resolution N for a coarser grid"});
+  }
   add_choice(app, "--quality", quality.quality,
-             {{"auto", envmap::Quality::automatic},
-              {"draft", envmap::Quality::draft},
-              {"balanced", envmap::Quality::balanced},
-              {"reference", envmap::Quality::reference}},
-             "Integration grid of the degrees above " + std::to_string(envmap::kExactLmax) +
-                 " (those up to it always use every texel): auto (the default) is reference for "
-                 "lat-long maps and balanced for other layouts; reference uses every texel; balanced "
-                 "and draft a lat-long of max(" +
-                 std::to_string(envmap::kBalancedRowsPerDegree) + " (lmax+1), " +
-                 std::to_string(envmap::kBalancedMinRows) + ") or max(" +
-                 std::to_string(envmap::kDraftRowsPerDegree) + " (lmax+1), " +
-                 std::to_string(envmap::kDraftMinRows) + ") rows when the map has " +
-                 std::to_string(envmap::kMinReduction) +
-                 " texels per cell, keeping the flux exactly and bright sources where they are");
+             {{"auto", envmap::Quality::automatic}, {"reference", envmap::Quality::reference}},
+             "Integration of the map: reference uses every texel for every degree; auto (the default) is "
+             "the fastest setting never slower than reference, which is reference on every layout",
+             retired);
   app.add_option("--max-resolution", quality.max_resolution,
                  "Integrate the degrees above " + std::to_string(envmap::kExactLmax) +
-                     " on at most N rows (a 2N x N lat-long) when the map has enough texels, "
-                     "whatever --quality says")
+                     " on at most N rows (a 2N x N lat-long grid of flux-weighted centroids) when the "
+                     "map has " + std::to_string(envmap::kMinReduction) + " texels per grid cell")
       ->transform(integer_in(1, 1 << 20))
       ->type_name("N");
 }

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Downsampling a map of any layout onto a reduced lat-long grid, for the draft and balanced
-// qualities (envmap/quality.h).
+// Downsampling a map of any layout onto a reduced lat-long grid, for a grid height cap
+// (envmap/quality.h, max_resolution).
 //
 // Every source texel t (direction d_t, exact solid angle dOmega_t, radiance L_t) with a
 // non-zero solid angle goes, whole, to the cell of a W x H lat-long grid (W = 2 H, the

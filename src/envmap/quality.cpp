@@ -7,34 +7,28 @@
 
 #include "core/error.h"
 #include "envmap/downsample.h"
-#include "envmap/latlong.h"
 
 namespace shbake::envmap {
 
 std::string_view quality_name(Quality q) noexcept {
   switch (q) {
     case Quality::automatic: return "auto";
-    case Quality::draft: return "draft";
-    case Quality::balanced: return "balanced";
     case Quality::reference: return "reference";
   }
   return "reference";
 }
 
-Quality resolve_quality(Quality q, const Layout& layout) noexcept {
-  if (q != Quality::automatic) return q;
-  return dynamic_cast<const LatLongLayout*>(&layout) != nullptr ? Quality::reference : Quality::balanced;
+std::string_view removed_quality_hint(std::string_view name) noexcept {
+  if (name == "draft") return "is not offered: on no layout is its grid 3 times as fast as reference at every lmax";
+  if (name == "balanced") {
+    return "is not offered: on no layout is its grid 1.5 times as fast as reference at every lmax";
+  }
+  return {};
 }
 
-int quality_rows(Quality q, int lmax) noexcept {
-  const int bands = std::max(lmax, 0) + 1;
-  switch (q) {
-    case Quality::draft: return std::max(kDraftRowsPerDegree * bands, kDraftMinRows);
-    case Quality::balanced: return std::max(kBalancedRowsPerDegree * bands, kBalancedMinRows);
-    case Quality::reference:
-    case Quality::automatic: return 0;
-  }
-  return 0;
+Quality resolve_quality(Quality q, const Layout& /*layout*/, int /*lmax*/) noexcept {
+  // No reduced-grid setting is faster than reference on any layout (quality.h).
+  return q == Quality::automatic ? Quality::reference : q;
 }
 
 void check_grid_cap(const QualityOptions& options, int lmax) {
@@ -48,8 +42,7 @@ void check_grid_cap(const QualityOptions& options, int lmax) {
 
 int reduced_rows(const Layout& layout, int lmax, const QualityOptions& options) noexcept {
   if (lmax <= kExactLmax) return 0;
-  int rows = quality_rows(resolve_quality(options.quality, layout), lmax);
-  if (options.max_resolution > 0) rows = rows == 0 ? options.max_resolution : std::min(rows, options.max_resolution);
+  int rows = options.max_resolution;
   if (rows <= 0) return 0;
   rows = std::min(rows, 1 << 20);  // the largest grid a Downsampler accepts
   const auto cells = std::int64_t{2} * rows * rows;

@@ -74,7 +74,7 @@ struct ProjectionRecord {
   /// field existed.
   std::string method;
   // Optional (quality settings, envmap/quality.h); empty / 0 when not recorded.
-  std::string quality{};       ///< "draft", "balanced" or "reference"
+  std::string quality{};       ///< "reference" (auto as it resolved), or another version's name as read
   std::string grid{};          ///< "source" (the layout's own texels) or "latlong" (reduced)
   int grid_width = 0;          ///< size of the grid integrated
   int grid_height = 0;

@@ -451,21 +451,21 @@ TEST_CASE("the manifest's quality and max_resolution are project's, recorded and
                    return t::Rgb{1.5 + d.y + (d.x > 0.9 ? 50.0 : 0.0), 1.0 + 0.5 * d.x, 0.8 + 0.3 * d.z};
                  }));
   Json m = base_manifest();
-  m["quality"] = "draft";
+  m["quality"] = "reference";
   m["defaults"] = Json{{"max_resolution", 9}};
   m["environments"] = Json::array({Json{{"name", "sky"}, {"path", "sky.exr"}, {"lmax", 8}}});
   write_manifest(dir.file("scene.json"), m);
-  CHECK(dry_run_json(dir.file("scene.json"))["quality"] == "draft");
+  CHECK(dry_run_json(dir.file("scene.json"))["quality"] == "reference");
   Json report = bake_report({}, dir);
   CHECK(statuses(report) == std::vector<std::string>{"environment sky ok"});
   const Json radiance = Json::parse(t::read_bytes(dir.file("out/sky.radiance.json")));
   const Json& p = radiance["projection"];
-  CHECK(p["quality"] == "draft");
+  CHECK(p["quality"] == "reference");
   CHECK(p["grid"] == Json{{"kind", "latlong"}, {"width", 18}, {"height", 9}});
   CHECK(p["max_resolution"] == 9);
   CHECK(p["exact_lmax"] == 4);
   // The same numbers as `shbake project` at those options, byte for byte.
-  REQUIRE(t::run_shbake({"project", dir.file("sky.exr"), "--lmax", "8", "--quality", "draft", "--max-resolution",
+  REQUIRE(t::run_shbake({"project", dir.file("sky.exr"), "--lmax", "8", "--quality", "reference", "--max-resolution",
                          "9", "-o", dir.file("p.json")}).exit_code == 0);
   const Json direct = Json::parse(t::read_bytes(dir.file("p.json")));
   SHBAKE_CHECK_SCHEMA(direct.dump(), "sh-coefficients.schema.json");
@@ -473,7 +473,7 @@ TEST_CASE("the manifest's quality and max_resolution are project's, recorded and
   CHECK(radiance["projection"] == direct["projection"]);
   const Json record = Json::parse(t::read_bytes(dir.file("out/.shbake/sky.radiance.json.record.json")));
   CHECK_THAT(record["options"].get<std::string>(),
-             Catch::Contains("quality = draft\n") && Catch::Contains("max_resolution = 9\n"));
+             Catch::Contains("quality = reference\n") && Catch::Contains("max_resolution = 9\n"));
 
   // Either setting changed: the environment is out of date and baked at the new setting.
   m["defaults"] = Json{{"max_resolution", 12}};
@@ -481,7 +481,7 @@ TEST_CASE("the manifest's quality and max_resolution are project's, recorded and
   CHECK_THAT(dry_run_json(dir.file("scene.json"))["items"][0]["state"].get<std::string>(),
              Catch::Contains("options changed"));
   m.erase("defaults");
-  m.erase("quality");  // the default: auto, which is reference for a lat-long map
+  m.erase("quality");  // the default: auto, which is reference
   write_manifest(dir.file("scene.json"), m);
   const Json plan = dry_run_json(dir.file("scene.json"));
   CHECK(plan["quality"] == "auto");
@@ -589,7 +589,16 @@ TEST_CASE("bake refuses manifests whose paths leave their folders, and links", "
     CHECK_THAT(attempt(m).err, Catch::Contains("'quake' is not one of three, unity"));
     m["environments"][0].erase("targets");
     m["quality"] = "fast";
-    CHECK_THAT(attempt(m).err, Catch::Contains("quality: 'fast' is not one of auto, draft, balanced, reference"));
+    CHECK_THAT(attempt(m).err, Catch::Contains("quality: 'fast' is not one of auto, reference"));
+    // The presets this version does not offer (envmap/quality.h): refused, saying what to use.
+    for (const std::string removed : {"draft", "balanced"}) {
+      m["quality"] = removed;
+      const t::RunResult r = attempt(m);
+      CHECK(r.exit_code == code(ExitCode::invalid_input));
+      CHECK_THAT(r.err, Catch::Contains("scene.json: reading the manifest: quality: '" + removed + "' is not offered") &&
+                            Catch::Contains("use 'auto' or 'reference' (the same bake), or max_resolution N"));
+      CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);  // one line
+    }
   }
 }
 

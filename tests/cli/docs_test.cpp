@@ -161,7 +161,7 @@ TEST_CASE("man shbake-bake names every quality the manifest accepts", "[cli][doc
     INFO(word);
     CHECK(std::regex_search(paragraph, std::regex("\\n\\.BR? " + word + "( |,|;|\\n)")));
   }
-  CHECK(count == 4);
+  CHECK(count == 2);  // auto and reference (envmap/quality.h)
   CHECK(paragraph.find("only") == std::string::npos);
 }
 

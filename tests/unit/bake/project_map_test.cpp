@@ -101,10 +101,10 @@ TEST_CASE("the integrators ask for planar strips exactly where the row kernel re
   }
   // A reduced grid reads interleaved strips (the downsampler), whatever the exact part.
   opt.lmax = 16;
-  shbake::envmap::QualityOptions draft;
-  draft.quality = shbake::envmap::Quality::draft;
+  shbake::envmap::QualityOptions capped;
+  capped.max_resolution = 68;
   const shbake::envmap::LatLongLayout large(2048, 1024);
-  const QualityIntegrator reduced(ProjectionMethod::automatic, large, opt, draft, "m");
+  const QualityIntegrator reduced(ProjectionMethod::automatic, large, opt, capped, "m");
   REQUIRE(reduced.reduced());
   CHECK(reduced.strip_layout() == RgbLayout::interleaved);
 }

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <initializer_list>
 #include <random>
 
 #include "bake/projection_method.h"
@@ -18,6 +19,7 @@
 #include "envmap/cube.h"
 #include "envmap/downsample.h"
 #include "envmap/latlong.h"
+#include "envmap/probe.h"
 #include "envmap/project_reduced.h"
 #include "envmap/quality.h"
 #include "io/coeff_json.h"
@@ -84,14 +86,13 @@ TEST_CASE("a quality without a grid is make_integrator's integrator, byte for by
                                        static_cast<const envmap::Layout*>(&cube)}) {
     const std::vector<float> img = test_image(layout->width(), layout->height());
     for (const int lmax : {2, 8}) {
-      for (const Quality q : {Quality::reference, Quality::automatic, Quality::draft}) {
+      for (const Quality q : {Quality::reference, Quality::automatic}) {
         INFO(layout->name() << " lmax " << lmax << " " << envmap::quality_name(q));
         envmap::ProjectOptions options;
         options.lmax = lmax;
         envmap::QualityOptions quality;
         quality.quality = q;
-        // draft on a 256 x 128 map: 64 rows, 4 texels per cell, fewer than kMinReduction;
-        // the 64 x 384 cube likewise (3 texels a cell); auto is reference or balanced.
+        // No max_resolution: no grid, whatever the setting.
         REQUIRE(envmap::reduced_rows(*layout, lmax, quality) == 0);
         bake::QualityIntegrator integrator(ProjectionMethod::automatic, *layout, options, quality, "map");
         const ProjectionMethod method =
@@ -108,10 +109,44 @@ TEST_CASE("a quality without a grid is make_integrator's integrator, byte for by
         CHECK(record.grid_height == layout->height());
         CHECK(record.exact_lmax == lmax);
         CHECK(record.max_resolution == 0);
-        CHECK(record.quality == envmap::quality_name(envmap::resolve_quality(q, *layout)));
+        CHECK(record.quality == "reference");  // auto, as it resolved
       }
     }
   }
+}
+
+TEST_CASE("auto resolves to reference on every layout and lmax, the same bake byte for byte", "[bake][quality]") {
+  // envmap/quality.h, kDefaultQuality: auto is the fastest setting never slower than
+  // reference; no reduced grid is 1.5 times as fast at every lmax on any layout
+  // (docs/performance.md#tradeoff), so it is reference on every layout. Never slower than
+  // reference then means: the very same integrator, so the same bytes and no grid.
+  const envmap::LatLongLayout latlong(256, 128);
+  const envmap::CubeLayout strip(envmap::CubeArrangement::strip_v, 32, envmap::CubeConvention::openexr);
+  const envmap::CubeLayout cross(envmap::CubeArrangement::cross_h, 32, envmap::CubeConvention::openexr);
+  const envmap::ProbeLayout ball(envmap::ProbeKind::mirrorball, 96);
+  const envmap::ProbeLayout angular(envmap::ProbeKind::angular, 96);
+  for (const envmap::Layout* layout : std::initializer_list<const envmap::Layout*>{&latlong, &strip, &cross, &ball,
+                                                                                   &angular}) {
+    const std::vector<float> img = test_image(layout->width(), layout->height());
+    for (const int lmax : {0, 2, 4, 5, 8, 16, 32, 64, 200}) {
+      INFO(layout->name() << " lmax " << lmax);
+      CHECK(envmap::resolve_quality(Quality::automatic, *layout, lmax) == Quality::reference);
+      CHECK(envmap::resolve_quality(Quality::reference, *layout, lmax) == Quality::reference);
+      if (lmax > 16) continue;  // the bytes: a few degrees suffice
+      envmap::ProjectOptions options;
+      options.lmax = lmax;
+      envmap::QualityOptions automatic, reference;
+      automatic.quality = Quality::automatic;
+      reference.quality = Quality::reference;
+      bake::QualityIntegrator a(ProjectionMethod::automatic, *layout, options, automatic, "map");
+      bake::QualityIntegrator r(ProjectionMethod::automatic, *layout, options, reference, "map");
+      CHECK(!a.reduced());
+      CHECK(a.method() == r.method());
+      CHECK(same_bytes(feed(a, *layout, img), feed(r, *layout, img)));
+    }
+  }
+  CHECK(envmap::quality_name(Quality::automatic) == "auto");
+  CHECK(envmap::quality_name(Quality::reference) == "reference");
 }
 
 TEST_CASE("with a grid, degrees <= 4 are exact and the rest come from the reduced grid", "[bake][quality]") {
@@ -159,7 +194,7 @@ TEST_CASE("with a grid, degrees <= 4 are exact and the rest come from the reduce
     }
     io::ProjectionRecord record;
     integrator.record(record);
-    CHECK(record.quality == (layout == &latlong ? "reference" : "balanced"));  // auto, resolved
+    CHECK(record.quality == "reference");  // auto, resolved
     CHECK(record.grid == "latlong");
     CHECK(record.grid_width == 32);
     CHECK(record.grid_height == 16);
@@ -175,7 +210,7 @@ TEST_CASE("the quality integrator keeps resolve_projection_method's refusals", "
   envmap::ProjectOptions options;
   options.lmax = 8;
   envmap::QualityOptions draft;
-  draft.quality = Quality::draft;
+  draft.max_resolution = 64;
   REQUIRE(envmap::reduced_rows(latlong, 8, draft) > 0);
   // A method for lat-long maps on a cube, and the row kernel above its lmax, even though
   // with the grid only degrees <= 4 would use it.
@@ -222,7 +257,7 @@ TEST_CASE("a grid cap below lmax + 1 is refused, as such grids cannot carry the 
   quality.max_resolution = 1;
   options.lmax = envmap::kExactLmax;  // no grid at all: any cap is harmless
   CHECK_NOTHROW(bake::QualityIntegrator(ProjectionMethod::automatic, layout, options, quality, "sky.exr"));
-  CHECK_NOTHROW(envmap::check_grid_cap({Quality::draft, 0}, 100));  // no cap
+  CHECK_NOTHROW(envmap::check_grid_cap({Quality::reference, 0}, 100));  // no cap
 
   // Why: a band-limited map (random coefficients of equal energy per degree over a mean
   // 20 times larger, as real skies are mean-dominated) rendered at 512 x 256, its degree 16

@@ -129,40 +129,34 @@ double angle_between(Vec3 a, Vec3 b) {
 
 }  // namespace
 
-TEST_CASE("quality rows follow the documented rule", "[envmap][quality]") {
+TEST_CASE("grid rows follow the documented rule", "[envmap][quality]") {
   using shbake::envmap::Quality;
-  using shbake::envmap::quality_rows;
   using shbake::envmap::reduced_rows;
-  // formats/conventions.md, "Quality": draft max(4 (lmax+1), 64), balanced max(12 (lmax+1), 128);
-  // degrees <= 4 always exact; a grid only with >= 8 source texels per cell.
-  CHECK(quality_rows(Quality::draft, 8) == 64);
-  CHECK(quality_rows(Quality::draft, 32) == 132);
-  CHECK(quality_rows(Quality::balanced, 8) == 128);
-  CHECK(quality_rows(Quality::balanced, 32) == 396);
-  CHECK(quality_rows(Quality::reference, 32) == 0);
-
+  // formats/conventions.md, "Quality": a grid only for a max_resolution cap, for degrees
+  // above 4, and only with >= 8 source texels per cell.
   const LatLongLayout big(1024, 512), small(256, 128);
   shbake::envmap::QualityOptions q;
-  q.quality = Quality::draft;
-  CHECK(reduced_rows(big, 8, q) == 64);
-  CHECK(reduced_rows(big, 32, q) == 132);
-  CHECK(reduced_rows(big, 4, q) == 0);    // lmax <= 4 is always exact
-  CHECK(reduced_rows(small, 8, q) == 0);  // 2 x 64^2 cells: 4 texels per cell, fewer than 8
-  q.max_resolution = 16;
-  CHECK(reduced_rows(big, 8, q) == 16);
-  CHECK(reduced_rows(small, 8, q) == 16);
-  CHECK(reduced_rows(big, 4, q) == 0);
-  q.quality = Quality::reference;
-  CHECK(reduced_rows(big, 8, q) == 16);  // the cap applies to reference too
-  q.max_resolution = 0;
-  CHECK(reduced_rows(big, 8, q) == 0);
-  q.quality = Quality::balanced;
-  CHECK(reduced_rows(big, 8, q) == 128);
-  CHECK(reduced_rows(big, 16, q) == 0);  // 204 rows: under 8 texels per cell
+  for (const Quality quality : {Quality::reference, Quality::automatic}) {
+    q.quality = quality;
+    q.max_resolution = 0;
+    CHECK(reduced_rows(big, 8, q) == 0);  // no cap: every texel
+    CHECK(reduced_rows(big, 32, q) == 0);
+    q.max_resolution = 64;
+    CHECK(reduced_rows(big, 8, q) == 64);
+    CHECK(reduced_rows(big, 32, q) == 64);
+    CHECK(reduced_rows(big, 4, q) == 0);    // lmax <= 4 is always exact
+    CHECK(reduced_rows(small, 8, q) == 0);  // 2 x 64^2 cells: 4 texels per cell, fewer than 8
+    q.max_resolution = 16;
+    CHECK(reduced_rows(big, 8, q) == 16);
+    CHECK(reduced_rows(small, 8, q) == 16);
+    CHECK(reduced_rows(big, 4, q) == 0);
+  }
+  q.max_resolution = 396;
   // The memory cap, kMaxGridBytes for accumulators and reduced map (448 bytes a cell):
   // 2 x 396^2 cells take 140 MiB and fit; 2 x 2412^2 (lmax 200) would take 5 GB.
   const LatLongLayout huge(65536, 32768);
   CHECK(reduced_rows(huge, 32, q) == 396);
+  q.max_resolution = 2412;
   CHECK(reduced_rows(huge, 200, q) == 0);
   CHECK(Downsampler::kCellBytes + Downsampler::kReducedTexelBytes == 448);
 }
@@ -358,7 +352,7 @@ TEST_CASE("a 1e6 sun keeps its flux-weighted centroid through downsampling", "[e
   CHECK(worst <= 1e-3);
 }
 
-TEST_CASE("draft and balanced stay within the documented bound on a band-limited map",
+TEST_CASE("grids of 64 and 128 rows stay within the documented bound on a band-limited map",
           "[envmap][downsample]") {
   // f = 1 + 0.5 y + 0.25 x z + 0.3 P_6(z) (positive: at least 0.075), in three proportional
   // channels, projected at lmax 8: degree 6 is above envmap::kExactLmax, where the grid is
@@ -386,9 +380,8 @@ TEST_CASE("draft and balanced stay within the documented bound on a band-limited
       return Rgb{scale[0] * f(d), scale[1] * f(d), scale[2] * f(d)};
     });
     std::vector<double> grid_errors;
-    for (auto q : {shbake::envmap::Quality::draft, shbake::envmap::Quality::balanced}) {
-      const int rows = shbake::envmap::quality_rows(q, lmax);
-      INFO(w << "x" << h << " " << shbake::envmap::quality_name(q) << ": " << rows << " rows");
+    for (const int rows : {64, 128}) {
+      INFO(w << "x" << h << ": " << rows << " rows");
       ProjectOptions opt;
       opt.lmax = lmax;
       const ShCoeffs got = shbake::envmap::project_reduced(downsample(layout, img, rows), opt);
@@ -426,14 +419,11 @@ TEST_CASE("draft and balanced stay within the documented bound on a band-limited
         }
       }
     }
-    // Second order, as derived in the header: balanced has twice draft's rows here (128 and
-    // 64 at lmax 8), so a quarter of its error. The next order, O(pi / H) relative, moves
-    // the ratio by about 10 % at 64 rows; an error of first order in the cell size would
-    // halve it.
+    // Second order, as derived in the header: twice the rows, a quarter of the error. The
+    // next order, O(pi / H) relative, moves the ratio by about 10 % at 64 rows; an error of
+    // first order in the cell size would halve it.
     const double ratio = grid_errors[0] / grid_errors[1];
-    INFO("draft / balanced grid error: " << grid_errors[0] << " / " << grid_errors[1] << " = " << ratio);
-    CHECK(shbake::envmap::quality_rows(shbake::envmap::Quality::balanced, lmax) ==
-          2 * shbake::envmap::quality_rows(shbake::envmap::Quality::draft, lmax));
+    INFO("64-row / 128-row grid error: " << grid_errors[0] << " / " << grid_errors[1] << " = " << ratio);
     CHECK(ratio >= 3.2);
     CHECK(ratio <= 5.0);
   }

@@ -40,7 +40,7 @@ std::string parse_error(const Json& m) {
 TEST_CASE("parse_manifest reads every field the schema describes", "[io][manifest]") {
   const Json m = Json::parse(R"({
     "format": "shbake.manifest", "schema_version": 1, "output": "baked/scene",
-    "quality": "balanced", "working_color_space": "ACEScg", "ocio_config": "cfg/studio.ocio",
+    "quality": "reference", "working_color_space": "ACEScg", "ocio_config": "cfg/studio.ocio",
     "defaults": {"layout": "latlong", "targets": ["unity"], "max_pixels": 1000000, "max_resolution": 64},
     "degree": {"max_error": 0.02, "max_error_angle": 60, "max_lmax": 24},
     "brdf_texture": {"form": "isotropic", "resolution": 128, "pixel_type": "half"},
@@ -54,7 +54,7 @@ TEST_CASE("parse_manifest reads every field the schema describes", "[io][manifes
   SHBAKE_CHECK_SCHEMA(m.dump(), "manifest.schema.json");
   const io::ManifestDocument d = io::parse_manifest(m.dump(), "scene.json");
   CHECK(d.output == "baked/scene");
-  CHECK(d.quality == "balanced");
+  CHECK(d.quality == "reference");
   CHECK(d.working_color_space == "ACEScg");
   CHECK(d.ocio_config == "cfg/studio.ocio");
   CHECK(d.defaults.layout == "latlong");
