@@ -11,9 +11,10 @@
 // their error; measured side by side (bench/bench_tradeoff, docs/performance.md#tradeoff)
 // neither is on any layout: on lat-long maps the exact path reads each texel once at about
 // the memory bandwidth (row kernel to lmax 4, separable transform above), which downsampling
-// must do too, so no grid can be faster there (draft 0.07-0.5x, balanced 0.3-0.9x); on cubes
-// and mirror balls the per-texel path is O(texels lmax^2) and a grid wins only at high lmax
-// (draft 1.1x at lmax 8 and 2.8-5x at 16-32 on the cube strips, balanced 0.85-1.4x). Their
+// must do too, so no grid can be faster there (draft 0.06-0.44x, balanced 0.24-0.93x at
+// lmax 8-32); on cubes and mirror balls the per-texel path is O(texels lmax^2) and a grid
+// wins only at high lmax (on the cube strips draft 1.28x at lmax 8 and 3.6-5.2x at 16-32,
+// balanced 1.06-1.51x). Their
 // names are refused with a pointer to what to use (removed_quality_hint).
 //
 // The reduced grid serves `max_resolution` N, which caps the grid height H at N
