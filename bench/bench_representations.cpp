@@ -14,7 +14,8 @@
 // Tables: per representation, the median, 90th percentile and largest error over the maps
 // for each metric and the share of maps with E < 0; then, per metric and budget, how many
 // maps each representation is the cheapest for (bake::choose_representation: fewest floats
-// meeting the budget) and how many none meets. Outputs in --out DIR: representations.csv
+// meeting the budget) and how many none meets. Floats per channel count what an engine
+// stores (a "+sun" light: direction and colour, 2 a channel; maps have 1 to a few). Outputs in --out DIR: representations.csv
 // (every map and candidate) and representations.png (floats per channel against the median
 // error, one panel per metric).
 //
@@ -91,10 +92,16 @@ std::vector<MapFile> all_maps(const std::vector<std::string>& groups, bool with_
 }
 
 struct Stats {
-  int floats = 0;
+  std::vector<double> floats;  // per map: floats() / channels (a "+sun" light adds 2 a channel)
   std::map<sh::ErrorMetric, std::vector<double>> errors;
   int negative = 0;
 };
+
+// The floats per channel over the maps: one number, or the range (lights vary per map).
+std::string floats_text(const Stats& s) {
+  const double lo = quantile(s.floats, 0.0), hi = quantile(s.floats, 1.0);
+  return lo == hi ? fmt(lo, 0) : fmt(lo, 0) + "-" + fmt(hi, 0);
+}
 
 }  // namespace
 
@@ -138,13 +145,14 @@ int main(int argc, char** argv) {
     const io::RepresentationsReport report = bake::measure_representations(input, candidates, options);
     for (const io::MeasuredRepresentation& row : report.rows) {
       Stats& s = stats[row.name];
-      s.floats = row.representation.floats() / row.representation.channels;
+      const double per_channel = static_cast<double>(row.representation.floats()) / row.representation.channels;
+      s.floats.push_back(per_channel);
       double least = 1e300;
       for (std::size_t c = 0; c < row.error.minimum.size(); ++c) {
         least = std::min(least, row.error.minimum[c] / std::max(row.error.peak[c], 1e-300));
       }
       s.negative += least < 0.0 ? 1 : 0;
-      csv << m.name << "," << row.name << "," << s.floats;
+      csv << m.name << "," << row.name << "," << per_channel;
       for (const sh::ErrorMetric metric : {sh::ErrorMetric::max_relative, sh::ErrorMetric::rms_relative,
                                            sh::ErrorMetric::max_over_peak}) {
         s.errors[metric].push_back(row.error.worst(metric));
@@ -173,7 +181,7 @@ int main(int argc, char** argv) {
     const auto& rms = s.errors.at(sh::ErrorMetric::rms_relative);
     const auto& peak = s.errors.at(sh::ErrorMetric::max_over_peak);
     const auto& rel = s.errors.at(sh::ErrorMetric::max_relative);
-    per.add({name, std::to_string(s.floats), std::to_string(rms.size()), sci(quantile(rms, 0.5)),
+    per.add({name, floats_text(s), std::to_string(rms.size()), sci(quantile(rms, 0.5)),
              sci(quantile(rms, 0.9)), sci(quantile(rms, 1.0)), sci(quantile(peak, 0.5)), sci(quantile(peak, 0.9)),
              sci(quantile(rel, 0.5)), sci(quantile(rel, 0.9)),
              std::to_string(s.negative) + " (" + fmt(100.0 * s.negative / static_cast<double>(rms.size()), 0) + " %)"});
@@ -188,7 +196,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> names = order;
     names.push_back("none");
     for (const std::string& name : names) {
-      std::vector<std::string> row{name, name == "none" ? "-" : std::to_string(stats[name].floats)};
+      std::vector<std::string> row{name, name == "none" ? "-" : floats_text(stats[name])};
       int total = 0;
       for (const double b : kBudgets) {
         const int n = choices[metric][b][name];
@@ -221,7 +229,7 @@ int main(int argc, char** argv) {
       for (const std::string& name : order) {
         if ((name.find("+sun") != std::string::npos) != (sun == 1) || !stats.count(name)) continue;
         const double e = quantile(stats[name].errors[metric], 0.5);
-        s.points.push_back({static_cast<double>(stats[name].floats), std::clamp(e, p.y_min, p.y_max)});
+        s.points.push_back({quantile(stats[name].floats, 0.5), std::clamp(e, p.y_min, p.y_max)});
         s.point_labels.push_back(name);
       }
       p.series.push_back(std::move(s));
