@@ -1,65 +1,56 @@
 # Benchmarks: built with the project, run by hand (never by ctest); see docs/performance.md.
-add_executable(bench_project bench_project.cpp bench_util.cpp)
-target_include_directories(bench_project PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(bench_project PRIVATE shbake_core shbake_test_warnings shbake_fp PkgConfig::OIIO)
+# Their shared helpers are compiled once, into bench_common.
+add_library(bench_common STATIC bench_util.cpp map_files.cpp plot_png.cpp)
+target_include_directories(bench_common PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(bench_common PUBLIC shbake_core shbake_fp PRIVATE shbake_test_warnings PkgConfig::OIIO)
+
+function(shbake_bench name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE bench_common shbake_test_warnings)
+endfunction()
+
+shbake_bench(bench_project bench_project.cpp)
+target_link_libraries(bench_project PRIVATE PkgConfig::OIIO)
 target_compile_definitions(bench_project PRIVATE
   SHBAKE_BENCH_HDRI_DIR="${PROJECT_SOURCE_DIR}/../shared/hdri")
 
-add_executable(bench_color bench_color.cpp bench_util.cpp)
-target_include_directories(bench_color PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(bench_color PRIVATE shbake_core shbake_test_warnings shbake_fp)
-add_executable(bench_rotation bench_rotation.cpp bench_util.cpp)
-target_include_directories(bench_rotation PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(bench_rotation PRIVATE shbake_core shbake_test_warnings shbake_fp)
-add_executable(bench_memory bench_memory.cpp bench_util.cpp)
-target_include_directories(bench_memory PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(bench_memory PRIVATE shbake_core shbake_test_warnings shbake_fp PkgConfig::OIIO)
+shbake_bench(bench_color bench_color.cpp)
+shbake_bench(bench_rotation bench_rotation.cpp)
+shbake_bench(bench_memory bench_memory.cpp)
+target_link_libraries(bench_memory PRIVATE PkgConfig::OIIO)
 target_compile_definitions(bench_memory PRIVATE SHBAKE_BENCH_EXE="$<TARGET_FILE:shbake>")
 add_dependencies(bench_memory shbake)
-add_executable(bench_irradiance bench_irradiance.cpp bench_util.cpp)
-target_include_directories(bench_irradiance PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(bench_irradiance PRIVATE shbake_core shbake_test_warnings shbake_fp)
+shbake_bench(bench_irradiance bench_irradiance.cpp)
 target_compile_definitions(bench_irradiance PRIVATE
   SHBAKE_BENCH_HDRI_DIR="${PROJECT_SOURCE_DIR}/../shared/hdri"
   SHBAKE_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_executable(bench_tradeoff bench_tradeoff.cpp tradeoff_maps.cpp map_files.cpp cmgen_compare.cpp plot_png.cpp bench_util.cpp)
-target_include_directories(bench_tradeoff PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(bench_tradeoff PRIVATE shbake_core shbake_test_warnings shbake_fp PkgConfig::OIIO)
+shbake_bench(bench_tradeoff bench_tradeoff.cpp tradeoff_maps.cpp cmgen_compare.cpp)
+target_link_libraries(bench_tradeoff PRIVATE PkgConfig::OIIO)
 target_compile_definitions(bench_tradeoff PRIVATE
   SHBAKE_BENCH_HDRI_DIR="${PROJECT_SOURCE_DIR}/../shared/hdri"
   SHBAKE_BENCH_EXE="$<TARGET_FILE:shbake>")
 add_dependencies(bench_tradeoff shbake)
-add_executable(bench_representations bench_representations.cpp map_files.cpp plot_png.cpp bench_util.cpp)
-target_include_directories(bench_representations PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(bench_representations PRIVATE shbake_core shbake_test_warnings shbake_fp PkgConfig::OIIO)
+shbake_bench(bench_representations bench_representations.cpp)
+target_link_libraries(bench_representations PRIVATE PkgConfig::OIIO)
 target_compile_definitions(bench_representations PRIVATE
   SHBAKE_BENCH_HDRI_DIR="${PROJECT_SOURCE_DIR}/../shared/hdri"
   SHBAKE_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_executable(bench_brdf bench_brdf.cpp bench_util.cpp)
-target_include_directories(bench_brdf PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(bench_brdf PRIVATE shbake_core shbake_test_warnings shbake_fp)
-add_executable(bench_separable bench_separable.cpp bench_util.cpp)
-target_include_directories(bench_separable PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(bench_separable PRIVATE shbake_core shbake_test_warnings shbake_fp)
-add_executable(bench_decode bench_decode.cpp bench_util.cpp)
-target_include_directories(bench_decode PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(bench_decode PRIVATE shbake_core shbake_test_warnings shbake_fp PkgConfig::OIIO)
+shbake_bench(bench_brdf bench_brdf.cpp)
+shbake_bench(bench_separable bench_separable.cpp)
+shbake_bench(bench_decode bench_decode.cpp)
+target_link_libraries(bench_decode PRIVATE PkgConfig::OIIO)
 target_compile_definitions(bench_decode PRIVATE
   SHBAKE_BENCH_HDRI_DIR="${PROJECT_SOURCE_DIR}/../shared/hdri"
   SHBAKE_BENCH_EXE="$<TARGET_FILE:shbake>")
 add_dependencies(bench_decode shbake)
-add_executable(bench_kernel bench_kernel.cpp bench_util.cpp)
-target_include_directories(bench_kernel PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(bench_kernel PRIVATE shbake_core shbake_test_warnings shbake_fp)
+shbake_bench(bench_kernel bench_kernel.cpp)
 # The shbake side of bench/peers (shbake against cmgen, ducc0 and the streaming read).
-add_executable(bench_ducc bench_ducc.cpp bench_util.cpp)
-target_include_directories(bench_ducc PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(bench_ducc PRIVATE shbake_core shbake_test_warnings shbake_fp PkgConfig::OIIO)
+shbake_bench(bench_ducc bench_ducc.cpp)
+target_link_libraries(bench_ducc PRIVATE PkgConfig::OIIO)
 # Needs the GL renderer of the tests (tests/render/gl_render) and glslangValidator.
 if(TARGET gl_render AND SHBAKE_GLSLANG_VALIDATOR)
-  add_executable(bench_glossy_shader bench_glossy_shader.cpp bench_util.cpp)
-  target_include_directories(bench_glossy_shader PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-  target_link_libraries(bench_glossy_shader PRIVATE shbake_core shbake_test_warnings shbake_fp nlohmann_json::nlohmann_json)
+  shbake_bench(bench_glossy_shader bench_glossy_shader.cpp)
+  target_link_libraries(bench_glossy_shader PRIVATE nlohmann_json::nlohmann_json)
   target_compile_definitions(bench_glossy_shader PRIVATE
     SHBAKE_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SHBAKE_BENCH_GL_RENDER="$<TARGET_FILE:gl_render>"
