@@ -16,8 +16,8 @@
 // with s = sin theta. The kernel runs it scaled: Q_lm = P̄_lm / d_lm with d_mm = d_m+1,m = 1
 // and d_lm = a_lm b_lm d_l-2,m, so that
 //   Q_lm = alpha_lm z Q_l-1,m - Q_l-2,m,   alpha_lm = a_lm d_l-1,m / d_lm,
-// one multiply and one fused multiply-add a step instead of four operations (the form
-// ducc0 and libsharp use); the sums are of Q, and the caller multiplies A_lm by d_lm
+// one multiply and one fused multiply-add a step instead of four operations (ducc0 and
+// libsharp rescale theirs to the same end); the sums are of Q, and the caller multiplies A_lm by d_lm
 // (LegendreTables::scale). d stays within [0.2, 1.13] up to lmax 2048. Each rounded d or
 // alpha perturbs only its own step's coefficient (d_lm Q_lm satisfies P̄'s recurrence with
 // b_lm off by one rounding), so the error is that of the unscaled recurrence. z p is
