@@ -46,7 +46,8 @@ add_dependencies(bench_decode shbake)
 shbake_bench(bench_kernel bench_kernel.cpp)
 # The shbake side of bench/peers (shbake against cmgen, ducc0 and the streaming read).
 shbake_bench(bench_ducc bench_ducc.cpp)
-target_link_libraries(bench_ducc PRIVATE PkgConfig::OIIO)
+shbake_bench(bench_map_exr bench_map_exr.cpp)
+target_link_libraries(bench_map_exr PRIVATE PkgConfig::OIIO)
 # Needs the GL renderer of the tests (tests/render/gl_render) and glslangValidator.
 if(TARGET gl_render AND SHBAKE_GLSLANG_VALIDATOR)
   shbake_bench(bench_glossy_shader bench_glossy_shader.cpp)

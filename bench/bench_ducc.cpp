@@ -18,12 +18,10 @@
 //     8 double accumulators per part, 64 contiguous parts on THREADS threads): the least
 //     any projection of the map from memory can take. Prints
 //       seconds=<best of REPEATS> gb_per_s=<bytes read / seconds>
-//   bench_ducc exr FILE W H OUT
-//     writes the raw map as a float OpenEXR (ZIP), for the tools that read files (cmgen).
+// (bench_map_exr writes the raw map as an OpenEXR for cmgen: OpenImageIO stays out of this
+// program, whose peak RSS is one of the figures.)
 //
 // Each measurement runs in its own process so that its peak RSS is its own.
-#include <OpenImageIO/imageio.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -46,8 +44,7 @@ int usage() {
   std::fprintf(stderr,
                "usage: bench_ducc map W H FILE\n"
                "       bench_ducc project FILE W H LMAX THREADS AXES REPEATS OUT\n"
-               "       bench_ducc stream FILE W H THREADS REPEATS\n"
-               "       bench_ducc exr FILE W H OUT\n");
+               "       bench_ducc stream FILE W H THREADS REPEATS\n");
   return 1;
 }
 
@@ -91,18 +88,6 @@ int stream(const std::string& path, int w, int h, int threads, int repeats) {
   }
   std::printf("seconds=%.6f gb_per_s=%.2f sum=%.6e\n", seconds,
               static_cast<double>(rgb.size() * sizeof(float)) / seconds / 1e9, total);
-  return 0;
-}
-
-int write_exr(const std::string& path, int w, int h, const std::string& out_path) {
-  const std::vector<float> rgb = read_map(path, w, h);
-  auto out = OIIO::ImageOutput::create(out_path);
-  OIIO::ImageSpec spec(w, h, 3, OIIO::TypeDesc::FLOAT);
-  spec.attribute("compression", "zip");
-  if (!out || !out->open(out_path, spec) || !out->write_image(OIIO::TypeDesc::FLOAT, rgb.data()) || !out->close()) {
-    std::fprintf(stderr, "bench_ducc: cannot write %s\n", out_path.c_str());
-    return 2;
-  }
   return 0;
 }
 
@@ -154,7 +139,6 @@ int main(int argc, char** argv) {
       return stream(a[1], std::atoi(a[2].c_str()), std::atoi(a[3].c_str()), std::atoi(a[4].c_str()),
                     std::atoi(a[5].c_str()));
     }
-    if (a.size() == 5 && a[0] == "exr") return write_exr(a[1], std::atoi(a[2].c_str()), std::atoi(a[3].c_str()), a[4]);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_ducc: %s\n", e.what());
     return 2;
