@@ -22,9 +22,6 @@
 
 #include "brdf/glossy_reference.h"
 #include "brdf/glossy_shading.h"
-#include "brdf/lobe_quadrature.h"
-#include "envmap/direction_grid.h"
-#include "sh/basis.h"
 #include "support/glossy_bound.h"
 #include "support/glossy_scene.h"
 #include "support/render.h"

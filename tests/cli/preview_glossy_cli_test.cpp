@@ -160,6 +160,7 @@ TEST_CASE("preview --material: the glossy sphere lies within the truncation boun
           const t::BruteAllowance a = allowance.at(n, v, shader.local_lighting(n));
           for (int c = 0; c < 3; ++c) {
             const double g = sh.at(i, j, c), e = ref.at(i, j, c);
+            // (1e-300: a pixel where both images and the bound are 0 keeps a finite ratio.)
             const double allowed = a.total(c) + (kFloat + 1e-12) * (std::fabs(g) + std::fabs(e)) + 1e-300;
             INFO("pixel " << i << "," << j << " channel " << c << ": SH " << g << " brute " << e << " truncation "
                           << a.truncation[static_cast<std::size_t>(c)] << " interpolation "
