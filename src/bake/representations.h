@@ -13,7 +13,7 @@
 // error.h), so the figures compare.
 //
 // Choice: among the candidates whose error (the worst channel's value of the metric, by
-// default max_relative) is <= the budget, the fewest stored floats; ties go to the smaller
+// default max_over_peak, sh::kDefaultErrorMetric) is <= the budget, the fewest stored floats; ties go to the smaller
 // error, then to the earlier candidate.
 //
 // Determinism: the map is read, binned and projected as bake/verify.h does; fits and
@@ -54,12 +54,12 @@ struct RepresentationChoice {
 
 /// The choice above. Precondition: report.rows is not empty.
 RepresentationChoice choose_representation(const io::RepresentationsReport& report, double budget,
-                                           sh::ErrorMetric metric = sh::ErrorMetric::max_relative) noexcept;
+                                           sh::ErrorMetric metric = sh::kDefaultErrorMetric) noexcept;
 
 /// choose_representation, or Error(limit) naming the budget, the best error reached and
 /// its representation when none meets it. Throws Error(invalid_argument) for a budget that
 /// is not positive and finite.
 std::size_t require_budget(const io::RepresentationsReport& report, double budget,
-                           sh::ErrorMetric metric = sh::ErrorMetric::max_relative);
+                           sh::ErrorMetric metric = sh::kDefaultErrorMetric);
 
 }  // namespace shbake::bake

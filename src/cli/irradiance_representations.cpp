@@ -42,16 +42,16 @@ void add_representation_options(CLI::App& app, RepresentationArgs& args) {
                                     "Measure every representation against the map's brute-force irradiance: JSON "
                                     "to -o, a short table on stdout");
   CLI::Option* budget = app.add_option("--max-irradiance-error", args.budget,
-                                       "Write the representation with the fewest floats whose max relative "
-                                       "irradiance error is at most E (exit 5 if none is)")
+                                       "Write the representation with the fewest floats whose irradiance error "
+                                       "(--error-metric) is at most E (exit 5 if none is)")
                             ->check(number_in(0.0, 1e6, Bound::open))
                             ->type_name("E");
   CLI::Option* metric = add_choice(app, "--error-metric", args.metric,
-                                   {{"max-relative", sh::ErrorMetric::max_relative},
-                                    {"rms-relative", sh::ErrorMetric::rms_relative},
-                                    {"max-over-peak", sh::ErrorMetric::max_over_peak}},
-                                   "What --max-irradiance-error bounds (worst channel): max or RMS of |E - E_ref| / "
-                                   "max(E_ref, 1e-3 peak), or max |E - E_ref| / peak");
+                                   {{"max-over-peak", sh::ErrorMetric::max_over_peak},
+                                    {"max-relative", sh::ErrorMetric::max_relative},
+                                    {"rms-relative", sh::ErrorMetric::rms_relative}},
+                                   "What --max-irradiance-error bounds (worst channel): max |E - E_ref| / peak "
+                                   "(default), or max or RMS of |E - E_ref| / max(E_ref, 1e-3 peak)");
   metric->needs(budget);
   one->excludes(table)->excludes(budget);
   table->excludes(budget);

@@ -22,7 +22,7 @@ struct RepresentationArgs {
   std::string name;               ///< --representation
   bool table = false;             ///< --representations
   std::optional<double> budget;   ///< --max-irradiance-error
-  sh::ErrorMetric metric = sh::ErrorMetric::max_relative;  ///< --error-metric
+  sh::ErrorMetric metric = sh::kDefaultErrorMetric;  ///< --error-metric
 };
 
 void add_representation_options(CLI::App& app, RepresentationArgs& args);

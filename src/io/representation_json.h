@@ -45,7 +45,7 @@ inline constexpr int kRepresentationSchemaVersion = 1;
 /// choice record (the budget and every candidate's error) is included.
 std::string format_representation_json(const RepresentationsReport& report, std::size_t index,
                                        std::optional<double> budget = {},
-                                       sh::ErrorMetric metric = sh::ErrorMetric::max_relative);
+                                       sh::ErrorMetric metric = sh::kDefaultErrorMetric);
 
 /// Every row of `report` (the comparison table) as JSON.
 std::string format_representations_json(const RepresentationsReport& report);

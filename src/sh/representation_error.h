@@ -30,6 +30,11 @@ namespace shbake::sh {
 /// max_over_peak.
 enum class ErrorMetric { max_relative, rms_relative, max_over_peak };
 
+/// The metric of an irradiance budget when none is named: the worst error as a fraction of
+/// the brightest irradiance. max_relative divides by max(E_ref, 1e-3 peak) and is met by no
+/// representation on most real maps with dark floors (docs/performance.md#representations).
+inline constexpr ErrorMetric kDefaultErrorMetric = ErrorMetric::max_over_peak;
+
 /// "max-relative", "rms-relative", "max-over-peak".
 std::string_view error_metric_name(ErrorMetric metric) noexcept;
 

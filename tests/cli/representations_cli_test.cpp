@@ -104,33 +104,38 @@ TEST_CASE("irradiance --max-irradiance-error picks and records the cheapest repr
   SHBAKE_CHECK_SCHEMA(text, "irradiance-representation.schema.json");
   const json f = json::parse(text);
   const std::string chosen = f["representation"];
-  const double recorded = f["error"]["worst"];
-  CHECK(recorded <= budget);
+  const double recorded = f["error"]["worst"];  // max_relative, checked by brute force below
   CHECK(f["choice"]["budget"].get<double>() == budget);
-  // The cheapest meeting the budget, by the table's own figures.
-  int fewest = 1 << 30;
-  for (const auto& row : rows) {
-    if (row["max_relative"].get<double>() <= budget) fewest = std::min(fewest, row["floats"].get<int>());
-  }
-  CHECK(f["floats"].get<int>() == fewest);
+  // The cheapest meeting the budget by the default metric (max_over_peak), by the table's
+  // own figures.
+  const auto fewest_by = [&](const char* metric) {
+    int fewest = 1 << 30;
+    for (const auto& row : rows) {
+      if (row[metric].get<double>() <= budget) fewest = std::min(fewest, row["floats"].get<int>());
+    }
+    return fewest;
+  };
+  const int fewest_peak = fewest_by("max_over_peak");
+  CHECK(f["floats"].get<int>() == fewest_peak);
   CHECK(pick.err.find("chose " + chosen) != std::string::npos);
-  CHECK(f["choice"]["metric"].get<std::string>().rfind("max-relative:", 0) == 0);
-  CHECK(f["choice"]["error"].get<double>() == recorded);
+  CHECK(f["choice"]["metric"].get<std::string>().rfind("max-over-peak:", 0) == 0);
+  CHECK(f["choice"]["error"].get<double>() <= budget);
+  double worst_peak = 0;
+  for (const auto& v : f["error"]["max_over_peak"]) worst_peak = std::max(worst_peak, v.get<double>());
+  CHECK(f["choice"]["error"].get<double>() == worst_peak);
 
-  // Another metric: the fewest floats by the table's max_over_peak.
-  const std::string by_peak = dir.file("peak.json");
-  const t::RunResult peak = t::run_shbake({"irradiance", map, "--max-irradiance-error", "0.05", "--error-metric",
-                                           "max-over-peak", "-o", by_peak, "--lmax", "3"});
-  INFO(peak.err);
-  REQUIRE(peak.exit_code == 0);
-  const json g = json::parse(t::read_bytes(by_peak));
-  int fewest_peak = 1 << 30;
-  for (const auto& row : rows) {
-    if (row["max_over_peak"].get<double>() <= budget) fewest_peak = std::min(fewest_peak, row["floats"].get<int>());
-  }
-  CHECK(g["floats"].get<int>() == fewest_peak);
-  CHECK(fewest_peak < fewest);
-  CHECK(g["choice"]["error"].get<double>() <= budget);
+  // Another metric: the fewest floats by the table's max_relative (stricter, so more floats).
+  const std::string by_rel = dir.file("rel.json");
+  const t::RunResult rel = t::run_shbake({"irradiance", map, "--max-irradiance-error", "0.05", "--error-metric",
+                                          "max-relative", "-o", by_rel, "--lmax", "3"});
+  INFO(rel.err);
+  REQUIRE(rel.exit_code == 0);
+  const json g = json::parse(t::read_bytes(by_rel));
+  const int fewest_rel = fewest_by("max_relative");
+  CHECK(g["floats"].get<int>() == fewest_rel);
+  CHECK(fewest_peak < fewest_rel);
+  CHECK(g["choice"]["metric"].get<std::string>().rfind("max-relative:", 0) == 0);
+  CHECK(g["choice"]["error"].get<double>() == g["error"]["worst"].get<double>());
 
   // The recorded error against an independent brute-force irradiance at the same normals.
   const auto samples = shbake::sh::sphere_samples(f["error"]["sample_rows"].get<int>());

@@ -90,26 +90,36 @@ TEST_CASE("measured representation errors agree with an independent brute-force 
     CHECK(again.rows[i].error.rms_relative == report.rows[i].error.rms_relative);
   }
 
-  // Budgets: the cheapest meeting one, or Error(limit) naming the best.
-  for (const auto& target : report.rows) {
-    const double budget = target.error.worst() * (1 + 1e-12);
-    const std::size_t pick = shbake::bake::require_budget(report, budget);
-    const auto& chosen = report.rows[pick];
-    INFO(target.name << " -> " << chosen.name);
-    CHECK(chosen.error.worst() <= budget);
-    for (const auto& other : report.rows) {
-      if (other.error.worst() <= budget) CHECK(chosen.representation.floats() <= other.representation.floats());
+  // Budgets, for each metric: the cheapest meeting one, or Error(limit) naming the best.
+  for (const auto metric : {shbake::sh::ErrorMetric::max_over_peak, shbake::sh::ErrorMetric::max_relative,
+                            shbake::sh::ErrorMetric::rms_relative}) {
+    INFO(shbake::sh::error_metric_name(metric));
+    for (const auto& target : report.rows) {
+      const double budget = target.error.worst(metric) * (1 + 1e-12);
+      const std::size_t pick = shbake::bake::require_budget(report, budget, metric);
+      const auto& chosen = report.rows[pick];
+      INFO(target.name << " -> " << chosen.name);
+      CHECK(chosen.error.worst(metric) <= budget);
+      for (const auto& other : report.rows) {
+        if (other.error.worst(metric) <= budget) CHECK(chosen.representation.floats() <= other.representation.floats());
+      }
+    }
+    try {
+      shbake::bake::require_budget(report, 1e-9, metric);
+      FAIL("no error");
+    } catch (const shbake::Error& e) {
+      CHECK(e.kind() == shbake::ErrorKind::limit);
+      const auto best = std::min_element(report.rows.begin(), report.rows.end(), [&](const auto& a, const auto& b) {
+        return a.error.worst(metric) < b.error.worst(metric);
+      });
+      CHECK(std::string(e.what()).find("by " + best->name) != std::string::npos);
     }
   }
-  try {
-    shbake::bake::require_budget(report, 1e-9);
-    FAIL("no error");
-  } catch (const shbake::Error& e) {
-    CHECK(e.kind() == shbake::ErrorKind::limit);
-    const auto best = std::min_element(report.rows.begin(), report.rows.end(), [](const auto& a, const auto& b) {
-      return a.error.worst() < b.error.worst();
-    });
-    CHECK(std::string(e.what()).find("by " + best->name) != std::string::npos);
-  }
+  // With no metric named, a budget bounds max_over_peak: the tightest max_over_peak of the
+  // candidates is met, while no candidate's max_relative (divided by less) is that small.
+  double tightest = 1e300;
+  for (const auto& row : report.rows) tightest = std::min(tightest, row.error.worst(shbake::sh::ErrorMetric::max_over_peak));
+  CHECK_THROWS_AS(shbake::bake::require_budget(report, tightest, shbake::sh::ErrorMetric::max_relative), shbake::Error);
+  CHECK_NOTHROW(shbake::bake::require_budget(report, tightest));
   CHECK_THROWS_AS(shbake::bake::require_budget(report, -1.0), shbake::Error);
 }
