@@ -183,6 +183,7 @@ add_library(shbake_bake STATIC
   bake/rotation_table.cpp
   bake/irradiance.cpp
   bake/representations.cpp
+  bake/representation_targets.cpp
   bake/irradiance_check.cpp
   bake/verify.cpp
   bake/verify_file.cpp
@@ -243,6 +244,7 @@ add_executable(shbake
   cli/cmd_info.cpp
   cli/cmd_irradiance.cpp
   cli/irradiance_representations.cpp
+  cli/target_outputs.cpp
   cli/cmd_completion.cpp
   cli/cmd_bake.cpp
   cli/progress.cpp

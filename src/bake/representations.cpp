@@ -26,6 +26,7 @@ struct SunPart {
   sh::ShCoeffs residual{0, 3};
   std::vector<sh::DistantLight> lights;
   std::vector<io::LightRecord> records;
+  std::optional<io::SunExtractionRecord> extraction;
 };
 
 SunPart extract_sun(const MapInput& input, int lmax, const RepresentationsOptions& options) {
@@ -38,6 +39,7 @@ SunPart extract_sun(const MapInput& input, int lmax, const RepresentationsOption
   SunPart out;
   out.residual = bake.radiance;
   out.records = bake.document.lights;
+  out.extraction = bake.document.sun_extraction;
   for (const io::LightRecord& l : out.records) {
     out.lights.push_back({l.direction, {l.irradiance[0], l.irradiance[1], l.irradiance[2]}});
   }
@@ -92,6 +94,7 @@ io::RepresentationsReport measure_representations(const MapInput& input, const s
   if (std::any_of(candidates.begin(), candidates.end(), [](const auto& s) { return s.sun; })) {
     sun = extract_sun(input, lmax, options);
     report.lights = sun->records;
+    report.sun_extraction = sun->extraction;
     residual_reference = reference;
     for (std::size_t k = 0; k < samples.size(); ++k) {
       for (const sh::DistantLight& l : sun->lights) {

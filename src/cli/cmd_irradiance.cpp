@@ -15,6 +15,7 @@
 #include "cli/map_options.h"
 #include "cli/output_options.h"
 #include "cli/ranges.h"
+#include "cli/target_outputs.h"
 #include "core/axes.h"
 #include "core/error.h"
 #include "io/files.h"
@@ -29,12 +30,7 @@ struct IrradianceArgs {
   bake::MapInput input;
   bake::IrradianceOptions options;
   std::string axes = "x,y,z";
-  std::string output;
-  std::vector<targets::Target> targets;  ///< in the order given; empty: native
-  std::string target_axes;
-  std::string native_output;
-  std::optional<io::ShaderLanguage> shader;
-  std::string shader_output;
+  TargetOutputArgs out;  ///< -o, --target, --target-axes, --native-output, --shader, --shader-output
   bool extract_sun = false;
   envmap::SunOptions sun;
   RepresentationArgs representation;
@@ -42,17 +38,8 @@ struct IrradianceArgs {
 
 /// The representation run of these arguments; flags that do not apply are listed.
 RepresentationRun representation_run(const IrradianceArgs& args) {
-  RepresentationRun run{args.input, args.output, Axes::parse(args.axes), args.options.exec, args.options.lmax,
-                        args.sun, args.shader, args.shader_output, {}};
-  for (const targets::Target t : args.targets) {
-    if (t != targets::Target::native) {
-      run.conflicting.push_back("--target");
-      break;
-    }
-  }
-  if (!args.target_axes.empty()) run.conflicting.push_back("--target-axes");
-  if (!args.native_output.empty()) run.conflicting.push_back("--native-output");
-  if (args.options.divide_by_pi) run.conflicting.push_back("--divide-by-pi");
+  RepresentationRun run{args.input, args.out, Axes::parse(args.axes), args.options.exec, args.options.lmax,
+                        args.sun, args.options.divide_by_pi, {}};
   if (args.options.window.kind != sh::WindowKind::none) run.conflicting.push_back("--window (use NAME+WINDOW)");
   return run;
 }
@@ -75,79 +62,6 @@ std::string misleading_warning(const IrradianceArgs& args, const io::ErrorEstima
   return std::string(buf) + "; try " + remedies + " (figures in error_estimate)";
 }
 
-std::string default_shader_path(const std::string& output, io::ShaderLanguage language) {
-  if (output == "-") {
-    throw Error(ErrorKind::invalid_argument, "--shader with -o -: give --shader-output FILE");
-  }
-  std::filesystem::path p(output);
-  p.replace_extension(language == io::ShaderLanguage::glsl ? ".glsl" : ".hlsl");
-  return p.string();
-}
-
-constexpr std::string_view kTargetField = "{target}";
-
-bool names_targets(const std::string& path) { return path.find(kTargetField) != std::string::npos; }
-
-// `pattern` with every {target} replaced by the target's name.
-std::string expand_target(std::string pattern, targets::Target target) {
-  const std::string_view name = targets::target_info(target).name;
-  for (std::size_t at = pattern.find(kTargetField); at != std::string::npos;
-       at = pattern.find(kTargetField, at + name.size())) {
-    pattern.replace(at, kTargetField.size(), name);
-  }
-  return pattern;
-}
-
-// What one target of the run writes.
-struct TargetOutput {
-  bake::TargetRequest request;
-  std::string path;         ///< -o, expanded
-  std::string shader_path;  ///< with --shader
-};
-
-// The targets of the run and the files each writes, checked and claimed before any work:
-// with several targets -o (and --shader-output) must name one file per target.
-std::vector<TargetOutput> plan_outputs(const IrradianceArgs& args, const bake::IrradianceOptions& options,
-                                       const Diagnostics& diag) {
-  std::vector<targets::Target> list = args.targets;
-  if (list.empty()) list.push_back(targets::Target::native);
-  const std::string count = std::to_string(list.size()) + " targets";
-  if (list.size() > 1 && !names_targets(args.output)) {
-    throw Error(ErrorKind::invalid_argument, "-o " + args.output + ": one file for " + count +
-                                                 "; put {target} in it, e.g. -o 'sky.{target}.json'");
-  }
-  if (list.size() > 1 && !args.shader_output.empty() && !names_targets(args.shader_output)) {
-    throw Error(ErrorKind::invalid_argument, "--shader-output " + args.shader_output + ": one file for " + count +
-                                                 "; put {target} in it, or leave it out for -o's name");
-  }
-  if (list.size() > 1 && !args.target_axes.empty()) {
-    throw Error(ErrorKind::invalid_argument, "--target-axes replaces one target's frame; give it with one --target");
-  }
-  if (names_targets(args.native_output)) {
-    throw Error(ErrorKind::invalid_argument, "--native-output " + args.native_output +
-                                                 ": the native file is one for every target; {target} is "
-                                                 "expanded in -o and --shader-output only");
-  }
-  std::vector<TargetOutput> outputs;
-  for (const targets::Target t : list) {
-    TargetOutput out;
-    out.request.target = t;
-    if (!args.target_axes.empty()) out.request.axes = Axes::parse(args.target_axes);
-    bake::check_request(options, out.request, args.shader.has_value());
-    out.path = expand_target(args.output, t);
-    if (names_targets(args.output)) claim_output(diag, "-o", out.path);
-    if (args.shader && args.shader_output.empty()) {
-      out.shader_path = default_shader_path(out.path, *args.shader);
-      claim_output(diag, "the shader snippet", out.shader_path);
-    } else if (args.shader) {
-      out.shader_path = expand_target(args.shader_output, t);
-      if (names_targets(args.shader_output)) claim_output(diag, "--shader-output", out.shader_path);
-    }
-    outputs.push_back(std::move(out));
-  }
-  return outputs;
-}
-
 void run_irradiance(const IrradianceArgs& args, const Diagnostics& diag) {
   if (representation_mode(args.representation)) {
     run_representations(args.representation, representation_run(args), diag);
@@ -157,7 +71,9 @@ void run_irradiance(const IrradianceArgs& args, const Diagnostics& diag) {
   options.exec.cancel = diag.cancel;
   options.axes = Axes::parse(args.axes);
   if (args.extract_sun) options.sun = args.sun;
-  const std::vector<TargetOutput> outputs = plan_outputs(args, options, diag);
+  const std::vector<TargetOutput> outputs = plan_target_outputs(
+      args.out, [&](const bake::TargetRequest& r) { bake::check_request(options, r, args.out.shader.has_value()); },
+      diag);
 
   const bool from_coefficients = io::file_looks_like_json(args.input.path);
   if (from_coefficients) {
@@ -191,14 +107,14 @@ void run_irradiance(const IrradianceArgs& args, const Diagnostics& diag) {
     } else {
       files.push_back({out.path, std::move(primary)});
     }
-    if (args.shader) shaders.push_back({out.shader_path, bake::shader_text(result, options, out.request, *args.shader)});
+    if (args.out.shader) shaders.push_back({out.shader_path, bake::shader_text(result, options, out.request, *args.out.shader)});
   }
-  if (!args.native_output.empty()) {
-    files.push_back({args.native_output, io::format_irradiance_json(result.document, diag.cancel)});
+  if (!args.out.native_output.empty()) {
+    files.push_back({args.out.native_output, io::format_irradiance_json(result.document, diag.cancel)});
   }
   for (io::OutputFile& s : shaders) files.push_back(std::move(s));
   if (!files.empty()) write_outputs(diag, files);
-  if (args.output == "-") write_output(diag, args.output, to_stdout);
+  if (args.out.output == "-") write_output(diag, args.out.output, to_stdout);
 }
 
 }  // namespace
@@ -212,7 +128,7 @@ Command setup_irradiance(CLI::App& parent) {
                   "Environment map, or a radiance coefficient JSON written by shbake project")
       ->required()
       ->type_name("FILE");
-  app->add_option("-o,--output", args->output,
+  app->add_option("-o,--output", args->out.output,
                   "Output file, or - for stdout; {target} in it stands for each --target's name")
       ->required()
       ->type_name("FILE");
@@ -244,12 +160,12 @@ Command setup_irradiance(CLI::App& parent) {
   app->add_option_function<std::string>(
          "--shader",
          [args](const std::string& lang) {
-           args->shader = lang == "hlsl" ? io::ShaderLanguage::hlsl : io::ShaderLanguage::glsl;
+           args->out.shader = lang == "hlsl" ? io::ShaderLanguage::hlsl : io::ShaderLanguage::glsl;
          },
          "Also write a GLSL or HLSL snippet evaluating the output (matrix and coefficient forms)")
       ->check(CLI::IsMember({"glsl", "hlsl"}))
       ->type_name("glsl|hlsl");
-  app->add_option("--shader-output", args->shader_output,
+  app->add_option("--shader-output", args->out.shader_output,
                   "Where the snippet goes, {target} for each target's (default: the output's name with "
                   ".glsl or .hlsl)")
       ->type_name("FILE");
@@ -269,13 +185,13 @@ Command setup_irradiance(CLI::App& parent) {
       ->default_str("0.001");
   std::vector<std::pair<std::string, targets::Target>> target_words;
   for (const auto& t : targets::all_targets()) target_words.emplace_back(std::string(t.name), t.target);
-  add_choice_list(*app, "--target", args->targets, target_words,
+  add_choice_list(*app, "--target", args->out.targets, target_words,
                   "Write the numbers in an engine's convention (frame, sign, pre-scaling, layout); repeat it "
                   "or give a comma list for several targets from one projection, with {target} in -o");
-  app->add_option("--target-axes", args->target_axes,
+  app->add_option("--target-axes", args->out.target_axes,
                   "Replace the target's preset frame: a signed permutation from shbake's frame")
       ->default_str("preset");
-  app->add_option("--native-output", args->native_output,
+  app->add_option("--native-output", args->out.native_output,
                   "Also write the native irradiance JSON (all records) to this file")
       ->type_name("FILE");
   add_representation_options(*app, args->representation);

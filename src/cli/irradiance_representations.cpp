@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: MIT
 #include "cli/irradiance_representations.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
+#include "bake/representation_targets.h"
 #include "bake/representations.h"
 #include "cli/choice.h"
 #include "cli/output_options.h"
@@ -17,18 +19,76 @@
 namespace shbake::cli {
 namespace {
 
-std::string shader_path(const RepresentationRun& run) {
-  if (!run.shader_output.empty()) return run.shader_output;
-  if (run.output == "-") throw Error(ErrorKind::invalid_argument, "--shader with -o -: give --shader-output FILE");
-  std::filesystem::path p(run.output);
-  p.replace_extension(*run.shader == io::ShaderLanguage::glsl ? ".glsl" : ".hlsl");
-  return p.string();
+bool is_engine(targets::Target t) noexcept { return t != targets::Target::native; }
+
+// Whether every output of the run holds `spec`: each engine target (its lN SH up to the
+// target's max_lmax), and a representation snippet (lN up to l2).
+std::string refusal(const sh::RepresentationSpec& spec, const RepresentationRun& run) {
+  for (const targets::Target t : run.out.targets) {
+    if (bake::target_holds(spec, t)) continue;
+    const targets::TargetInfo& info = targets::target_info(t);
+    return "--target " + std::string(info.name) + " loads SH irradiance up to l" + std::to_string(info.max_lmax) +
+           "; l1-hazel, zh3 and ambient-cube have no engine format (formats/targets.md): leave out --target for "
+           "the representation file and its --shader snippet";
+  }
+  if (run.out.shader && spec.basis == sh::RepresentationBasis::sh && spec.lmax > io::kMaxShaderRepresentationLmax) {
+    return "--shader: snippets hold lN up to l" + std::to_string(io::kMaxShaderRepresentationLmax);
+  }
+  return {};
+}
+
+// Refuses what a target cannot do whatever the representation: --axes with an engine
+// frame, --target-axes with native, --divide-by-pi for a fixed quantity.
+void check_target(const RepresentationRun& run, const bake::TargetRequest& request) {
+  if (request.target == targets::Target::native && run.divide_by_pi) {
+    throw Error(ErrorKind::invalid_argument,
+                "--divide-by-pi: the representation file holds E; it applies to --target directx");
+  }
+  bake::IrradianceOptions o;
+  o.lmax = 1;  // every target holds l1
+  o.axes = run.axes;
+  o.divide_by_pi = run.divide_by_pi;
+  bake::check_request(o, request, false);
 }
 
 std::string num(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.3g", v);
   return buf;
+}
+
+// The run's files as one group, every target's -o file first (a failure leaves every one
+// as it was; standard output, which cannot be taken back, is written after them).
+void write_representation(const io::TargetRepresentation& which, const RepresentationRun& run,
+                          const std::vector<TargetOutput>& outputs, const Diagnostics& diag) {
+  const io::RepresentationsReport& report = *which.report;
+  const io::MeasuredRepresentation& row = report.rows[which.index];
+  const std::string native = io::format_representation_json(report, which.index, which.budget, which.metric);
+  std::vector<io::OutputFile> files, shaders;
+  std::string to_stdout;
+  for (const TargetOutput& out : outputs) {
+    const bake::RepresentationTarget target{out.request, run.divide_by_pi};
+    std::string text = is_engine(out.request.target) ? bake::representation_target_text(which, target) : native;
+    if (out.path == "-") {
+      to_stdout = std::move(text);
+    } else {
+      files.push_back({out.path, std::move(text)});
+    }
+    if (!run.out.shader) continue;
+    if (is_engine(out.request.target)) {
+      shaders.push_back({out.shader_path, bake::representation_target_shader(which, target, *run.out.shader)});
+      continue;
+    }
+    const std::string description = "shbake " + std::string(kToolVersion) + " irradiance of " +
+                                    io::portable_path(run.input.path) + "\nrepresentation " + row.name +
+                                    ", max relative irradiance error " + num(row.error.worst()) +
+                                    "\nframe: shbake's, by --axes " + run.axes.to_string();
+    shaders.push_back({out.shader_path, io::format_representation_shader(row.representation, *run.out.shader, description)});
+  }
+  if (!run.out.native_output.empty()) files.push_back({run.out.native_output, native});
+  for (io::OutputFile& s : shaders) files.push_back(std::move(s));
+  if (!files.empty()) write_outputs(diag, files);
+  if (run.out.output == "-") write_output(diag, run.out.output, to_stdout);
 }
 
 }  // namespace
@@ -72,29 +132,32 @@ void run_representations(const RepresentationArgs& args, const RepresentationRun
                                                  " measures against the map's own irradiance; give the environment "
                                                  "map, not a coefficient file");
   }
+  const bool engines = std::any_of(run.out.targets.begin(), run.out.targets.end(), is_engine);
+  if (args.table && (engines || run.out.shader || !run.out.native_output.empty() || run.divide_by_pi)) {
+    throw Error(ErrorKind::invalid_argument, std::string("--representations writes the comparison table; ") +
+                                                 (run.out.shader ? "--shader" : engines ? "--target" : run.divide_by_pi ? "--divide-by-pi" : "--native-output") +
+                                                 " goes with one representation (--representation or --max-irradiance-error)");
+  }
+  if (!run.out.native_output.empty() && !engines) {
+    throw Error(ErrorKind::invalid_argument, "--native-output: -o already writes the representation file; "
+                                             "--native-output goes beside an engine --target");
+  }
   std::vector<sh::RepresentationSpec> candidates;
   if (!args.name.empty()) {
     candidates.push_back(sh::parse_representation(args.name));
+    const std::string why = refusal(candidates.front(), run);
+    if (!why.empty()) throw Error(ErrorKind::invalid_argument, "--representation " + args.name + ": " + why);
   } else {
     candidates = sh::default_representations(std::max(run.lmax, 2), true);
-  }
-  if (run.shader && args.table) throw Error(ErrorKind::invalid_argument, "--shader goes with one representation, not --representations");
-  if (run.shader) {
-    // Snippets hold lN up to l2: refuse a named lN above it now, leave it out of a budget's candidates.
-    const auto too_high = [](const sh::RepresentationSpec& s) {
-      return s.basis == sh::RepresentationBasis::sh && s.lmax > io::kMaxShaderRepresentationLmax;
-    };
-    if (!args.name.empty() && too_high(candidates.front())) {
-      throw Error(ErrorKind::invalid_argument, "--shader: snippets hold lN up to l" +
-                                                   std::to_string(io::kMaxShaderRepresentationLmax) + ", not " + args.name);
+    const std::size_t all = candidates.size();
+    std::erase_if(candidates, [&](const sh::RepresentationSpec& s) { return !refusal(s, run).empty(); });
+    if (candidates.size() < all && args.budget) {
+      diag.note("candidates: the " + std::to_string(candidates.size()) + " of " + std::to_string(all) +
+                " representations every output holds (lN SH for engine targets and snippets)");
     }
-    std::erase_if(candidates, too_high);
   }
-  std::string snippet_path;
-  if (run.shader) {
-    snippet_path = shader_path(run);
-    claim_output(diag, "the shader snippet", snippet_path);
-  }
+  const std::vector<TargetOutput> outputs =
+      plan_target_outputs(run.out, [&](const bake::TargetRequest& r) { check_target(run, r); }, diag);
   record_map_inputs(diag, run.input);
   bake::RepresentationsOptions options;
   options.axes = run.axes;
@@ -115,31 +178,19 @@ void run_representations(const RepresentationArgs& args, const RepresentationRun
   }
 
   if (args.table) {
-    write_output(diag, run.output, io::format_representations_json(report));
-    if (run.output != "-") write_output(diag, "-", io::format_representations_text(report));
+    write_output(diag, run.out.output, io::format_representations_json(report));
+    if (run.out.output != "-") write_output(diag, "-", io::format_representations_text(report));
     return;
   }
-  std::size_t index = 0;
+  io::TargetRepresentation which{&report, 0, args.budget, args.metric};
   if (args.budget) {
-    index = bake::require_budget(report, *args.budget, args.metric);
-    const auto& chosen = report.rows[index];
+    which.index = bake::require_budget(report, *args.budget, args.metric);
+    const auto& chosen = report.rows[which.index];
     diag.note("chose " + chosen.name + ": irradiance error (" + std::string(sh::error_metric_name(args.metric)) + ") " +
               num(chosen.error.worst(args.metric)) + " <= " +
               num(*args.budget) + " with " + std::to_string(chosen.representation.floats()) + " floats");
   }
-  std::vector<io::OutputFile> files;
-  const std::string primary = io::format_representation_json(report, index, args.budget, args.metric);
-  if (run.shader) {
-    const auto& row = report.rows[index];
-    std::string description = "shbake " + std::string(kToolVersion) + " irradiance of " +
-                              io::portable_path(run.input.path) + "\nrepresentation " + row.name +
-                              ", max relative irradiance error " + num(row.error.worst()) +
-                              "\nframe: shbake's, by --axes " + run.axes.to_string();
-    files.push_back({snippet_path, io::format_representation_shader(row.representation, *run.shader, description)});
-  }
-  if (run.output != "-") files.push_back({run.output, primary});
-  if (!files.empty()) write_outputs(diag, files);
-  if (run.output == "-") write_output(diag, run.output, primary);
+  write_representation(which, run, outputs, diag);
 }
 
 }  // namespace shbake::cli

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The representation options of `shbake irradiance` (--representation, --representations,
-// --max-irradiance-error): wiring to bake/representations.h and io/representation_json.h.
+// --max-irradiance-error): wiring to bake/representations.h, bake/representation_targets.h
+// and io/representation_json.h.
 #pragma once
 
 #include <optional>
@@ -10,10 +11,10 @@
 
 #include "bake/project_map.h"
 #include "cli/command.h"
+#include "cli/target_outputs.h"
 #include "core/axes.h"
 #include "core/parallel.h"
 #include "envmap/sun.h"
-#include "io/shader_text.h"
 #include "sh/representation_error.h"
 
 namespace shbake::cli {
@@ -33,13 +34,15 @@ bool representation_mode(const RepresentationArgs& args) noexcept;
 /// What the representation run takes from the rest of the command line.
 struct RepresentationRun {
   bake::MapInput input;
-  std::string output;
+  /// -o, --target (native: the representation file; an engine: its format, for the lN
+  /// forms it holds, bake/representation_targets.h), --shader, --native-output (the
+  /// representation file beside engine files).
+  TargetOutputArgs out;
   Axes axes;
   Exec exec;
   int lmax = 2;                 ///< the highest lN candidate (at least 2)
   envmap::SunOptions sun;       ///< for "+sun" candidates
-  std::optional<io::ShaderLanguage> shader;
-  std::string shader_output;    ///< empty: next to the output
+  bool divide_by_pi = false;    ///< engine targets that honour it (directx)
   /// Options that do not apply to representations, by flag name; refused when given.
   std::vector<std::string> conflicting;
 };

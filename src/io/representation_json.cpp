@@ -8,6 +8,7 @@
 #include "io/files.h"
 #include "io/json_text.h"
 #include "io/records.h"
+#include "io/representation_records.h"
 
 namespace shbake::io {
 namespace {
@@ -148,6 +149,31 @@ Json row_summary(const MeasuredRepresentation& m) {
   return j;
 }
 
+// The "error" record of a representation file: how it was measured, then the figures.
+Json measured_json(const RepresentationsReport& report, const MeasuredRepresentation& m) {
+  Json err = measurement_json(report);
+  const Json measured = error_json(m.error);
+  for (auto it = measured.begin(); it != measured.end(); ++it) err[it.key()] = it.value();
+  return err;
+}
+
+Json choice_json(const RepresentationsReport& report, const MeasuredRepresentation& m, double budget,
+                 sh::ErrorMetric metric) {
+  Json c;
+  c["budget"] = finite_number(budget, "budget");
+  c["metric"] = std::string(sh::error_metric_name(metric)) + ": the largest " +
+                (metric == sh::ErrorMetric::max_relative   ? "max_relative"
+                 : metric == sh::ErrorMetric::rms_relative ? "rms_relative"
+                                                           : "max_over_peak") +
+                " over the channels";
+  c["error"] = finite_number(m.error.worst(metric), "chosen error");
+  c["rule"] = "the fewest floats among the candidates meeting the budget; ties to the smaller error";
+  Json rows = Json::array();
+  for (const auto& row : report.rows) rows.push_back(row_summary(row));
+  c["candidates"] = std::move(rows);
+  return c;
+}
+
 }  // namespace
 
 std::string format_representation_json(const RepresentationsReport& report, std::size_t index,
@@ -170,26 +196,20 @@ std::string format_representation_json(const RepresentationsReport& report, std:
     for (const LightRecord& l : report.lights) lights.push_back(light_json(l));
   }
   j["lights"] = std::move(lights);
-  Json err = measurement_json(report);
-  const Json measured = error_json(m.error);
-  for (auto it = measured.begin(); it != measured.end(); ++it) err[it.key()] = it.value();
-  j["error"] = std::move(err);
-  if (budget) {
-    Json c;
-    c["budget"] = finite_number(*budget, "budget");
-    c["metric"] = std::string(sh::error_metric_name(metric)) + ": the largest " +
-                  (metric == sh::ErrorMetric::max_relative   ? "max_relative"
-                   : metric == sh::ErrorMetric::rms_relative ? "rms_relative"
-                                                             : "max_over_peak") +
-                  " over the channels";
-    c["error"] = finite_number(m.error.worst(metric), "chosen error");
-    c["rule"] = "the fewest floats among the candidates meeting the budget; ties to the smaller error";
-    Json rows = Json::array();
-    for (const auto& row : report.rows) rows.push_back(row_summary(row));
-    c["candidates"] = std::move(rows);
-    j["choice"] = std::move(c);
-  }
+  j["error"] = measured_json(report, m);
+  if (budget) j["choice"] = choice_json(report, m, *budget, metric);
   return to_json_text(map_records(std::move(j), report));
+}
+
+Json representation_summary_json(const RepresentationsReport& report, std::size_t index,
+                                 std::optional<double> budget, sh::ErrorMetric metric) {
+  const MeasuredRepresentation& m = report.rows.at(index);
+  Json j;
+  j["name"] = m.name;
+  j["floats"] = m.representation.floats();
+  j["error"] = measured_json(report, m);
+  if (budget) j["choice"] = choice_json(report, m, *budget, metric);
+  return j;
 }
 
 std::string format_representations_json(const RepresentationsReport& report) {

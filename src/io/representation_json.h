@@ -28,6 +28,7 @@ struct RepresentationsReport {
   CoeffDocument map;                         ///< the map's projection (records for outputs)
   std::vector<std::string> warnings;         ///< of reading the map, for the user
   std::vector<LightRecord> lights;       ///< the sources the "+sun" candidates carry
+  std::optional<SunExtractionRecord> sun_extraction;  ///< how they were found (with "+sun")
   int sample_rows = 0;
   std::size_t normals = 0;
   double relative_floor = 0.0;

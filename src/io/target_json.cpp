@@ -11,6 +11,7 @@
 #include "core/version.h"
 #include "io/json_text.h"
 #include "io/records.h"
+#include "io/representation_records.h"
 #include "io/target_lights.h"
 #include "targets/frame.h"
 
@@ -92,7 +93,8 @@ Json light_json(const EngineNumbers& n, const LightRecord& l) {
   return j;
 }
 
-Json provenance(const targets::EngineData& data, const IrradianceDocument& doc) {
+Json provenance(const targets::EngineData& data, const IrradianceDocument& doc,
+                const TargetRepresentation& representation) {
   const targets::TargetInfo& info = targets::target_info(data.target);
   Json j;
   j["format"] = kTargetFormat;
@@ -127,6 +129,10 @@ Json provenance(const targets::EngineData& data, const IrradianceDocument& doc) 
   j["frame"] = frame;
   j["color_space"] = color_space_json(doc.color_space);
   j["window"] = doc.window.name;
+  if (representation.report) {
+    j["representation"] = representation_summary_json(*representation.report, representation.index,
+                                                      representation.budget, representation.metric);
+  }
   if (doc.sun_extraction) {
     Json lights = Json::array();
     const EngineNumbers n(data.target);
@@ -148,7 +154,8 @@ Json provenance(const targets::EngineData& data, const IrradianceDocument& doc) 
 // A complete glTF 2.0 document: the image-based light (EXT_lights_image_based) referenced
 // by the scene, and per extracted light a KHR_lights_punctual directional light on a node
 // of that scene.
-Json gltf_document(const targets::EngineData& data, const IrradianceDocument& doc, const std::string& name) {
+Json gltf_document(const targets::EngineData& data, const IrradianceDocument& doc, const std::string& name,
+                   const TargetRepresentation& representation) {
   Json j;
   j["asset"]["version"] = "2.0";
   j["asset"]["generator"] = std::string("shbake ") + kToolVersion;
@@ -171,7 +178,7 @@ Json gltf_document(const targets::EngineData& data, const IrradianceDocument& do
   light["rotation"] = Json::array({0.0, 0.0, 0.0, 1.0});
   light["irradianceCoefficients"] = rgb_rows(EngineNumbers(data.target), data.coeffs);
   Json extras;
-  extras["shbake"] = provenance(data, doc);
+  extras["shbake"] = provenance(data, doc, representation);
   light["extras"] = std::move(extras);
   j["extensions"]["EXT_lights_image_based"]["lights"] = Json::array({std::move(light)});
   if (!data.lights.empty()) j["extensions"]["KHR_lights_punctual"]["lights"] = gltf_punctual_lights(data, name);
@@ -199,7 +206,7 @@ std::string format_filament(const targets::EngineData& data) {
 }  // namespace
 
 std::string format_target(const targets::EngineData& data, const IrradianceDocument& doc,
-                          const std::string& name) {
+                          const std::string& name, const TargetRepresentation& representation) {
   if (data.coeffs.channels() != 3) {
     throw Error(ErrorKind::internal, "format_target: engine targets hold R, G, B");
   }
@@ -234,14 +241,14 @@ std::string format_target(const targets::EngineData& data, const IrradianceDocum
         root = std::move(group);
       }
       Json user;
-      user["shbake"] = provenance(data, doc);
+      user["shbake"] = provenance(data, doc, representation);
       root["userData"] = std::move(user);
       j["metadata"] = std::move(meta);
       j["object"] = std::move(root);
       break;
     }
     case targets::Target::unity: {
-      j["shbake"] = provenance(data, doc);
+      j["shbake"] = provenance(data, doc, representation);
       Json sh2;
       sh2["layout"] = "sh[rgb, coefficient] stored at rgb * 9 + coefficient";
       Json flat = Json::array();
@@ -260,7 +267,7 @@ std::string format_target(const targets::EngineData& data, const IrradianceDocum
       break;
     }
     case targets::Target::unreal: {
-      j["shbake"] = provenance(data, doc);
+      j["shbake"] = provenance(data, doc, representation);
       Json v;
       v["R"] = channel_array(n, c, 0);
       v["G"] = channel_array(n, c, 1);
@@ -272,7 +279,7 @@ std::string format_target(const targets::EngineData& data, const IrradianceDocum
       break;
     }
     case targets::Target::godot: {
-      j["shbake"] = provenance(data, doc);
+      j["shbake"] = provenance(data, doc, representation);
       Json colors = Json::array();
       for (int i = 0; i < c.size(); ++i) {
         colors.push_back(Json::array({n.coefficient(c, i, 0), n.coefficient(c, i, 1), n.coefficient(c, i, 2), 1.0}));
@@ -282,15 +289,15 @@ std::string format_target(const targets::EngineData& data, const IrradianceDocum
       break;
     }
     case targets::Target::babylon:
-      j["shbake"] = provenance(data, doc);
+      j["shbake"] = provenance(data, doc, representation);
       j["sphericalHarmonics"] = rgb_rows(n, c);
       if (!data.lights.empty()) j["lights"] = babylon_lights(data, name);
       break;
     case targets::Target::gltf:
-      j = gltf_document(data, doc, name);
+      j = gltf_document(data, doc, name, representation);
       break;
     case targets::Target::directx: {
-      j["shbake"] = provenance(data, doc);
+      j["shbake"] = provenance(data, doc, representation);
       j["order"] = c.lmax() + 1;
       j["R"] = channel_array(n, c, 0);
       j["G"] = channel_array(n, c, 1);

@@ -371,6 +371,58 @@ void real_map_pair_beats_sh(const Engine& e, const std::string& name) {
   CHECK(rms_sh >= 5 * rms_pair);
 }
 
+// An irradiance representation written for an engine (--representation NAME --target):
+// the engine's sky plus lights against the representation's own E(n), from the file
+// --native-output writes (its E_lm and lights, evaluated here), within the engine's
+// arithmetic (as above) and 1e-12 of E (the frame change and round-trip decimals).
+void engine_reproduces_representation(const Engine& e, const std::string& name) {
+  t::TempDir dir;
+  constexpr int w = 512, h = 256;
+  const std::string map = dir.file("sun.exr");
+  t::write_image(map, w, h, t::render_latlong(w, h, [](Vec3 d) { return in_sun(d) ? kSunRadiance : smooth_sky(d); }));
+  const std::string file = dir.file("target.out"), native = dir.file("representation.json");
+  const t::RunResult r = t::run_shbake({"irradiance", map, "--representation", name, "--target",
+                                        std::string(shbake::targets::target_info(e.target).name), "-o", file,
+                                        "--native-output", native});
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const json rep = json::parse(t::read_bytes(native));
+  shbake::sh::ShCoeffs coeffs(rep["lmax"].get<int>(), 3);
+  for (int i = 0; i < coeffs.size(); ++i) {
+    for (int c = 0; c < 3; ++c) coeffs(i, c) = rep["coefficients"][static_cast<std::size_t>(i)][c].get<double>();
+  }
+  const auto own = [&](Vec3 d) {
+    const auto sh = shbake::sh::evaluate(coeffs, d);
+    Rgb out{sh[0], sh[1], sh[2]};
+    for (const auto& l : rep["lights"]) {
+      const Vec3 to{l["direction"][0].get<double>(), l["direction"][1].get<double>(), l["direction"][2].get<double>()};
+      for (int c = 0; c < 3; ++c) out[c] += l["irradiance"][c].get<double>() * std::max(0.0, dot(d, to));
+    }
+    return out;
+  };
+  double brightest_light = 0;
+  for (const auto& l : rep["lights"]) {
+    for (int c = 0; c < 3; ++c) brightest_light = std::max(brightest_light, l["irradiance"][c].get<double>());
+  }
+  const auto normals = engine_normals(31);
+  const auto s = shade(e, file, normals, dir.path().string());
+  if (!s) return;
+  const FileTerms terms = file_terms(e.target, t::read_bytes(file));
+  for (std::size_t k = 0; k < normals.size(); ++k) {
+    const Rgb ref = own(t::engine_to_base(e.target, normals[k]));
+    const Rgb m = term_magnitude(terms, normals[k]);
+    for (int c = 0; c < 3; ++c) {
+      const double sky = kPi * s->sky[k][c], lit = kPi * s->lights[k][c];
+      const double tol = e.sky_rel * m[c] + e.light_rel * lit + e.light_floor * brightest_light + 1e-12 * std::fabs(ref[c]);
+      if (!(std::fabs(sky + lit - ref[c]) <= tol)) {
+        FAIL(e.name << " " << name << " channel " << c << " at engine normal (" << normals[k].x << ", " << normals[k].y
+                    << ", " << normals[k].z << "): engine " << sky << " + " << lit << ", representation " << ref[c]
+                    << ", tolerance " << tol);
+      }
+    }
+  }
+}
+
 }  // namespace
 
 TEST_CASE("engine three.js: SH plus DirectionalLight equal the map's irradiance", "[engines][sun]") {
@@ -398,4 +450,14 @@ TEST_CASE("engine glTF: on park.hdr and sunrise.hdr the sun makes the SH >= 5x c
 }
 TEST_CASE("engine Filament: on park.hdr and sunrise.hdr the sun makes the SH >= 5x closer", "[engines][sun][hdri]") {
   for (const char* m : {"park.hdr", "sunrise.hdr"}) real_map_pair_beats_sh(kFilament, m);
+}
+
+TEST_CASE("engines: the lN representations (l1, l2+nonneg, l1+sun, l2+sun+hann) give the representation's irradiance",
+          "[engines][representation]") {
+  for (const Engine& e : {kThree, kBabylon, kGltf, kFilament}) {
+    for (const char* name : {"l1", "l2+nonneg", "l1+sun", "l2+sun+hann"}) {
+      INFO(e.name << " " << name);
+      engine_reproduces_representation(e, name);
+    }
+  }
 }

@@ -202,3 +202,140 @@ TEST_CASE("irradiance --representation writes one representation and its shader,
     CHECK_FALSE(std::filesystem::exists(dir.file("a.json")));
   }
 }
+
+namespace {
+
+// Unity's SphericalHarmonicsL2 numbers of a target file (channel-major, 27).
+std::vector<double> unity_numbers(const std::string& path) {
+  return json::parse(t::read_bytes(path))["SphericalHarmonicsL2"]["coefficients"].get<std::vector<double>>();
+}
+
+}  // namespace
+
+TEST_CASE("irradiance --representation lN --target writes the engine's numbers of that representation",
+          "[cli][representation][targets]") {
+  t::TempDir dir;
+  const std::string map = dir.file("sky.exr");
+  t::write_image(map, kW, kH, sky_with_sun());
+
+  // l2 through the representation path gives the plain bake's engine numbers: two paths to
+  // the same L_lm (the representation's E_lm = A_l L_lm divided back by A_l, then the frame
+  // change, which sums up to five terms of a band): within 1e-15 of the largest number.
+  const std::string plain = dir.file("plain.json"), rep = dir.file("rep.json"), native = dir.file("l2.json");
+  REQUIRE(t::run_shbake({"irradiance", map, "--target", "unity", "-o", plain}).exit_code == 0);
+  const t::RunResult r =
+      t::run_shbake({"irradiance", map, "--representation", "l2", "--target", "unity", "-o", rep, "--native-output", native});
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const std::string text = t::read_bytes(rep);
+  SHBAKE_CHECK_SCHEMA(text, "irradiance-targets.schema.json");
+  const auto a = unity_numbers(plain), b = unity_numbers(rep);
+  REQUIRE(a.size() == 27u);
+  REQUIRE(b.size() == 27u);
+  double largest = 0;
+  for (const double v : a) largest = std::max(largest, std::fabs(v));
+  const double tol = 1e-15 * largest;
+  for (std::size_t i = 0; i < a.size(); ++i) CHECK(std::fabs(a[i] - b[i]) <= tol);
+  const json prov = json::parse(text)["shbake"];
+  CHECK(prov["representation"]["name"] == "l2");
+  CHECK(prov["representation"]["floats"] == 27);
+  CHECK(prov["representation"]["error"] == json::parse(t::read_bytes(native))["error"]);
+  CHECK(prov.count("lights") == 0);
+
+  // l1 in a nine-coefficient format: band 2 is zero, bands 0 and 1 those of l2.
+  const std::string l1 = dir.file("l1.json");
+  REQUIRE(t::run_shbake({"irradiance", map, "--representation", "l1", "--target", "unity", "-o", l1}).exit_code == 0);
+  const auto c = unity_numbers(l1);
+  for (int ch = 0; ch < 3; ++ch) {
+    for (int i = 0; i < 9; ++i) {
+      const double v = c[static_cast<std::size_t>(ch * 9 + i)], full = b[static_cast<std::size_t>(ch * 9 + i)];
+      if (i < 4) CHECK(std::fabs(v - full) <= tol);
+      if (i >= 4) CHECK(v == 0.0);
+    }
+  }
+
+  // With a sun: the target's own light form and the extraction record.
+  const std::string sun = dir.file("sun.json");
+  REQUIRE(t::run_shbake({"irradiance", map, "--representation", "l2+sun", "--target", "unity", "-o", sun}).exit_code == 0);
+  const json s = json::parse(t::read_bytes(sun));
+  SHBAKE_CHECK_SCHEMA(t::read_bytes(sun), "irradiance-targets.schema.json");
+  CHECK(s["lights"].size() == 1u);
+  CHECK(s["shbake"]["lights"].size() == 1u);
+  CHECK(s["shbake"]["representation"]["name"] == "l2+sun");
+}
+
+TEST_CASE("irradiance --max-irradiance-error --target chooses among the lN forms the target holds",
+          "[cli][representation][targets]") {
+  t::TempDir dir;
+  const std::string map = dir.file("sky.exr");
+  t::write_image(map, kW, kH, sky_with_sun());
+  const std::string table = dir.file("table.json");
+  REQUIRE(t::run_shbake({"irradiance", map, "-o", table, "--representations"}).exit_code == 0);
+  const json rows = json::parse(t::read_bytes(table))["representations"];
+  const double budget = 0.1;
+  int fewest = 1 << 30, fewest_any = 1 << 30;
+  for (const auto& row : rows) {
+    const std::string name = row["name"];
+    const bool sh_form = name.size() >= 2 && name[0] == 'l' && name[1] >= '0' && name[1] <= '2' &&
+                         (name.size() == 2 || name[2] == '+');
+    if (row["max_over_peak"].get<double>() > budget) continue;
+    fewest_any = std::min(fewest_any, row["floats"].get<int>());
+    if (sh_form) fewest = std::min(fewest, row["floats"].get<int>());
+  }
+  REQUIRE(fewest < (1 << 30));
+
+  const std::string out = dir.file("sky.{target}.json");
+  const t::RunResult r = t::run_shbake({"irradiance", map, "--max-irradiance-error", "0.1", "--target", "three,babylon",
+                                        "-o", out, "--shader", "glsl"});
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  for (const char* target : {"three", "babylon"}) {
+    INFO(target);
+    const std::string path = dir.file(std::string("sky.") + target + ".json");
+    const std::string text = t::read_bytes(path);
+    SHBAKE_CHECK_SCHEMA(text, "irradiance-targets.schema.json");
+    const json j = json::parse(text);
+    const json& prov = std::string(target) == "three" ? j["object"]["userData"]["shbake"] : j["shbake"];
+    CHECK(prov["representation"]["floats"].get<int>() == fewest);
+    CHECK(prov["representation"]["choice"]["budget"].get<double>() == budget);
+    CHECK(prov["representation"]["choice"]["error"].get<double>() <= budget);
+    CHECK(std::filesystem::exists(dir.file(std::string("sky.") + target + ".glsl")));
+  }
+  INFO("cheapest over every representation: " << fewest_any << " floats, over the lN forms: " << fewest);
+  CHECK(r.err.find("candidates: the ") != std::string::npos);
+}
+
+TEST_CASE("irradiance representations with --target: forms no engine holds and bad mixes are usage errors",
+          "[cli][representation][targets]") {
+  t::TempDir dir;
+  const std::string map = dir.file("sky.exr");
+  t::write_image(map, kW, kH, sky_with_sun());
+  const std::string out = dir.file("a.json");
+  const std::vector<std::vector<std::string>> usage = {
+      {"irradiance", map, "--representation", "l1-hazel", "--target", "three", "-o", out},
+      {"irradiance", map, "--representation", "zh3", "--target", "unity", "-o", out},
+      {"irradiance", map, "--representation", "ambient-cube", "--target", "godot", "-o", out},
+      {"irradiance", map, "--representation", "l3", "--target", "babylon", "-o", out},
+      {"irradiance", map, "--representation", "l2", "--target", "native", "--divide-by-pi", "-o", out},
+      {"irradiance", map, "--representation", "l2", "--native-output", dir.file("b.json"), "-o", out},
+      {"irradiance", map, "--representation", "l2", "--target", "three", "--axes", "-x,-y,z", "-o", out},
+      {"irradiance", map, "--representation", "l2", "--target", "three,unity", "-o", out},
+  };
+  for (const auto& args : usage) {
+    INFO(args[3] << " " << args[4] << " " << args[5] << " " << args[6]);
+    const t::RunResult bad = t::run_shbake(args);
+    CHECK(bad.exit_code == static_cast<int>(ExitCode::usage));
+    CHECK_FALSE(std::filesystem::exists(out));
+  }
+  const t::RunResult hazel = t::run_shbake(usage.front());
+  CHECK(hazel.err.find("no engine format") != std::string::npos);
+  // directx holds more bands and l0 as two (its format starts at lmax 1); --divide-by-pi is its own.
+  const t::RunResult dx = t::run_shbake({"irradiance", map, "--representation", "l0", "--target", "directx",
+                                         "--divide-by-pi", "-o", out});
+  INFO(dx.err);
+  REQUIRE(dx.exit_code == 0);
+  const json d = json::parse(t::read_bytes(out));
+  CHECK(d["order"] == 2);
+  CHECK(d["shbake"]["kind"] == "irradiance_over_pi");
+  for (int i = 1; i < 4; ++i) CHECK(d["R"][i].get<double>() == 0.0);
+}
