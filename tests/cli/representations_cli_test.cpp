@@ -151,6 +151,17 @@ TEST_CASE("irradiance --max-irradiance-error picks and records the cheapest repr
   const double bound = f["error"]["reference"]["bound_relative"];
   INFO(chosen << ": recorded " << recorded << ", brute force " << worst << ", bound " << bound);
   CHECK(std::fabs(recorded - worst) <= 2 * bound * (1 + worst) + 1e-9);
+  // The budget's own figure, max |E - E_ref| / peak (a floor of 1 x peak makes every
+  // denominator the peak), to the same bound.
+  const double over_peak = t::max_relative_irradiance_error(texels, samples.dirs, [&](Vec3 n) {
+    std::array<double, 3> e{};
+    shbake::sh::evaluate(rep, n, e);
+    return e;
+  }, 1.0);
+  const double chosen_error = f["choice"]["error"];
+  INFO("max over peak: recorded " << chosen_error << ", brute force " << over_peak);
+  CHECK(over_peak <= budget * (1 + 2 * bound) + 1e-9);
+  CHECK(std::fabs(chosen_error - over_peak) <= 2 * bound * (1 + over_peak) + 1e-9);
 }
 
 TEST_CASE("irradiance --max-irradiance-error exits 5 naming the best error when no representation meets it",
