@@ -1,11 +1,15 @@
-# Benchmarks: built with the project, run by hand (never by ctest); see docs/performance.md.
-# Their shared helpers are compiled once, into bench_common.
-add_library(bench_common STATIC bench_util.cpp map_files.cpp plot_png.cpp)
+# Benchmarks: run by hand (never by ctest); see docs/performance.md. They are not part of
+# the default build (the README's test command does not wait for them): build one with
+# --target bench_NAME, or all with --target benches (.ci/run does, so they keep building
+# with warnings as errors). Their shared helpers are compiled once, into bench_common.
+add_custom_target(benches)
+add_library(bench_common STATIC EXCLUDE_FROM_ALL bench_util.cpp map_files.cpp plot_png.cpp)
 target_include_directories(bench_common PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(bench_common PUBLIC shbake_core shbake_fp PRIVATE shbake_test_warnings PkgConfig::OIIO)
 
 function(shbake_bench name)
-  add_executable(${name} ${ARGN})
+  add_executable(${name} EXCLUDE_FROM_ALL ${ARGN})
+  add_dependencies(benches ${name})
   target_link_libraries(${name} PRIVATE bench_common shbake_test_warnings)
 endfunction()
 
