@@ -6,7 +6,7 @@
 //     the top) for both sides to read;
 //   bench_ducc project FILE W H LMAX THREADS AXES REPEATS OUT
 //     reads FILE into memory, then times the separable integrator that project_map uses
-//     (bake/projection_method.h) on it, strips of 64 rows, in the frame AXES ("z,x,y" is
+//     (envmap/projection_method.h) on it, strips of 64 rows, in the frame AXES ("z,x,y" is
 //     the grid frame, which ducc0 computes; "x,y,z" the default, with its rotation): the
 //     projection without decoding. Writes the coefficients to OUT (raw float64, the
 //     ShCoeffs layout: index-major, R, G, B) and prints one line
@@ -30,7 +30,7 @@
 #include <string>
 #include <vector>
 
-#include "bake/projection_method.h"
+#include "envmap/projection_method.h"
 #include "bench_util.h"
 #include "core/axes.h"
 #include "core/parallel.h"
@@ -103,7 +103,7 @@ int project(const std::string& path, int w, int h, int lmax, int threads, const 
   double seconds = 1e300, cpu = 0.0;
   for (int r = 0; r < repeats; ++r) {
     const double t0 = bench::now_seconds(), c0 = bench::cpu_seconds();
-    const auto integrator = bake::make_integrator(bake::ProjectionMethod::separable, layout, options);
+    const auto integrator = envmap::make_integrator(envmap::ProjectionMethod::separable, layout, options);
     const std::size_t row = std::size_t{3} * static_cast<std::size_t>(w);
     for (int y0 = 0; y0 < h; y0 += 64) {
       const int rows = std::min(64, h - y0);

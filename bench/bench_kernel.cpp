@@ -14,7 +14,7 @@
 //     envmap/latlong_rows.h), the whole buffer given as one strip.
 //   * row kernel build X (direct): the baseline, AVX2 and default builds of the row
 //     kernel's unit loop at lmax 4, called row by row on one thread (no Projector).
-//   * per-texel lmax 0..4: the same projector forced to ProjectKernel::per_texel (the old
+//   * per-texel lmax 0..4: the same projector forced to ProjectionMethod::per_texel (the old
 //     general path, the reference), timed once.
 // GB/s counts the buffer's bytes (12 per texel). CPU/wall is the process CPU time over the
 // wall time of the fastest run (see timed()). "max error" is
@@ -195,12 +195,12 @@ void make_map(int w, int h, Pages pages, RgbLayout layout, MapBuffer& buf) {
 }
 
 sh::ShCoeffs project(std::span<const float> rgb, RgbLayout texels, int w, int h, int lmax,
-                     int threads, envmap::ProjectKernel kernel, std::string* name = nullptr) {
+                     int threads, envmap::ProjectionMethod method, std::string* name = nullptr) {
   const envmap::LatLongLayout layout(w, h);
   envmap::ProjectOptions opt;
   opt.lmax = lmax;
   opt.exec = Exec{threads};
-  opt.kernel = kernel;
+  opt.method = method;
   envmap::Projector p(layout, opt);
   p.add_rows(0, h, rgb, texels);
   if (name != nullptr) *name = p.kernel_name();
@@ -300,7 +300,7 @@ int main(int argc, char** argv) {
     std::vector<Timing> reference_time;
     for (int lmax = 0; lmax <= envmap::kMaxRowKernelLmax; ++lmax) {
       reference_time.push_back(timed(1, [&] {
-        reference.push_back(project(rgb, layout, w, h, lmax, all, envmap::ProjectKernel::per_texel));
+        reference.push_back(project(rgb, layout, w, h, lmax, all, envmap::ProjectionMethod::per_texel));
       }));
     }
     for (int threads : thread_counts) {
@@ -323,7 +323,7 @@ int main(int argc, char** argv) {
         for (int lmax = 0; lmax < kernels; ++lmax) {
           const auto l = static_cast<std::size_t>(lmax);
           keep(kernel_time[l], timed(1, [&] {
-            result[l] = project(rgb, layout, w, h, lmax, threads, envmap::ProjectKernel::automatic, &name);
+            result[l] = project(rgb, layout, w, h, lmax, threads, envmap::ProjectionMethod::automatic, &name);
           }));
         }
       }

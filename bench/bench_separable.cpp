@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Separable lat-long projection against the per-texel projection, in the same run, on a
 // synthetic 4096 x 2048 map, through the integrators project_map uses
-// (bake/projection_method.h) in the default frame (--axes x,y,z): the separable time
+// (envmap/projection_method.h) in the default frame (--axes x,y,z): the separable time
 // includes its rotation from the grid frame.
 //
 // Columns: wall time of each method, speed-up, the relative difference
@@ -11,7 +11,7 @@
 // coefficient is non-zero.
 //
 // The crossover table (--crossover) times both methods from lmax 0 on a 2048 x 1024 map:
-// the lowest lmax from which separable is faster is bake::kSeparableMinLmax.
+// the lowest lmax from which separable is faster is envmap::kSeparableMinLmax.
 //
 // Usage: bench_separable [--markdown] [--quick] [--crossover] [--threads N]
 //   --quick  1024 x 512 instead of 4096 x 2048
@@ -23,7 +23,7 @@
 #include <string>
 #include <vector>
 
-#include "bake/projection_method.h"
+#include "envmap/projection_method.h"
 #include "bench_util.h"
 #include "envmap/latlong.h"
 
@@ -33,13 +33,13 @@ using bench::sci;
 
 namespace {
 
-sh::ShCoeffs run(bake::ProjectionMethod method, int w, int h, int lmax, int threads,
+sh::ShCoeffs run(envmap::ProjectionMethod method, int w, int h, int lmax, int threads,
                  const std::vector<float>& rgb) {
   const envmap::LatLongLayout layout(w, h);
   envmap::ProjectOptions options;
   options.lmax = lmax;
   options.exec = Exec{threads};
-  const auto integrator = bake::make_integrator(method, layout, options);
+  const auto integrator = envmap::make_integrator(method, layout, options);
   const int strip = 64;
   for (int y0 = 0; y0 < h; y0 += strip) {
     const int rows = std::min(strip, h - y0);
@@ -71,7 +71,7 @@ int main(int argc, char** argv) {
     if (std::strcmp(argv[i], "--threads") == 0 && i + 1 < argc) threads = std::atoi(argv[++i]);
   }
   const int resolved = resolve_threads(Exec{threads});
-  using bake::ProjectionMethod;
+  using envmap::ProjectionMethod;
 
   if (crossover) {
     const int w = 2048, h = 1024;

@@ -83,7 +83,7 @@ StageRun run_stage(const Decoded& d, int lmax, const envmap::QualityOptions& qua
     const std::size_t base = heap_now();
     reset_heap_peak();
     const double t0 = now_seconds();
-    bake::QualityIntegrator p(bake::ProjectionMethod::automatic, *d.layout, opt, quality, "map");
+    bake::QualityIntegrator p(envmap::ProjectionMethod::automatic, *d.layout, opt, quality, "map");
     for (int y0 = 0; y0 < h; y0 += kStripRows) {
       const int rows = std::min(kStripRows, h - y0);
       p.add_rows(y0, rows, std::span<const float>(d.rgb).subspan(static_cast<std::size_t>(y0) * w * 3,

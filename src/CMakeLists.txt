@@ -85,6 +85,7 @@ shbake_math_part(envmap
   envmap/direction_grid.cpp
   envmap/probe.cpp
   envmap/project.cpp
+  envmap/projection_method.cpp
   envmap/downsample.cpp
   envmap/project_reduced.cpp
   envmap/quality.cpp
@@ -177,7 +178,6 @@ add_library(shbake_bake STATIC
   bake/brdf_texture.cpp
   bake/project_map.cpp
   bake/quality_projection.cpp
-  bake/projection_method.cpp
   bake/strip_queue.cpp
   bake/rotate_coeffs.cpp
   bake/rotation_table.cpp

@@ -79,7 +79,7 @@ set(SHBAKE_TEST_SOURCES
   unit/bake/sun_test.cpp
   unit/bake/representations_test.cpp
   unit/bake/project_map_test.cpp
-  unit/bake/projection_method_test.cpp
+  unit/envmap/projection_method_test.cpp
   unit/bake/strip_queue_test.cpp
   unit/bake/quality_projection_test.cpp
   unit/io/coeff_json_test.cpp
@@ -163,7 +163,7 @@ set(SHBAKE_THREAD_TEST_SOURCES
   unit/envmap/irradiance_reference_test.cpp
   unit/bake/verify_test.cpp
   unit/bake/project_map_test.cpp
-  unit/bake/projection_method_test.cpp
+  unit/envmap/projection_method_test.cpp
   unit/bake/strip_queue_test.cpp
   unit/brdf/sh_texture_test.cpp
   cli/project_cli_test.cpp

@@ -209,8 +209,8 @@ ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& ba
   const std::vector<std::string>& files = m.files;
   const io::ImageHeader& h = m.readers.front()->header();
   const ChosenLayout& chosen = m.chosen;
-  // The method (resolve_projection_method, with its errors) and the quality's grid
-  // (bake/quality_projection.h): reference is make_integrator's integrator unchanged.
+  // The method (envmap::resolve_projection_method, with its errors) and the quality's grid
+  // (bake/quality_projection.h): reference is envmap::make_integrator's integrator unchanged.
   const auto integrator = std::make_unique<QualityIntegrator>(pipeline.method, *chosen.layout,
                                                               options, input.quality, files.front());
   // The SHA-256 of every file only reads the files: with threads to spare it runs beside

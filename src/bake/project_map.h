@@ -5,14 +5,14 @@
 //      previous strip when --threads allows, bake/strip_queue.h),
 //   2. condition: texel policy and colour conversion (io/color.h),
 //   3. observe (the caller's StripObserver),
-//   4. integrate (bake/projection_method.h: per-texel, row kernel or separable; at a
+//   4. integrate (envmap/projection_method.h: per-texel, row kernel or separable; at a
 //      reduced quality, with a reduced grid beside it for the degrees above
 //      envmap::kExactLmax, bake/quality_projection.h),
 // then the coefficients and every record. Stages 2-4 run on the calling thread in strip
 // order, so the result is identical whether or not decoding overlaps. A stage that changes
 // the texels' layout (such as resampling to a lower resolution) belongs between 3 and 4: it
 // takes conditioned strips and feeds strips of its own layout to an integrator made for
-// that layout (make_integrator).
+// that layout (envmap::make_integrator).
 //
 // Texel layout within a strip (core/rgb_layout.h): the integrator's strip_layout(), planar
 // rows for the row kernel (it reads them about a third faster), else interleaved; with
@@ -32,7 +32,7 @@
 #include <vector>
 
 #include "bake/layout_choice.h"
-#include "bake/projection_method.h"
+#include "envmap/projection_method.h"
 #include "core/parallel.h"
 #include "core/rgb_layout.h"
 #include "core/rotation.h"
@@ -83,9 +83,9 @@ using StripObserver =
 using AnyLayoutObserver = std::function<void(const envmap::Layout& layout, int y0, int rows,
                                              std::span<const float> rgb, RgbLayout texels)>;
 
-/// How project_map integrates (see bake/projection_method.h).
+/// How project_map integrates (see envmap/projection_method.h).
 struct PipelineOptions {
-  ProjectionMethod method = ProjectionMethod::automatic;
+  envmap::ProjectionMethod method = envmap::ProjectionMethod::automatic;
   /// Sees every strip as `observer` does (after it), in the strips' own layout.
   AnyLayoutObserver any_layout_observer;
 };
@@ -101,7 +101,7 @@ struct PipelineOptions {
 /// options.rotation, in order, and recorded in the document's frame and `rotations`
 /// (as is a non-identity options.rotation, as a matrix: step). `observer`, if set, sees
 /// each strip (in working-space values, after the texel policy) before it is projected.
-/// `pipeline.method` chooses the integration (resolve_projection_method, with its errors,
+/// `pipeline.method` chooses the integration (envmap::resolve_projection_method, with its errors,
 /// raised once the layout is known and before any pixel is read); the method used is
 /// recorded in the document's projection record.
 ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& options,

@@ -8,12 +8,12 @@
 
 namespace shbake::bake {
 
-QualityIntegrator::QualityIntegrator(ProjectionMethod requested, const envmap::Layout& layout,
+QualityIntegrator::QualityIntegrator(envmap::ProjectionMethod requested, const envmap::Layout& layout,
                                      const envmap::ProjectOptions& options,
                                      const envmap::QualityOptions& quality, const std::string& file)
     : layout_(layout), options_(options), quality_(quality) {
   // Validates the request at the whole lmax (and the lmax range) before anything is built.
-  const ProjectionMethod method = resolve_projection_method(requested, layout, options, file);
+  const envmap::ProjectionMethod method = envmap::resolve_projection_method(requested, layout, options, file);
   try {
     envmap::check_grid_cap(quality, options.lmax);
   } catch (const Error& e) {
@@ -21,7 +21,7 @@ QualityIntegrator::QualityIntegrator(ProjectionMethod requested, const envmap::L
   }
   const int rows = envmap::reduced_rows(layout, options.lmax, quality);
   if (rows == 0) {
-    exact_ = make_integrator(method, layout, options);
+    exact_ = envmap::make_integrator(method, layout, options);
     return;
   }
   if (options.lmax > sh::kMaxLmax) {  // as envmap::Projector would for the whole lmax
@@ -30,10 +30,10 @@ QualityIntegrator::QualityIntegrator(ProjectionMethod requested, const envmap::L
   }
   envmap::ProjectOptions low = options;
   low.lmax = envmap::kExactLmax;
-  const ProjectionMethod low_method = requested == ProjectionMethod::automatic
-                                          ? resolve_projection_method(requested, layout, low, file)
+  const envmap::ProjectionMethod low_method = requested == envmap::ProjectionMethod::automatic
+                                          ? envmap::resolve_projection_method(requested, layout, low, file)
                                           : method;
-  exact_ = make_integrator(low_method, layout, low);
+  exact_ = envmap::make_integrator(low_method, layout, low);
   reduced_.emplace(layout, rows, options.exec);
 }
 
@@ -56,7 +56,7 @@ sh::ShCoeffs QualityIntegrator::result() const {
 }
 
 void QualityIntegrator::record(io::ProjectionRecord& record) const {
-  record.method = std::string(projection_method_name(method()));
+  record.method = std::string(envmap::projection_method_name(method()));
   record.quality = std::string(envmap::quality_name(envmap::resolve_quality(quality_.quality, layout_, options_.lmax)));
   record.grid = reduced_ ? "latlong" : "source";
   record.grid_width = reduced_ ? reduced_->width() : layout_.width();

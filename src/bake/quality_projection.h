@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
 // The integration stage of bake::project_map at a quality setting (envmap/quality.h), as a
-// bake::MapIntegrator:
+// envmap::Integrator:
 //
 //  * no reduced grid (reference, lmax <= envmap::kExactLmax, or a map with too few texels
-//    for its grid: envmap::reduced_rows == 0): exactly make_integrator(method, layout,
-//    options) with the method resolve_projection_method gives for the whole lmax. Nothing
+//    for its grid: envmap::reduced_rows == 0): exactly envmap::make_integrator(method, layout,
+//    options) with the method envmap::resolve_projection_method gives for the whole lmax. Nothing
 //    else runs, so the coefficients are those of that integrator, byte for byte;
 //  * a reduced grid: two consumers of the same strips.
 //      - degrees l <= kExactLmax: main's exact integrator at lmax kExactLmax, with the method
@@ -17,7 +17,7 @@
 //    centroids, not texels at cell centres), so it runs beside the exact integrator rather
 //    than between conditioning and integration.
 //
-// The --method validation is that of resolve_projection_method at the requested lmax,
+// The --method validation is that of envmap::resolve_projection_method at the requested lmax,
 // whatever the quality (so --method row-kernel above lmax 4 is refused at every quality).
 // Rotations: the exact part reaches the frame by its own method (method(),
 // rotation_method()); the reduced part always by rotating the cell points' directions.
@@ -30,7 +30,7 @@
 #include <span>
 #include <string>
 
-#include "bake/projection_method.h"
+#include "envmap/projection_method.h"
 #include "envmap/downsample.h"
 #include "envmap/project.h"
 #include "envmap/quality.h"
@@ -39,11 +39,11 @@
 
 namespace shbake::bake {
 
-class QualityIntegrator final : public MapIntegrator {
+class QualityIntegrator final : public envmap::Integrator {
  public:
   /// `layout` must outlive the integrator; `file` names the map in errors. Throws as
-  /// resolve_projection_method and make_integrator do.
-  QualityIntegrator(ProjectionMethod requested, const envmap::Layout& layout,
+  /// envmap::resolve_projection_method and envmap::make_integrator do.
+  QualityIntegrator(envmap::ProjectionMethod requested, const envmap::Layout& layout,
                     const envmap::ProjectOptions& options, const envmap::QualityOptions& quality,
                     const std::string& file);
 
@@ -58,7 +58,7 @@ class QualityIntegrator final : public MapIntegrator {
   std::int64_t texel_count() const override { return exact_->texel_count(); }
   double solid_angle_sum() const override { return exact_->solid_angle_sum(); }
   /// The method of the exact part (every degree without a reduced grid).
-  ProjectionMethod method() const noexcept override { return exact_->method(); }
+  envmap::ProjectionMethod method() const noexcept override { return exact_->method(); }
   std::string rotation_method() const override { return exact_->rotation_method(); }
 
   /// Whether degrees above kExactLmax go through the reduced grid.
@@ -71,7 +71,7 @@ class QualityIntegrator final : public MapIntegrator {
   const envmap::Layout& layout_;
   envmap::ProjectOptions options_;
   envmap::QualityOptions quality_;
-  std::unique_ptr<MapIntegrator> exact_;       // every degree, or degrees <= kExactLmax
+  std::unique_ptr<envmap::Integrator> exact_;       // every degree, or degrees <= kExactLmax
   std::optional<envmap::Downsampler> reduced_;  // the degrees above kExactLmax
 };
 

@@ -13,7 +13,7 @@
 //   C_l,-m = sqrt(2) sum_y dOmega_y P̄_lm Im F_m(y),  F_m(y) = sum_x L_x e^{i m phi_x}.
 // The result equals the per-texel projection with axes "z,x,y" up to rounding
 // (tests/unit/envmap/latlong_transform_test.cpp); any other frame follows by an SH
-// rotation (bake/projection_method.h). See the separable transforms of SHTOOLS [1] and
+// rotation (envmap/projection_method.h). See the separable transforms of SHTOOLS [1] and
 // the ring-based transforms of libsharp/ducc0 [2] and SHTns [3].
 //
 // Steps:

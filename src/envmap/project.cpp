@@ -24,6 +24,16 @@ struct Projector::Lane {
   double solid_angle = 0.0;
 };
 
+std::string_view projection_method_name(ProjectionMethod method) noexcept {
+  switch (method) {
+    case ProjectionMethod::automatic: return "auto";
+    case ProjectionMethod::per_texel: return "per-texel";
+    case ProjectionMethod::separable: return "separable";
+    case ProjectionMethod::row_kernel: return "row-kernel";
+  }
+  return "auto";
+}
+
 int Projector::lane_count(int lmax) noexcept {
   const auto n = static_cast<std::size_t>(sh::num_coeffs(std::max(lmax, 0)));
   // Each lane holds an accumulator and, while it runs, a row partial: 2 * 3 doubles per coeff.
@@ -39,8 +49,8 @@ Projector::Projector(const Layout& layout, const ProjectOptions& options)
   const auto n = static_cast<std::size_t>(basis_.size()) * 3;
   for (int k = 0; k < lane_count_; ++k) lanes_[static_cast<std::size_t>(k)].acc.assign(n, 0.0);
   const auto* latlong = dynamic_cast<const LatLongLayout*>(&layout);
-  if (latlong != nullptr && options.kernel == ProjectKernel::automatic &&
-      options.lmax <= kMaxRowKernelLmax) {
+  const bool row_kernel = options.method == ProjectionMethod::automatic || options.method == ProjectionMethod::row_kernel;
+  if (latlong != nullptr && row_kernel && options.lmax <= kMaxRowKernelLmax) {
     Mat3 frame = axes_matrix(options.axes);
     if (rotate_) frame = options.rotation * frame;
     row_kernel_ = std::make_unique<LatLongRowKernel>(latlong->width(), latlong->height(),

@@ -18,7 +18,7 @@
 // Kernels: for a LatLongLayout at lmax <= 4 each row is projected by the exact separable
 // kernel of envmap/latlong_rows.h (same lanes and row order; the frame change is applied
 // once to the sum), which agrees with the per-texel sum to rounding; every other layout or
-// lmax, or ProjectKernel::per_texel, evaluates the basis at every texel (the reference).
+// lmax, or ProjectionMethod::per_texel, evaluates the basis at every texel (the reference).
 // Either path takes strips in either texel layout (core/rgb_layout.h) with the same result;
 // the row kernel reads planar rows fastest (preferred_layout()).
 #pragma once
@@ -27,6 +27,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <string_view>
 
 #include "core/axes.h"
 #include "core/mat3.h"
@@ -40,17 +41,21 @@ namespace shbake::envmap {
 
 class LatLongRowKernel;
 
-enum class ProjectKernel {
-  automatic,  ///< the fastest exact kernel for the layout and lmax (see above)
-  per_texel,  ///< always the per-texel reference path
-};
+/// How a map is integrated (envmap/projection_method.h describes each): the one list the
+/// command line, the outputs and every integrator use. The Projector below implements
+/// per_texel and row_kernel; automatic and row_kernel give it the row kernel where it
+/// applies (a lat-long layout, lmax <= kMaxRowKernelLmax), per_texel and separable never.
+enum class ProjectionMethod { automatic, per_texel, separable, row_kernel };
+
+/// "auto", "per-texel", "separable" or "row-kernel", as on the command line and in outputs.
+std::string_view projection_method_name(ProjectionMethod method) noexcept;
 
 struct ProjectOptions {
   int lmax = 2;
   Axes axes;  ///< directions are re-expressed by this before the basis is evaluated
   Mat3 rotation;  ///< then by this orthogonal matrix (w' = rotation w)
   Exec exec;
-  ProjectKernel kernel = ProjectKernel::automatic;
+  ProjectionMethod method = ProjectionMethod::automatic;
 };
 
 class Projector {

@@ -10,7 +10,7 @@
 #include <cmath>
 #include <filesystem>
 
-#include "bake/projection_method.h"
+#include "envmap/projection_method.h"
 #include "cli/exit_codes.h"
 #include "support/maps.h"
 #include "support/run.h"
@@ -73,7 +73,7 @@ TEST_CASE("project --method separable agrees with per-texel and records the meth
     }
   }
   // auto: separable for a lat-long map from the crossover on, the row kernel below it.
-  const int cross = shbake::bake::kSeparableMinLmax;
+  const int cross = shbake::envmap::kSeparableMinLmax;
   CHECK(project({"--lmax", std::to_string(cross)})["projection"]["method"] == "separable");
   const json rows = project({"--lmax", std::to_string(cross - 1), "--rotation", "zyz-deg:10,20,30"});
   CHECK(rows["projection"]["method"] == "row-kernel");

@@ -23,7 +23,7 @@
 namespace t = shbake::test;
 using shbake::RgbLayout;
 using shbake::bake::MapInput;
-using shbake::bake::ProjectionMethod;
+using shbake::envmap::ProjectionMethod;
 using shbake::bake::QualityIntegrator;
 
 namespace {

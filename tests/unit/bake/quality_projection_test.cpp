@@ -12,7 +12,7 @@
 #include <initializer_list>
 #include <random>
 
-#include "bake/projection_method.h"
+#include "envmap/projection_method.h"
 #include "bake/quality_projection.h"
 #include "core/axes.h"
 #include "core/error.h"
@@ -27,7 +27,7 @@
 #include "sh/coeffs.h"
 
 using namespace shbake;
-using bake::ProjectionMethod;
+using envmap::ProjectionMethod;
 using envmap::Quality;
 using sh::ShCoeffs;
 
@@ -96,14 +96,14 @@ TEST_CASE("a quality without a grid is make_integrator's integrator, byte for by
         REQUIRE(envmap::reduced_rows(*layout, lmax, quality) == 0);
         bake::QualityIntegrator integrator(ProjectionMethod::automatic, *layout, options, quality, "map");
         const ProjectionMethod method =
-            bake::resolve_projection_method(ProjectionMethod::automatic, *layout, options, "map");
-        const auto plain = bake::make_integrator(method, *layout, options);
+            envmap::resolve_projection_method(ProjectionMethod::automatic, *layout, options, "map");
+        const auto plain = envmap::make_integrator(method, *layout, options);
         CHECK(same_bytes(feed(integrator, *layout, img), feed(*plain, *layout, img)));
         CHECK(integrator.method() == method);
         CHECK(!integrator.reduced());
         io::ProjectionRecord record;
         integrator.record(record);
-        CHECK(record.method == bake::projection_method_name(method));
+        CHECK(record.method == envmap::projection_method_name(method));
         CHECK(record.grid == "source");
         CHECK(record.grid_width == layout->width());
         CHECK(record.grid_height == layout->height());
@@ -172,11 +172,11 @@ TEST_CASE("with a grid, degrees <= 4 are exact and the rest come from the reduce
     envmap::ProjectOptions low = options;
     low.lmax = envmap::kExactLmax;
     const ProjectionMethod low_method =
-        bake::resolve_projection_method(ProjectionMethod::automatic, *layout, low, "map");
+        envmap::resolve_projection_method(ProjectionMethod::automatic, *layout, low, "map");
     CHECK(integrator.method() == low_method);
     CHECK(low_method == (layout == &latlong ? ProjectionMethod::row_kernel : ProjectionMethod::per_texel));
-    const ShCoeffs exact = feed(*bake::make_integrator(low_method, *layout, low), *layout, img);
-    const ShCoeffs per_texel = feed(*bake::make_integrator(ProjectionMethod::per_texel, *layout, low), *layout, img);
+    const ShCoeffs exact = feed(*envmap::make_integrator(low_method, *layout, low), *layout, img);
+    const ShCoeffs per_texel = feed(*envmap::make_integrator(ProjectionMethod::per_texel, *layout, low), *layout, img);
     // Degrees above 4: the grid, projected on its own.
     envmap::Downsampler down(*layout, 16);
     const ShCoeffs reduced = envmap::project_reduced(feed_grid(down, *layout, img), options);

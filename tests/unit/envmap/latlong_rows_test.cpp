@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The lat-long row kernel (src/envmap/latlong_rows.h), used by Projector for lat-long maps
-// at lmax <= 4, against the per-texel projector (ProjectKernel::per_texel, the reference):
+// at lmax <= 4, against the per-texel projector (ProjectionMethod::per_texel, the reference):
 // the same quadrature computed by a second algorithm (Fourier sums over unit symmetries
 // plus one SH rotation instead of the basis at every texel).
 //
@@ -37,7 +37,7 @@ using shbake::Exec;
 using shbake::Mat3;
 using shbake::envmap::LatLongLayout;
 using shbake::envmap::LatLongRowKernel;
-using shbake::envmap::ProjectKernel;
+using shbake::envmap::ProjectionMethod;
 using shbake::envmap::ProjectOptions;
 using shbake::envmap::Projector;
 using shbake::envmap::RowIsa;
@@ -152,7 +152,7 @@ TEST_CASE("row kernel equals the per-texel projection for lmax 0..4, any frame a
         opt.rotation = f.rotation;
         std::string kernel;
         const ShCoeffs fast = project(img, w, h, opt, 0, &kernel);
-        opt.kernel = ProjectKernel::per_texel;
+        opt.method = ProjectionMethod::per_texel;
         const ShCoeffs reference = project(img, w, h, opt);
         REQUIRE(kernel.rfind("latlong-rows", 0) == 0);
         const double ymax = std::sqrt((2.0 * lmax + 1.0) / shbake::kFourPi);
@@ -322,15 +322,15 @@ TEST_CASE("planar rows give the bytes of interleaved rows, in every build and in
     const std::vector<float> img = test_map(w, h);
     const std::vector<float> planar = to_planar(img, w, h);
     const LatLongLayout layout(w, h);
-    for (ProjectKernel kernel : {ProjectKernel::automatic, ProjectKernel::per_texel}) {
+    for (ProjectionMethod kernel : {ProjectionMethod::automatic, ProjectionMethod::per_texel}) {
       for (int lmax : {0, 2, 4}) {
         ProjectOptions opt;
         opt.lmax = lmax;
         opt.axes = Axes::parse("x,z,-y");
         opt.exec = Exec{2};
-        opt.kernel = kernel;
+        opt.method = kernel;
         Projector a(layout, opt), b(layout, opt);
-        CHECK(a.preferred_layout() == (kernel == ProjectKernel::automatic
+        CHECK(a.preferred_layout() == (kernel == ProjectionMethod::automatic
                                            ? shbake::RgbLayout::planar_rows
                                            : shbake::RgbLayout::interleaved));
         for (int y0 = 0; y0 < h; y0 += 3) {
@@ -356,7 +356,7 @@ TEST_CASE("projector uses the row kernel for lat-long maps at lmax <= 4 only",
     opt.lmax = lmax;
     const Projector p(latlong, opt);
     CHECK((p.kernel_name().rfind("latlong-rows", 0) == 0) == (lmax <= 4));
-    opt.kernel = ProjectKernel::per_texel;
+    opt.method = ProjectionMethod::per_texel;
     CHECK(Projector(latlong, opt).kernel_name() == "per-texel");
   }
   const shbake::envmap::CubeLayout cube(shbake::envmap::CubeArrangement::strip_v, 16,
@@ -373,7 +373,7 @@ TEST_CASE("row kernel counts texels and solid angle like the per-texel path",
     const LatLongLayout layout(w, h);
     ProjectOptions opt;
     Projector fast(layout, opt);
-    opt.kernel = ProjectKernel::per_texel;
+    opt.method = ProjectionMethod::per_texel;
     Projector reference(layout, opt);
     fast.add_rows(0, h, img);
     reference.add_rows(0, h, img);

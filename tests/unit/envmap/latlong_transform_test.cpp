@@ -37,7 +37,7 @@ ShCoeffs per_texel(const std::vector<float>& img, int w, int h, int lmax) {
   shbake::envmap::ProjectOptions opt;
   opt.lmax = lmax;
   opt.axes = shbake::Axes::parse("z,x,y");
-  opt.kernel = shbake::envmap::ProjectKernel::per_texel;
+  opt.method = shbake::envmap::ProjectionMethod::per_texel;
   shbake::envmap::Projector p(layout, opt);
   p.add_rows(0, h, img);
   return p.result();

@@ -11,7 +11,7 @@
 #include <cstring>
 #include <tuple>
 
-#include "bake/projection_method.h"
+#include "envmap/projection_method.h"
 #include "core/axes.h"
 #include "core/error.h"
 #include "core/rotation.h"
@@ -21,7 +21,7 @@
 #include "support/maps.h"
 
 using namespace shbake;
-using bake::ProjectionMethod;
+using envmap::ProjectionMethod;
 using sh::ShCoeffs;
 
 namespace {
@@ -43,7 +43,7 @@ std::vector<float> test_map(int w, int h) {
 
 ShCoeffs integrate(ProjectionMethod method, const envmap::Layout& layout,
                    const envmap::ProjectOptions& options, const std::vector<float>& img, int strip) {
-  const auto integrator = bake::make_integrator(method, layout, options);
+  const auto integrator = envmap::make_integrator(method, layout, options);
   const int w = layout.width(), h = layout.height();
   for (int y0 = 0; y0 < h; y0 += strip) {
     const int rows = std::min(strip, h - y0);
@@ -110,7 +110,7 @@ TEST_CASE("separable integrator above the rotation table's limit in every kind o
            {"x,y,z", Mat3::identity()},
            {"x,y,z", parse_rotation("zyz-deg:40,65,-20").matrix}}) {
     const envmap::ProjectOptions o = frame(lmax, axes, rotation);
-    REQUIRE(bake::resolve_projection_method(ProjectionMethod::automatic, layout, o, "m") ==
+    REQUIRE(envmap::resolve_projection_method(ProjectionMethod::automatic, layout, o, "m") ==
             ProjectionMethod::separable);
     const ShCoeffs reference = integrate(ProjectionMethod::per_texel, layout, o, img, 3);
     const ShCoeffs fast = integrate(ProjectionMethod::separable, layout, o, img, 2);
@@ -173,7 +173,7 @@ TEST_CASE("separable integrator is byte-identical for any thread count and strip
 
 TEST_CASE("separable integrator reports every texel and 4 pi", "[bake][separable]") {
   const envmap::LatLongLayout layout(99, 40);
-  const auto integrator = bake::make_integrator(ProjectionMethod::separable, layout, frame(8, "x,y,z"));
+  const auto integrator = envmap::make_integrator(ProjectionMethod::separable, layout, frame(8, "x,y,z"));
   const std::vector<float> img(std::size_t{3} * 99 * 40, 1.0f);
   integrator->add_rows(0, 40, img);
   CHECK(integrator->texel_count() == 99 * 40);
@@ -181,19 +181,19 @@ TEST_CASE("separable integrator reports every texel and 4 pi", "[bake][separable
   CHECK(std::fabs(integrator->solid_angle_sum() - 4 * M_PI) <= 1e-13);
   CHECK(integrator->method() == ProjectionMethod::separable);
   CHECK(integrator->rotation_method() == "zxzxz");
-  CHECK_THROWS_AS(bake::make_integrator(ProjectionMethod::separable, layout, frame(8, "x,-z,y"))->result(),
+  CHECK_THROWS_AS(envmap::make_integrator(ProjectionMethod::separable, layout, frame(8, "x,-z,y"))->result(),
                   Error);  // no rows added yet
 }
 
 TEST_CASE("projection method choice", "[bake][separable]") {
   const envmap::LatLongLayout latlong(64, 32);
   const envmap::CubeLayout cube(envmap::CubeArrangement::strip_v, 8, envmap::CubeConvention::openexr);
-  using bake::resolve_projection_method;
+  using envmap::resolve_projection_method;
   const auto resolve = [](ProjectionMethod m, const envmap::Layout& l, const envmap::ProjectOptions& o) {
     return resolve_projection_method(m, l, o, "sky.exr");
   };
   // auto on lat-long: the row kernel up to its lmax (any frame), separable above.
-  const int cross = bake::kSeparableMinLmax;
+  const int cross = envmap::kSeparableMinLmax;
   REQUIRE(cross == envmap::kMaxRowKernelLmax + 1);
   for (int l = 0; l < cross; ++l) {
     CHECK(resolve(ProjectionMethod::automatic, latlong, frame(l, "x,y,z")) == ProjectionMethod::row_kernel);

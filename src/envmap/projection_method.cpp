@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "bake/projection_method.h"
+#include "envmap/projection_method.h"
 
 #include <optional>
 #include <string>
@@ -14,11 +14,11 @@
 #include "sh/rotation.h"
 #include "sh/rotation_banded.h"
 
-namespace shbake::bake {
+namespace shbake::envmap {
 namespace {
 
-bool is_latlong(const envmap::Layout& layout) noexcept {
-  return dynamic_cast<const envmap::LatLongLayout*>(&layout) != nullptr;
+bool is_latlong(const Layout& layout) noexcept {
+  return dynamic_cast<const LatLongLayout*>(&layout) != nullptr;
 }
 
 void require_interleaved(RgbLayout layout, const char* who) {
@@ -28,19 +28,17 @@ void require_interleaved(RgbLayout layout, const char* who) {
   }
 }
 
-envmap::ProjectOptions with_kernel(envmap::ProjectOptions options, envmap::ProjectKernel kernel) {
-  options.kernel = kernel;
+ProjectOptions with_method(ProjectOptions options, ProjectionMethod method) {
+  options.method = method;
   return options;
 }
 
-// per-texel, or row-kernel: envmap::Projector with the kernel of that name.
-class ProjectorIntegrator final : public MapIntegrator {
+// per-texel, or row-kernel: Projector with the kernel of that name.
+class ProjectorIntegrator final : public Integrator {
  public:
-  ProjectorIntegrator(const envmap::Layout& layout, const envmap::ProjectOptions& options,
+  ProjectorIntegrator(const Layout& layout, const ProjectOptions& options,
                       ProjectionMethod method)
-      : projector_(layout, with_kernel(options, method == ProjectionMethod::row_kernel
-                                                    ? envmap::ProjectKernel::automatic
-                                                    : envmap::ProjectKernel::per_texel)),
+      : projector_(layout, with_method(options, method)),
         method_(method) {
     if (method == ProjectionMethod::row_kernel && !projector_.uses_row_kernel()) {
       throw Error(ErrorKind::internal, "make_integrator: the row kernel does not apply here");
@@ -60,13 +58,13 @@ class ProjectorIntegrator final : public MapIntegrator {
   }
 
  private:
-  envmap::Projector projector_;
+  Projector projector_;
   ProjectionMethod method_;
 };
 
-class Separable final : public MapIntegrator {
+class Separable final : public Integrator {
  public:
-  Separable(const envmap::Layout& layout, const envmap::ProjectOptions& options)
+  Separable(const Layout& layout, const ProjectOptions& options)
       : transform_(layout.width(), layout.height(), options.lmax, {options.exec}),
         frame_(grid_to_frame(options)), polar_(sh::keeps_polar_axis(frame_)),
         exec_(options.exec), width_(layout.width()), height_(layout.height()) {}
@@ -77,7 +75,7 @@ class Separable final : public MapIntegrator {
     transform_.add_rows(y0, rows, rgb);
     // Every lat-long texel has a non-zero solid angle; rows are summed in ascending order.
     for (int y = y0; y < y0 + rows; ++y) {
-      solid_angle_ += width_ * envmap::latlong_texel_solid_angle(y, width_, height_);
+      solid_angle_ += width_ * latlong_texel_solid_angle(y, width_, height_);
     }
     texels_ += std::int64_t{width_} * rows;
   }
@@ -97,7 +95,7 @@ class Separable final : public MapIntegrator {
   }
 
  private:
-  envmap::LatLongTransform transform_;
+  LatLongTransform transform_;
   Mat3 frame_;
   bool polar_;
   Exec exec_;
@@ -109,24 +107,14 @@ class Separable final : public MapIntegrator {
 
 }  // namespace
 
-std::string_view projection_method_name(ProjectionMethod method) noexcept {
-  switch (method) {
-    case ProjectionMethod::automatic: return "auto";
-    case ProjectionMethod::per_texel: return "per-texel";
-    case ProjectionMethod::separable: return "separable";
-    case ProjectionMethod::row_kernel: return "row-kernel";
-  }
-  return "auto";
-}
-
-Mat3 grid_to_frame(const envmap::ProjectOptions& options) {
+Mat3 grid_to_frame(const ProjectOptions& options) {
   const Mat3 grid = axes_matrix(Axes::parse(kGridAxes));
   return options.rotation * axes_matrix(options.axes) * transpose(grid);
 }
 
 ProjectionMethod resolve_projection_method(ProjectionMethod requested,
-                                           const envmap::Layout& layout,
-                                           const envmap::ProjectOptions& options,
+                                           const Layout& layout,
+                                           const ProjectOptions& options,
                                            const std::string& file) {
   switch (requested) {
     case ProjectionMethod::per_texel: return requested;
@@ -138,17 +126,17 @@ ProjectionMethod resolve_projection_method(ProjectionMethod requested,
       }
       return requested;
     case ProjectionMethod::row_kernel:
-      if (!is_latlong(layout) || options.lmax > envmap::kMaxRowKernelLmax) {
+      if (!is_latlong(layout) || options.lmax > kMaxRowKernelLmax) {
         throw Error(ErrorKind::invalid_argument,
                     file + ": --method row-kernel needs a lat-long map and lmax <= " +
-                        std::to_string(envmap::kMaxRowKernelLmax) + " (the layout is " +
+                        std::to_string(kMaxRowKernelLmax) + " (the layout is " +
                         std::string(layout.name()) + ", lmax " + std::to_string(options.lmax) +
                         "; use --method auto)");
       }
       return requested;
     case ProjectionMethod::automatic: break;
   }
-  if (is_latlong(layout) && options.lmax <= envmap::kMaxRowKernelLmax) {
+  if (is_latlong(layout) && options.lmax <= kMaxRowKernelLmax) {
     return ProjectionMethod::row_kernel;
   }
   if (is_latlong(layout) && options.lmax >= kSeparableMinLmax) {
@@ -157,9 +145,9 @@ ProjectionMethod resolve_projection_method(ProjectionMethod requested,
   return ProjectionMethod::per_texel;
 }
 
-std::unique_ptr<MapIntegrator> make_integrator(ProjectionMethod method,
-                                               const envmap::Layout& layout,
-                                               const envmap::ProjectOptions& options) {
+std::unique_ptr<Integrator> make_integrator(ProjectionMethod method,
+                                               const Layout& layout,
+                                               const ProjectOptions& options) {
   switch (method) {
     case ProjectionMethod::separable: return std::make_unique<Separable>(layout, options);
     case ProjectionMethod::per_texel:
@@ -170,4 +158,4 @@ std::unique_ptr<MapIntegrator> make_integrator(ProjectionMethod method,
   throw Error(ErrorKind::internal, "make_integrator: the method must be resolved first");
 }
 
-}  // namespace shbake::bake
+}  // namespace shbake::envmap
