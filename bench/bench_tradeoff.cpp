@@ -4,7 +4,7 @@
 //
 // Part 1, quality: every map of the chosen folders of ../shared/hdri (default all six, 59
 // files) is decoded once into memory as `shbake project` reads it, then projected from
-// memory by the projection stage of `shbake project` (bake::QualityIntegrator, strips of 64
+// memory by the projection stage of `shbake project` (envmap::QualityIntegrator, strips of 64
 // rows, all threads) at each setting and lmax in {2, 4, 8, 16, 32}. The settings: reference
 // (every texel), and the grids of the draft and balanced presets, max(4 (lmax + 1), 64) and
 // max(12 (lmax + 1), 128) rows, given as max_resolution (the presets are not offered,

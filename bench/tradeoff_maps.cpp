@@ -5,7 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "bake/quality_projection.h"
+#include "envmap/quality_projection.h"
 #include "bench_util.h"
 #include "core/constants.h"
 #include "core/parallel.h"
@@ -83,7 +83,7 @@ StageRun run_stage(const Decoded& d, int lmax, const envmap::QualityOptions& qua
     const std::size_t base = heap_now();
     reset_heap_peak();
     const double t0 = now_seconds();
-    bake::QualityIntegrator p(envmap::ProjectionMethod::automatic, *d.layout, opt, quality, "map");
+    envmap::QualityIntegrator p(envmap::ProjectionMethod::automatic, *d.layout, opt, quality, "map");
     for (int y0 = 0; y0 < h; y0 += kStripRows) {
       const int rows = std::min(kStripRows, h - y0);
       p.add_rows(y0, rows, std::span<const float>(d.rgb).subspan(static_cast<std::size_t>(y0) * w * 3,
@@ -93,11 +93,10 @@ StageRun run_stage(const Decoded& d, int lmax, const envmap::QualityOptions& qua
     const double t = now_seconds() - t0;
     if (r == 0 || t < out.seconds) out.seconds = t;
     out.heap_mib = std::max(out.heap_mib, static_cast<double>(heap_peak() - base) / (1 << 20));
-    io::ProjectionRecord rec;
-    p.record(rec);
-    out.grid = rec.grid;
-    out.grid_width = rec.grid_width;
-    out.grid_height = rec.grid_height;
+    const envmap::ProjectionSummary plan = p.summary();
+    out.grid = plan.reduced ? "latlong" : "source";
+    out.grid_width = plan.grid_width;
+    out.grid_height = plan.grid_height;
     out.coeffs = std::move(c);
   }
   return out;

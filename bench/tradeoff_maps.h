@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // What bench_tradeoff measures on one map: the map decoded into memory, the projection
-// stage of `shbake project` (bake::QualityIntegrator, --method auto) run on it at a quality, and the errors of
+// stage of `shbake project` (envmap::QualityIntegrator, --method auto) run on it at a quality, and the errors of
 // a result against the reference and against the brute-force irradiance of the map.
 #pragma once
 

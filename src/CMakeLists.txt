@@ -86,6 +86,7 @@ shbake_math_part(envmap
   envmap/probe.cpp
   envmap/project.cpp
   envmap/projection_method.cpp
+  envmap/quality_projection.cpp
   envmap/downsample.cpp
   envmap/project_reduced.cpp
   envmap/quality.cpp
@@ -177,7 +178,6 @@ add_library(shbake_bake STATIC
   bake/manifest_bake.cpp
   bake/brdf_texture.cpp
   bake/project_map.cpp
-  bake/quality_projection.cpp
   bake/strip_queue.cpp
   bake/rotate_coeffs.cpp
   bake/rotation_table.cpp

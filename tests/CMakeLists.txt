@@ -81,7 +81,7 @@ set(SHBAKE_TEST_SOURCES
   unit/bake/project_map_test.cpp
   unit/envmap/projection_method_test.cpp
   unit/bake/strip_queue_test.cpp
-  unit/bake/quality_projection_test.cpp
+  unit/envmap/quality_projection_test.cpp
   unit/io/coeff_json_test.cpp
   unit/io/coeff_convention_test.cpp
   unit/io/json_input_test.cpp

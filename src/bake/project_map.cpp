@@ -8,9 +8,9 @@
 #include <future>
 #include <memory>
 
-#include "bake/quality_projection.h"
 #include "bake/rotate_coeffs.h"
 #include "bake/strip_queue.h"
+#include "envmap/quality_projection.h"
 #include "core/error.h"
 #include "io/color.h"
 #include "io/files.h"
@@ -210,8 +210,8 @@ ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& ba
   const io::ImageHeader& h = m.readers.front()->header();
   const ChosenLayout& chosen = m.chosen;
   // The method (envmap::resolve_projection_method, with its errors) and the quality's grid
-  // (bake/quality_projection.h): reference is envmap::make_integrator's integrator unchanged.
-  const auto integrator = std::make_unique<QualityIntegrator>(pipeline.method, *chosen.layout,
+  // (envmap/quality_projection.h): reference is envmap::make_integrator's integrator unchanged.
+  const auto integrator = std::make_unique<envmap::QualityIntegrator>(pipeline.method, *chosen.layout,
                                                               options, input.quality, files.front());
   // The SHA-256 of every file only reads the files: with threads to spare it runs beside
   // the decoding and projection instead of after them.
@@ -273,7 +273,14 @@ ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& ba
   doc.source = src;
 
   io::ProjectionRecord pr;
-  integrator->record(pr);  // method, quality, grid, exact_lmax, max_resolution
+  const envmap::ProjectionSummary plan = integrator->summary();
+  pr.method = std::string(envmap::projection_method_name(plan.method));
+  pr.quality = std::string(envmap::quality_name(plan.quality));
+  pr.grid = plan.reduced ? "latlong" : "source";
+  pr.grid_width = plan.grid_width;
+  pr.grid_height = plan.grid_height;
+  pr.max_resolution = plan.max_resolution;
+  pr.exact_lmax = plan.exact_lmax;
   pr.texels = integrator->texel_count();
   pr.solid_angle_sum = integrator->solid_angle_sum();
   pr.negative_values = out.texels.negative;

@@ -7,7 +7,7 @@
 //   3. observe (the caller's StripObserver),
 //   4. integrate (envmap/projection_method.h: per-texel, row kernel or separable; at a
 //      reduced quality, with a reduced grid beside it for the degrees above
-//      envmap::kExactLmax, bake/quality_projection.h),
+//      envmap::kExactLmax, envmap/quality_projection.h),
 // then the coefficients and every record. Stages 2-4 run on the calling thread in strip
 // order, so the result is identical whether or not decoding overlaps. A stage that changes
 // the texels' layout (such as resampling to a lower resolution) belongs between 3 and 4: it

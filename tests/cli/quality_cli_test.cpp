@@ -57,7 +57,7 @@ TEST_CASE("project --quality records the grid of the documented rule", "[cli][qu
     std::vector<std::string> flags;
     std::string kind;
     int width, height;
-    std::string method;  // of the degrees <= exact_lmax (bake/quality_projection.h)
+    std::string method;  // of the degrees <= exact_lmax (envmap/quality_projection.h)
   };
   // With a grid, degrees <= 4 are integrated from every texel (exact_lmax 4) by the method
   // --method auto picks at that lmax: the row kernel; without one, the method of the whole

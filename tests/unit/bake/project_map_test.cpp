@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "bake/project_map.h"
-#include "bake/quality_projection.h"
+#include "envmap/quality_projection.h"
 #include "envmap/latlong.h"
 #include "support/maps.h"
 #include "support/temp_dir.h"
@@ -24,7 +24,7 @@ namespace t = shbake::test;
 using shbake::RgbLayout;
 using shbake::bake::MapInput;
 using shbake::envmap::ProjectionMethod;
-using shbake::bake::QualityIntegrator;
+using shbake::envmap::QualityIntegrator;
 
 namespace {
 

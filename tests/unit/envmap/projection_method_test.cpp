@@ -74,7 +74,7 @@ envmap::ProjectOptions frame(int lmax, const std::string& axes, const Mat3& rota
 
 }  // namespace
 
-TEST_CASE("separable and per-texel integrators agree in every kind of frame", "[bake][separable]") {
+TEST_CASE("separable and per-texel integrators agree in every kind of frame", "[envmap][separable]") {
   const Mat3 general = parse_rotation("zyz-deg:40,65,-20").matrix;
   const Mat3 turn_y = parse_rotation("axis-angle-deg:0,1,0,30").matrix;  // about the grid's pole
   // Even and odd sizes, m beyond the width (9 x 5 at lmax 20), and the tiny 1 x 1 and 2 x 1.
@@ -98,7 +98,7 @@ TEST_CASE("separable and per-texel integrators agree in every kind of frame", "[
   }
 }
 
-TEST_CASE("separable integrator above the rotation table's limit in every kind of frame", "[bake][separable]") {
+TEST_CASE("separable integrator above the rotation table's limit in every kind of frame", "[envmap][separable]") {
   // lmax 520 > sh::kMaxRotationLmax on a tiny map (the sums exercise m > W, where the
   // Fourier sums wrap around): a polar frame (exact permutation), the default frame (a
   // quarter turn generated band by band) and a general rotation (sh/rotation_banded.h).
@@ -123,7 +123,7 @@ TEST_CASE("separable integrator above the rotation table's limit in every kind o
   }
 }
 
-TEST_CASE("separable integrator equals per-texel at lmax 64 and 1000 to 1e-12 of L00", "[bake][separable]") {
+TEST_CASE("separable integrator equals per-texel at lmax 64 and 1000 to 1e-12 of L00", "[envmap][separable]") {
   // The FFT path (real FFTs per row, ring pairs, vectorised Legendre sums, then the
   // rotation into the frame) against the basis at every texel: the same quadrature, so
   // the difference is rounding. Sizes: 130 x 65 resolves lmax 64 (W >= 2 lmax + 1,
@@ -155,7 +155,7 @@ TEST_CASE("separable integrator equals per-texel at lmax 64 and 1000 to 1e-12 of
 }
 
 TEST_CASE("separable integrator is byte-identical for any thread count and strip size",
-          "[bake][separable]") {
+          "[envmap][separable]") {
   const int w = 131, h = 65;
   const envmap::LatLongLayout layout(w, h);
   const std::vector<float> img = test_map(w, h);
@@ -171,7 +171,7 @@ TEST_CASE("separable integrator is byte-identical for any thread count and strip
   }
 }
 
-TEST_CASE("separable integrator reports every texel and 4 pi", "[bake][separable]") {
+TEST_CASE("separable integrator reports every texel and 4 pi", "[envmap][separable]") {
   const envmap::LatLongLayout layout(99, 40);
   const auto integrator = envmap::make_integrator(ProjectionMethod::separable, layout, frame(8, "x,y,z"));
   const std::vector<float> img(std::size_t{3} * 99 * 40, 1.0f);
@@ -185,7 +185,7 @@ TEST_CASE("separable integrator reports every texel and 4 pi", "[bake][separable
                   Error);  // no rows added yet
 }
 
-TEST_CASE("projection method choice", "[bake][separable]") {
+TEST_CASE("projection method choice", "[envmap][separable]") {
   const envmap::LatLongLayout latlong(64, 32);
   const envmap::CubeLayout cube(envmap::CubeArrangement::strip_v, 8, envmap::CubeConvention::openexr);
   using envmap::resolve_projection_method;

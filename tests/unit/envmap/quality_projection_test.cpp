@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// bake::QualityIntegrator, the integration stage of project_map at a quality setting:
+// envmap::QualityIntegrator, the integration stage of project_map at a quality setting:
 // reference (and any setting without a grid) is make_integrator's integrator unchanged, byte
 // for byte; with a grid, degrees <= 4 are the exact integrator's at lmax 4 and agree with the
 // per-texel sum (a second algorithm) to rounding, and the degrees above are
@@ -12,8 +12,6 @@
 #include <initializer_list>
 #include <random>
 
-#include "envmap/projection_method.h"
-#include "bake/quality_projection.h"
 #include "core/axes.h"
 #include "core/error.h"
 #include "envmap/cube.h"
@@ -22,7 +20,7 @@
 #include "envmap/probe.h"
 #include "envmap/project_reduced.h"
 #include "envmap/quality.h"
-#include "io/coeff_json.h"
+#include "envmap/quality_projection.h"
 #include "sh/basis.h"
 #include "sh/coeffs.h"
 
@@ -79,7 +77,7 @@ bool same_bytes(const ShCoeffs& a, const ShCoeffs& b) {
 
 }  // namespace
 
-TEST_CASE("a quality without a grid is make_integrator's integrator, byte for byte", "[bake][quality]") {
+TEST_CASE("a quality without a grid is make_integrator's integrator, byte for byte", "[envmap][quality]") {
   const envmap::LatLongLayout latlong(256, 128);
   const envmap::CubeLayout cube(envmap::CubeArrangement::strip_v, 64, envmap::CubeConvention::openexr);
   for (const envmap::Layout* layout : {static_cast<const envmap::Layout*>(&latlong),
@@ -94,28 +92,27 @@ TEST_CASE("a quality without a grid is make_integrator's integrator, byte for by
         quality.quality = q;
         // No max_resolution: no grid, whatever the setting.
         REQUIRE(envmap::reduced_rows(*layout, lmax, quality) == 0);
-        bake::QualityIntegrator integrator(ProjectionMethod::automatic, *layout, options, quality, "map");
+        envmap::QualityIntegrator integrator(ProjectionMethod::automatic, *layout, options, quality, "map");
         const ProjectionMethod method =
             envmap::resolve_projection_method(ProjectionMethod::automatic, *layout, options, "map");
         const auto plain = envmap::make_integrator(method, *layout, options);
         CHECK(same_bytes(feed(integrator, *layout, img), feed(*plain, *layout, img)));
         CHECK(integrator.method() == method);
         CHECK(!integrator.reduced());
-        io::ProjectionRecord record;
-        integrator.record(record);
-        CHECK(record.method == envmap::projection_method_name(method));
-        CHECK(record.grid == "source");
-        CHECK(record.grid_width == layout->width());
-        CHECK(record.grid_height == layout->height());
-        CHECK(record.exact_lmax == lmax);
-        CHECK(record.max_resolution == 0);
-        CHECK(record.quality == "reference");  // auto, as it resolved
+        const envmap::ProjectionSummary plan = integrator.summary();
+        CHECK(plan.method == method);
+        CHECK_FALSE(plan.reduced);
+        CHECK(plan.grid_width == layout->width());
+        CHECK(plan.grid_height == layout->height());
+        CHECK(plan.exact_lmax == lmax);
+        CHECK(plan.max_resolution == 0);
+        CHECK(plan.quality == envmap::Quality::reference);  // auto, as it resolved
       }
     }
   }
 }
 
-TEST_CASE("auto resolves to reference on every layout and lmax, the same bake byte for byte", "[bake][quality]") {
+TEST_CASE("auto resolves to reference on every layout and lmax, the same bake byte for byte", "[envmap][quality]") {
   // envmap/quality.h, kDefaultQuality: auto is the fastest setting never slower than
   // reference; no reduced grid is 1.5 times as fast at every lmax on any layout
   // (docs/performance.md#tradeoff), so it is reference on every layout. Never slower than
@@ -138,8 +135,8 @@ TEST_CASE("auto resolves to reference on every layout and lmax, the same bake by
       envmap::QualityOptions automatic, reference;
       automatic.quality = Quality::automatic;
       reference.quality = Quality::reference;
-      bake::QualityIntegrator a(ProjectionMethod::automatic, *layout, options, automatic, "map");
-      bake::QualityIntegrator r(ProjectionMethod::automatic, *layout, options, reference, "map");
+      envmap::QualityIntegrator a(ProjectionMethod::automatic, *layout, options, automatic, "map");
+      envmap::QualityIntegrator r(ProjectionMethod::automatic, *layout, options, reference, "map");
       CHECK(!a.reduced());
       CHECK(a.method() == r.method());
       CHECK(same_bytes(feed(a, *layout, img), feed(r, *layout, img)));
@@ -149,7 +146,7 @@ TEST_CASE("auto resolves to reference on every layout and lmax, the same bake by
   CHECK(envmap::quality_name(Quality::reference) == "reference");
 }
 
-TEST_CASE("with a grid, degrees <= 4 are exact and the rest come from the reduced grid", "[bake][quality]") {
+TEST_CASE("with a grid, degrees <= 4 are exact and the rest come from the reduced grid", "[envmap][quality]") {
   const envmap::LatLongLayout latlong(256, 128);
   const envmap::CubeLayout cube(envmap::CubeArrangement::strip_v, 64, envmap::CubeConvention::openexr);
   for (const envmap::Layout* layout : {static_cast<const envmap::Layout*>(&latlong),
@@ -163,7 +160,7 @@ TEST_CASE("with a grid, degrees <= 4 are exact and the rest come from the reduce
     quality.quality = Quality::automatic;
     quality.max_resolution = 16;  // 32 x 16 cells: 64 or 48 texels each
     REQUIRE(envmap::reduced_rows(*layout, options.lmax, quality) == 16);
-    bake::QualityIntegrator integrator(ProjectionMethod::automatic, *layout, options, quality, "map");
+    envmap::QualityIntegrator integrator(ProjectionMethod::automatic, *layout, options, quality, "map");
     REQUIRE(integrator.reduced());
     const ShCoeffs got = feed(integrator, *layout, img);
     REQUIRE(got.lmax() == 8);
@@ -192,19 +189,18 @@ TEST_CASE("with a grid, degrees <= 4 are exact and the rest come from the reduce
         }
       }
     }
-    io::ProjectionRecord record;
-    integrator.record(record);
-    CHECK(record.quality == "reference");  // auto, resolved
-    CHECK(record.grid == "latlong");
-    CHECK(record.grid_width == 32);
-    CHECK(record.grid_height == 16);
-    CHECK(record.exact_lmax == 4);
-    CHECK(record.max_resolution == 16);
+    const envmap::ProjectionSummary plan = integrator.summary();
+    CHECK(plan.quality == envmap::Quality::reference);  // auto, resolved
+    CHECK(plan.reduced);
+    CHECK(plan.grid_width == 32);
+    CHECK(plan.grid_height == 16);
+    CHECK(plan.exact_lmax == 4);
+    CHECK(plan.max_resolution == 16);
     CHECK(integrator.texel_count() == std::int64_t{layout->width()} * layout->height());
   }
 }
 
-TEST_CASE("the quality integrator keeps resolve_projection_method's refusals", "[bake][quality]") {
+TEST_CASE("the quality integrator keeps resolve_projection_method's refusals", "[envmap][quality]") {
   const envmap::CubeLayout cube(envmap::CubeArrangement::strip_v, 64, envmap::CubeConvention::openexr);
   const envmap::LatLongLayout latlong(1024, 512);
   envmap::ProjectOptions options;
@@ -214,10 +210,10 @@ TEST_CASE("the quality integrator keeps resolve_projection_method's refusals", "
   REQUIRE(envmap::reduced_rows(latlong, 8, draft) > 0);
   // A method for lat-long maps on a cube, and the row kernel above its lmax, even though
   // with the grid only degrees <= 4 would use it.
-  CHECK_THROWS_AS(bake::QualityIntegrator(ProjectionMethod::separable, cube, options, draft, "map"), Error);
-  CHECK_THROWS_AS(bake::QualityIntegrator(ProjectionMethod::row_kernel, latlong, options, draft, "map"), Error);
+  CHECK_THROWS_AS(envmap::QualityIntegrator(ProjectionMethod::separable, cube, options, draft, "map"), Error);
+  CHECK_THROWS_AS(envmap::QualityIntegrator(ProjectionMethod::row_kernel, latlong, options, draft, "map"), Error);
   options.lmax = sh::kMaxLmax + 1;
-  CHECK_THROWS_AS(bake::QualityIntegrator(ProjectionMethod::per_texel, latlong, options, draft, "map"), Error);
+  CHECK_THROWS_AS(envmap::QualityIntegrator(ProjectionMethod::per_texel, latlong, options, draft, "map"), Error);
 }
 
 namespace {
@@ -236,7 +232,7 @@ double band_error(const ShCoeffs& g, const ShCoeffs& c, int l) {
 
 }  // namespace
 
-TEST_CASE("a grid cap below lmax + 1 is refused, as such grids cannot carry the degree", "[bake][quality]") {
+TEST_CASE("a grid cap below lmax + 1 is refused, as such grids cannot carry the degree", "[envmap][quality]") {
   // envmap/quality.h "Minimum height". The refusal, at the boundary:
   const envmap::LatLongLayout layout(512, 256);
   envmap::ProjectOptions options;
@@ -245,7 +241,7 @@ TEST_CASE("a grid cap below lmax + 1 is refused, as such grids cannot carry the 
   quality.quality = Quality::reference;
   quality.max_resolution = 16;
   try {
-    bake::QualityIntegrator(ProjectionMethod::automatic, layout, options, quality, "sky.exr");
+    envmap::QualityIntegrator(ProjectionMethod::automatic, layout, options, quality, "sky.exr");
     FAIL("accepted");
   } catch (const Error& e) {
     CHECK(e.kind() == ErrorKind::invalid_argument);
@@ -253,10 +249,10 @@ TEST_CASE("a grid cap below lmax + 1 is refused, as such grids cannot carry the 
                                    "carries degrees up to H - 1 only, so lmax 16 needs at least 17 rows (or no cap)");
   }
   quality.max_resolution = 17;
-  CHECK(bake::QualityIntegrator(ProjectionMethod::automatic, layout, options, quality, "sky.exr").reduced());
+  CHECK(envmap::QualityIntegrator(ProjectionMethod::automatic, layout, options, quality, "sky.exr").reduced());
   quality.max_resolution = 1;
   options.lmax = envmap::kExactLmax;  // no grid at all: any cap is harmless
-  CHECK_NOTHROW(bake::QualityIntegrator(ProjectionMethod::automatic, layout, options, quality, "sky.exr"));
+  CHECK_NOTHROW(envmap::QualityIntegrator(ProjectionMethod::automatic, layout, options, quality, "sky.exr"));
   CHECK_NOTHROW(envmap::check_grid_cap({Quality::reference, 0}, 100));  // no cap
 
   // Why: a band-limited map (random coefficients of equal energy per degree over a mean
