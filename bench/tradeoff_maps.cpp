@@ -12,7 +12,6 @@
 #include "envmap/cube.h"
 #include "envmap/latlong.h"
 #include "envmap/probe.h"
-#include "io/coeff_json.h"
 #include "sh/evaluate.h"
 #include "sh/irradiance.h"
 
