@@ -107,8 +107,8 @@ int project(const std::string& path, int w, int h, int lmax, int threads, const 
     const std::size_t row = std::size_t{3} * static_cast<std::size_t>(w);
     for (int y0 = 0; y0 < h; y0 += 64) {
       const int rows = std::min(64, h - y0);
-      integrator->add_rows(y0, rows, std::span<const float>(rgb).subspan(row * static_cast<std::size_t>(y0),
-                                                                          row * static_cast<std::size_t>(rows)));
+      integrator->add_rows({y0, rows, std::span<const float>(rgb).subspan(row * static_cast<std::size_t>(y0),
+                                                                          row * static_cast<std::size_t>(rows))});
     }
     result = integrator->result();
     const double t = bench::now_seconds() - t0;

@@ -202,7 +202,7 @@ sh::ShCoeffs project(std::span<const float> rgb, RgbLayout texels, int w, int h,
   opt.exec = Exec{threads};
   opt.method = method;
   envmap::Projector p(layout, opt);
-  p.add_rows(0, h, rgb, texels);
+  p.add_rows({0, h, rgb, texels});
   if (name != nullptr) *name = p.kernel_name();
   return p.result();
 }

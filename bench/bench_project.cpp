@@ -78,7 +78,7 @@ sh::ShCoeffs project(const Map& m, int lmax, int threads) {
   opt.lmax = lmax;
   opt.exec = Exec{threads};
   envmap::Projector p(layout, opt);
-  p.add_rows(0, m.height, m.rgb);
+  p.add_rows({0, m.height, m.rgb});
   return p.result();
 }
 

@@ -44,8 +44,8 @@ sh::ShCoeffs run(envmap::ProjectionMethod method, int w, int h, int lmax, int th
   for (int y0 = 0; y0 < h; y0 += strip) {
     const int rows = std::min(strip, h - y0);
     const std::size_t row_floats = std::size_t{3} * static_cast<std::size_t>(w);
-    integrator->add_rows(y0, rows, std::span<const float>(rgb).subspan(row_floats * static_cast<std::size_t>(y0),
-                                                                        row_floats * static_cast<std::size_t>(rows)));
+    integrator->add_rows({y0, rows, std::span<const float>(rgb).subspan(row_floats * static_cast<std::size_t>(y0),
+                                                                        row_floats * static_cast<std::size_t>(rows))});
   }
   return integrator->result();
 }

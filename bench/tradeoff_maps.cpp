@@ -85,8 +85,8 @@ StageRun run_stage(const Decoded& d, int lmax, const envmap::QualityOptions& qua
     envmap::QualityIntegrator p(envmap::ProjectionMethod::automatic, *d.layout, opt, quality, "map");
     for (int y0 = 0; y0 < h; y0 += kStripRows) {
       const int rows = std::min(kStripRows, h - y0);
-      p.add_rows(y0, rows, std::span<const float>(d.rgb).subspan(static_cast<std::size_t>(y0) * w * 3,
-                                                                 static_cast<std::size_t>(rows) * w * 3));
+      p.add_rows({y0, rows, std::span<const float>(d.rgb).subspan(static_cast<std::size_t>(y0) * w * 3,
+                                                                 static_cast<std::size_t>(rows) * w * 3)});
     }
     sh::ShCoeffs c = p.result();
     const double t = now_seconds() - t0;

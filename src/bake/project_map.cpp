@@ -228,7 +228,7 @@ ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& ba
       m, input, options.exec, texels, out, [&](int y0, int rows, std::span<const float> rgb) {
         if (observer) observer(*chosen.layout, y0, rows, rgb);
         if (pipeline.any_layout_observer) pipeline.any_layout_observer(*chosen.layout, y0, rows, rgb, texels);
-        integrator->add_rows(y0, rows, rgb, texels);
+        integrator->add_rows({y0, rows, rgb, texels});
       });
 
   io::CoeffDocument& doc = out.document;

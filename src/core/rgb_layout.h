@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cstddef>
+#include <span>
 
 namespace shbake {
 
@@ -34,5 +35,14 @@ constexpr std::size_t rgb_texel(RgbLayout layout, std::size_t width, std::size_t
 constexpr const char* rgb_layout_name(RgbLayout layout) noexcept {
   return layout == RgbLayout::interleaved ? "interleaved" : "planar-rows";
 }
+
+/// Rows [y0, y0 + rows) of a float R, G, B image, each row 3 W floats in `layout` (W the
+/// width of the image the consumer integrates): what every stage of a projection takes.
+struct Strip {
+  int y0 = 0;
+  int rows = 0;
+  std::span<const float> rgb;  ///< 3 W rows floats
+  RgbLayout layout = RgbLayout::interleaved;
+};
 
 }  // namespace shbake

@@ -105,7 +105,13 @@ Downsampler::Downsampler(const Layout& source, int rows, const Exec& exec)
 
 Downsampler::~Downsampler() = default;
 
-void Downsampler::add_rows(int y0, int rows, std::span<const float> rgb) {
+void Downsampler::add_rows(const Strip& strip) {
+  const int y0 = strip.y0, rows = strip.rows;
+  const std::span<const float> rgb = strip.rgb;
+  if (strip.layout != RgbLayout::interleaved) {
+    throw Error(ErrorKind::internal, std::string("Downsampler::add_rows: strips must be interleaved, got ") +
+                                         rgb_layout_name(strip.layout));
+  }
   const int width = source_.width();
   if (y0 != next_row_ || rows < 1 || y0 + rows > source_.height() ||
       rgb.size() != static_cast<std::size_t>(3) * static_cast<std::size_t>(width) *

@@ -50,6 +50,7 @@
 #include <vector>
 
 #include "core/parallel.h"
+#include "core/rgb_layout.h"
 #include "core/vec3.h"
 #include "envmap/layout.h"
 
@@ -98,9 +99,9 @@ class Downsampler {
   Downsampler(const Downsampler&) = delete;
   Downsampler& operator=(const Downsampler&) = delete;
 
-  /// Adds source rows [y0, y0 + rows) as float R, G, B (3 per texel, row-major); the
-  /// preconditions and errors of envmap::Projector::add_rows.
-  void add_rows(int y0, int rows, std::span<const float> rgb);
+  /// Adds a strip of interleaved source rows (core/rgb_layout.h); the preconditions and
+  /// errors of envmap::Projector::add_rows, and Error(internal) for another texel layout.
+  void add_rows(const Strip& strip);
 
   bool complete() const noexcept;
 

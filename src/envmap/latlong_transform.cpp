@@ -232,9 +232,15 @@ void LatLongTransform::State::sum_chunk() {
   });
 }
 
-void LatLongTransform::add_rows(int y0, int rows, std::span<const float> rgb) {
+void LatLongTransform::add_rows(const Strip& strip) {
+  const int y0 = strip.y0, rows = strip.rows;
+  const std::span<const float> rgb = strip.rgb;
   State& s = *state_;
   const auto w = static_cast<std::size_t>(s.width);
+  if (strip.layout != RgbLayout::interleaved) {
+    throw Error(ErrorKind::internal, std::string("LatLongTransform::add_rows: strips must be interleaved, got ") +
+                                         rgb_layout_name(strip.layout));
+  }
   if (y0 != s.next_row || rows < 1 || y0 + rows > s.height ||
       rgb.size() != 3 * w * static_cast<std::size_t>(rows)) {
     throw Error(ErrorKind::internal, "LatLongTransform::add_rows: strip at row " +

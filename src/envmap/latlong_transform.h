@@ -53,6 +53,7 @@
 #include <span>
 
 #include "core/parallel.h"
+#include "core/rgb_layout.h"
 #include "envmap/ring_legendre.h"
 #include "sh/coeffs.h"
 
@@ -77,9 +78,10 @@ class LatLongTransform {
   LatLongTransform(const LatLongTransform&) = delete;
   LatLongTransform& operator=(const LatLongTransform&) = delete;
 
-  /// Adds rows [y0, y0 + rows) of float R, G, B (3 per texel, row-major), in ascending
-  /// contiguous order from row 0; values must be finite.
-  void add_rows(int y0, int rows, std::span<const float> rgb);
+  /// Adds a strip of interleaved float R, G, B rows (core/rgb_layout.h), in ascending
+  /// contiguous order from row 0; values must be finite. Throws Error(internal) for an
+  /// out-of-order strip or another texel layout.
+  void add_rows(const Strip& strip);
   bool complete() const noexcept;
 
   /// Coefficients in the grid-aligned frame g = (d_z, d_x, d_y). Throws Error(internal)

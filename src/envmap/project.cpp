@@ -65,7 +65,10 @@ std::string Projector::kernel_name() const {
 
 Projector::~Projector() = default;
 
-void Projector::add_rows(int y0, int rows, std::span<const float> rgb, RgbLayout layout) {
+void Projector::add_rows(const Strip& strip) {
+  const int y0 = strip.y0, rows = strip.rows;
+  const std::span<const float> rgb = strip.rgb;
+  const RgbLayout layout = strip.layout;
   const int width = layout_.width();
   if (y0 != next_row_ || rows < 1 || y0 + rows > layout_.height() ||
       rgb.size() != static_cast<std::size_t>(3) * static_cast<std::size_t>(width) *

@@ -67,14 +67,13 @@ class Projector {
   Projector(const Projector&) = delete;
   Projector& operator=(const Projector&) = delete;
 
-  /// Adds rows [y0, y0 + rows) given as float R, G, B in `layout` (core/rgb_layout.h),
-  /// row-major. Strips must arrive in ascending, contiguous order starting at row 0; they
-  /// may differ in layout. The result does not depend on the layouts, byte for byte;
-  /// planar rows are what the row kernel reads fastest (preferred_layout()).
-  /// Preconditions: values are finite (see envmap/texel_policy.h);
-  /// rgb.size() == 3 * width * rows. Throws Error(internal) on an out-of-order strip.
-  void add_rows(int y0, int rows, std::span<const float> rgb,
-                RgbLayout layout = RgbLayout::interleaved);
+  /// Adds a strip (core/rgb_layout.h) of the layout's rows. Strips must arrive in
+  /// ascending, contiguous order starting at row 0; they may differ in texel layout. The
+  /// result does not depend on the texel layouts, byte for byte; planar rows are what the
+  /// row kernel reads fastest (preferred_layout()). Preconditions: values are finite (see
+  /// envmap/texel_policy.h); rgb.size() == 3 * width * rows. Throws Error(internal) on an
+  /// out-of-order strip.
+  void add_rows(const Strip& strip);
 
   /// The strip layout this projector reads fastest: planar rows for the row kernel,
   /// interleaved for the per-texel path.

@@ -21,13 +21,6 @@ bool is_latlong(const Layout& layout) noexcept {
   return dynamic_cast<const LatLongLayout*>(&layout) != nullptr;
 }
 
-void require_interleaved(RgbLayout layout, const char* who) {
-  if (layout != RgbLayout::interleaved) {
-    throw Error(ErrorKind::internal, std::string(who) + " integrator: strips must be interleaved, got " +
-                                         rgb_layout_name(layout));
-  }
-}
-
 ProjectOptions with_method(ProjectOptions options, ProjectionMethod method) {
   options.method = method;
   return options;
@@ -45,9 +38,7 @@ class ProjectorIntegrator final : public Integrator {
     }
   }
   RgbLayout strip_layout() const noexcept override { return projector_.preferred_layout(); }
-  void add_rows(int y0, int rows, std::span<const float> rgb, RgbLayout layout) override {
-    projector_.add_rows(y0, rows, rgb, layout);
-  }
+  void add_rows(const Strip& strip) override { projector_.add_rows(strip); }
   sh::ShCoeffs result() const override { return projector_.result(); }
   std::int64_t texel_count() const override { return projector_.texel_count(); }
   double solid_angle_sum() const override { return projector_.solid_angle_sum(); }
@@ -70,14 +61,13 @@ class Separable final : public Integrator {
         exec_(options.exec), width_(layout.width()), height_(layout.height()) {}
 
   RgbLayout strip_layout() const noexcept override { return RgbLayout::interleaved; }
-  void add_rows(int y0, int rows, std::span<const float> rgb, RgbLayout layout) override {
-    require_interleaved(layout, "separable");
-    transform_.add_rows(y0, rows, rgb);
+  void add_rows(const Strip& strip) override {
+    transform_.add_rows(strip);
     // Every lat-long texel has a non-zero solid angle; rows are summed in ascending order.
-    for (int y = y0; y < y0 + rows; ++y) {
+    for (int y = strip.y0; y < strip.y0 + strip.rows; ++y) {
       solid_angle_ += width_ * latlong_texel_solid_angle(y, width_, height_);
     }
-    texels_ += std::int64_t{width_} * rows;
+    texels_ += std::int64_t{width_} * strip.rows;
   }
 
   sh::ShCoeffs result() const override {

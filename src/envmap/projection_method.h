@@ -75,10 +75,9 @@ class Integrator {
   /// The texel layout add_rows takes (core/rgb_layout.h): planar rows for the row kernel,
   /// interleaved otherwise. The coefficients do not depend on it.
   virtual RgbLayout strip_layout() const noexcept = 0;
-  /// Rows [y0, y0 + rows) in `layout`. Throws Error(internal) unless layout is
-  /// strip_layout() or interleaved (which every integrator takes).
-  virtual void add_rows(int y0, int rows, std::span<const float> rgb,
-                        RgbLayout layout = RgbLayout::interleaved) = 0;
+  /// The next strip. Throws Error(internal) unless its layout is strip_layout() or
+  /// interleaved (which every integrator takes).
+  virtual void add_rows(const Strip& strip) = 0;
   /// The coefficients (3 channels). Throws Error(internal) before every row was added.
   virtual sh::ShCoeffs result() const = 0;
   /// Texels with non-zero solid angle seen so far, and the sum of their solid angles.

@@ -37,12 +37,12 @@ QualityIntegrator::QualityIntegrator(ProjectionMethod requested, const Layout& l
   reduced_.emplace(layout, rows, options.exec);
 }
 
-void QualityIntegrator::add_rows(int y0, int rows, std::span<const float> rgb, RgbLayout layout) {
-  if (reduced_ && layout != RgbLayout::interleaved) {
+void QualityIntegrator::add_rows(const Strip& strip) {
+  if (reduced_ && strip.layout != RgbLayout::interleaved) {
     throw Error(ErrorKind::internal, "QualityIntegrator: a reduced grid takes interleaved strips");
   }
-  exact_->add_rows(y0, rows, rgb, layout);
-  if (reduced_) reduced_->add_rows(y0, rows, rgb);
+  exact_->add_rows(strip);
+  if (reduced_) reduced_->add_rows(strip);
 }
 
 sh::ShCoeffs QualityIntegrator::result() const {

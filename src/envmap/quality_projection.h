@@ -62,8 +62,7 @@ class QualityIntegrator final : public Integrator {
   RgbLayout strip_layout() const noexcept override {
     return reduced_ ? RgbLayout::interleaved : exact_->strip_layout();
   }
-  void add_rows(int y0, int rows, std::span<const float> rgb,
-                RgbLayout layout = RgbLayout::interleaved) override;
+  void add_rows(const Strip& strip) override;
   sh::ShCoeffs result() const override;
   std::int64_t texel_count() const override { return exact_->texel_count(); }
   double solid_angle_sum() const override { return exact_->solid_angle_sum(); }

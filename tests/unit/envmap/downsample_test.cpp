@@ -77,7 +77,7 @@ ReducedMap downsample(const shbake::envmap::Layout& layout, const std::vector<fl
   for (int y0 = 0; y0 < h; y0 += step) {
     const int n = std::min(step, h - y0);
     const auto offset = static_cast<std::size_t>(y0) * static_cast<std::size_t>(w) * 3;
-    d.add_rows(y0, n, std::span<const float>(img.data() + offset, static_cast<std::size_t>(n) * w * 3));
+    d.add_rows({y0, n, std::span<const float>(img.data() + offset, static_cast<std::size_t>(n) * w * 3)});
   }
   REQUIRE(d.complete());
   return d.finish();
@@ -86,7 +86,7 @@ ReducedMap downsample(const shbake::envmap::Layout& layout, const std::vector<fl
 ShCoeffs project_full(const shbake::envmap::Layout& layout, const std::vector<float>& img,
                       const ProjectOptions& opt) {
   shbake::envmap::Projector p(layout, opt);
-  p.add_rows(0, layout.height(), img);
+  p.add_rows({0, layout.height(), img});
   return p.result();
 }
 
@@ -461,11 +461,11 @@ TEST_CASE("downsampler refuses out-of-order strips and early results", "[envmap]
   const LatLongLayout layout(16, 8);
   Downsampler d(layout, 2);
   const std::vector<float> strip(16 * 4 * 3, 1.0f);
-  CHECK_THROWS(d.add_rows(4, 4, strip));
+  CHECK_THROWS(d.add_rows({4, 4, strip}));
   CHECK_THROWS(d.finish());
-  d.add_rows(0, 4, strip);
+  d.add_rows({0, 4, strip});
   CHECK_FALSE(d.complete());
-  d.add_rows(4, 4, strip);
+  d.add_rows({4, 4, strip});
   CHECK(d.complete());
   CHECK_THROWS(Downsampler(layout, 0));
 }

@@ -78,8 +78,8 @@ ShCoeffs project(const std::vector<float>& img, int w, int h, ProjectOptions opt
   for (int y0 = 0; y0 < h; y0 += s) {
     const int rows = std::min(s, h - y0);
     const auto offset = static_cast<std::size_t>(y0) * static_cast<std::size_t>(w) * 3;
-    p.add_rows(y0, rows, std::span<const float>(img.data() + offset,
-                                                static_cast<std::size_t>(rows) * static_cast<std::size_t>(w) * 3));
+    p.add_rows({y0, rows, std::span<const float>(img.data() + offset,
+                                                static_cast<std::size_t>(rows) * static_cast<std::size_t>(w) * 3)});
   }
   if (kernel != nullptr) *kernel = p.kernel_name();
   return p.result();
@@ -337,9 +337,9 @@ TEST_CASE("planar rows give the bytes of interleaved rows, in every build and in
           const int rows = std::min(3, h - y0);
           const auto offset = static_cast<std::size_t>(y0) * static_cast<std::size_t>(w) * 3;
           const auto count = static_cast<std::size_t>(rows) * static_cast<std::size_t>(w) * 3;
-          a.add_rows(y0, rows, std::span<const float>(img.data() + offset, count));
-          b.add_rows(y0, rows, std::span<const float>(planar.data() + offset, count),
-                     shbake::RgbLayout::planar_rows);
+          a.add_rows({y0, rows, std::span<const float>(img.data() + offset, count)});
+          b.add_rows({y0, rows, std::span<const float>(planar.data() + offset, count),
+                     shbake::RgbLayout::planar_rows});
         }
         INFO(w << "x" << h << " lmax " << lmax << " " << a.kernel_name());
         CHECK(bitwise_equal(a.result(), b.result()));
@@ -375,8 +375,8 @@ TEST_CASE("row kernel counts texels and solid angle like the per-texel path",
     Projector fast(layout, opt);
     opt.method = ProjectionMethod::per_texel;
     Projector reference(layout, opt);
-    fast.add_rows(0, h, img);
-    reference.add_rows(0, h, img);
+    fast.add_rows({0, h, img});
+    reference.add_rows({0, h, img});
     CHECK(fast.texel_count() == reference.texel_count());
     CHECK(fast.texel_count() == std::int64_t{w} * h);
     const double bound = (w + h + 64) * kUnitRoundoff * shbake::kFourPi;

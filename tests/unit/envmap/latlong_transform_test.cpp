@@ -39,7 +39,7 @@ ShCoeffs per_texel(const std::vector<float>& img, int w, int h, int lmax) {
   opt.axes = shbake::Axes::parse("z,x,y");
   opt.method = shbake::envmap::ProjectionMethod::per_texel;
   shbake::envmap::Projector p(layout, opt);
-  p.add_rows(0, h, img);
+  p.add_rows({0, h, img});
   return p.result();
 }
 
@@ -48,8 +48,8 @@ ShCoeffs separable(const std::vector<float>& img, int w, int h, int lmax, int th
   LatLongTransform t(w, h, lmax, {shbake::Exec{threads}, isa});
   for (int y0 = 0; y0 < h; y0 += strip) {
     const int rows = std::min(strip, h - y0);
-    t.add_rows(y0, rows, std::span<const float>(img.data() + static_cast<std::size_t>(y0) * w * 3,
-                                                static_cast<std::size_t>(rows) * w * 3));
+    t.add_rows({y0, rows, std::span<const float>(img.data() + static_cast<std::size_t>(y0) * w * 3,
+                                                static_cast<std::size_t>(rows) * w * 3)});
   }
   return t.result();
 }

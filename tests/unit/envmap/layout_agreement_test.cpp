@@ -73,7 +73,7 @@ double projection_error(const std::string& name, const std::string& conv, int n)
   envmap::ProjectOptions options;
   options.lmax = kLmaxProject;
   envmap::Projector projector(*layout, options);
-  projector.add_rows(0, h, rgb);
+  projector.add_rows({0, h, rgb});
   const sh::ShCoeffs got = projector.result();
   double worst = 0;
   for (int i = 0; i < got.size(); ++i) {

@@ -38,7 +38,7 @@ TEST_CASE("a 2x1 map projects at lmax 2800 to finite coefficients with the exact
   const double b[3] = {2.0, 3e38, 0.0};
   const std::vector<float> row{static_cast<float>(a[0]), static_cast<float>(a[1]), static_cast<float>(a[2]),
                                static_cast<float>(b[0]), static_cast<float>(b[1]), static_cast<float>(b[2])};
-  projector.add_rows(0, 1, row);
+  projector.add_rows({0, 1, row});
   REQUIRE(projector.complete());
   const shbake::sh::ShCoeffs L = projector.result();
   REQUIRE(L.lmax() == lmax);

@@ -46,7 +46,7 @@ double quadrature_tolerance(int lmax, int height) {
 ShCoeffs project(const std::vector<float>& img, int w, int h, const ProjectOptions& opt) {
   const LatLongLayout layout(w, h);
   Projector p(layout, opt);
-  p.add_rows(0, h, img);
+  p.add_rows({0, h, img});
   return p.result();
 }
 

@@ -54,8 +54,8 @@ ShCoeffs project(const std::vector<float>& img, int w, int h, const ProjectOptio
   for (int y0 = 0; y0 < h; y0 += strip) {
     const int rows = std::min(strip, h - y0);
     const auto offset = static_cast<std::size_t>(y0) * static_cast<std::size_t>(w) * 3;
-    p.add_rows(y0, rows,
-               std::span<const float>(img.data() + offset, static_cast<std::size_t>(rows * w * 3)));
+    p.add_rows({y0, rows,
+               std::span<const float>(img.data() + offset, static_cast<std::size_t>(rows * w * 3))});
   }
   return p.result();
 }
@@ -96,7 +96,7 @@ TEST_CASE("an 8K constant map keeps L00 to 1e-9 (double accumulation)", "[envmap
   opt.lmax = 0;
   Projector p(layout, opt);
   const std::vector<float> strip(static_cast<std::size_t>(w) * 64 * 3, 3.0f);
-  for (int y0 = 0; y0 < h; y0 += 64) p.add_rows(y0, 64, strip);
+  for (int y0 = 0; y0 < h; y0 += 64) p.add_rows({y0, 64, strip});
   const ShCoeffs sh = p.result();
   CHECK(std::fabs(sh(0, 0) / (2 * std::sqrt(shbake::kPi) * 3.0) - 1.0) <= 1e-9);
   CHECK(p.texel_count() == std::int64_t{w} * h);
@@ -222,9 +222,9 @@ TEST_CASE("projector refuses out-of-order strips and early results", "[envmap][p
   Projector p(layout, ProjectOptions{});
   const std::vector<float> row(8 * 3, 1.0f);
   CHECK_THROWS(p.result());
-  CHECK_THROWS(p.add_rows(1, 1, row));
-  p.add_rows(0, 1, row);
-  CHECK_THROWS(p.add_rows(0, 1, row));
+  CHECK_THROWS(p.add_rows({1, 1, row}));
+  p.add_rows({0, 1, row});
+  CHECK_THROWS(p.add_rows({0, 1, row}));
   CHECK_FALSE(p.complete());
 }
 

@@ -47,9 +47,9 @@ ShCoeffs integrate(ProjectionMethod method, const envmap::Layout& layout,
   const int w = layout.width(), h = layout.height();
   for (int y0 = 0; y0 < h; y0 += strip) {
     const int rows = std::min(strip, h - y0);
-    integrator->add_rows(y0, rows, std::span<const float>(img).subspan(
+    integrator->add_rows({y0, rows, std::span<const float>(img).subspan(
                                        std::size_t{3} * static_cast<std::size_t>(w) * static_cast<std::size_t>(y0),
-                                       std::size_t{3} * static_cast<std::size_t>(w) * static_cast<std::size_t>(rows)));
+                                       std::size_t{3} * static_cast<std::size_t>(w) * static_cast<std::size_t>(rows))});
   }
   return integrator->result();
 }
@@ -175,7 +175,7 @@ TEST_CASE("separable integrator reports every texel and 4 pi", "[envmap][separab
   const envmap::LatLongLayout layout(99, 40);
   const auto integrator = envmap::make_integrator(ProjectionMethod::separable, layout, frame(8, "x,y,z"));
   const std::vector<float> img(std::size_t{3} * 99 * 40, 1.0f);
-  integrator->add_rows(0, 40, img);
+  integrator->add_rows({0, 40, img});
   CHECK(integrator->texel_count() == 99 * 40);
   // Rows summed in order: rounding of 40 additions.
   CHECK(std::fabs(integrator->solid_angle_sum() - 4 * M_PI) <= 1e-13);

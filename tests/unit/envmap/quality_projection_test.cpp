@@ -53,8 +53,8 @@ ShCoeffs feed(Integrator& integrator, const envmap::Layout& layout, const std::v
   const auto w = static_cast<std::size_t>(layout.width());
   for (int y0 = 0; y0 < layout.height(); y0 += kStrip) {
     const int rows = std::min(kStrip, layout.height() - y0);
-    integrator.add_rows(y0, rows, std::span<const float>(img).subspan(3 * w * static_cast<std::size_t>(y0),
-                                                                      3 * w * static_cast<std::size_t>(rows)));
+    integrator.add_rows({y0, rows, std::span<const float>(img).subspan(3 * w * static_cast<std::size_t>(y0),
+                                                                      3 * w * static_cast<std::size_t>(rows))});
   }
   return integrator.result();
 }
@@ -64,8 +64,8 @@ envmap::ReducedMap feed_grid(envmap::Downsampler& down, const envmap::Layout& la
   const auto w = static_cast<std::size_t>(layout.width());
   for (int y0 = 0; y0 < layout.height(); y0 += kStrip) {
     const int rows = std::min(kStrip, layout.height() - y0);
-    down.add_rows(y0, rows, std::span<const float>(img).subspan(3 * w * static_cast<std::size_t>(y0),
-                                                                3 * w * static_cast<std::size_t>(rows)));
+    down.add_rows({y0, rows, std::span<const float>(img).subspan(3 * w * static_cast<std::size_t>(y0),
+                                                                3 * w * static_cast<std::size_t>(rows))});
   }
   return down.finish();
 }

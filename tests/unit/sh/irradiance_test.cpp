@@ -169,7 +169,7 @@ TEST_CASE("a map with one lit texel projects to a delta light with E_2(t)", "[sh
   shbake::envmap::ProjectOptions opt;
   opt.lmax = 2;
   shbake::envmap::Projector p(layout, opt);
-  p.add_rows(0, h, rgb);
+  p.add_rows({0, h, rgb});
   const ShCoeffs e = shbake::sh::irradiance_from_radiance(p.result());
   std::vector<Vec3> dirs(static_cast<std::size_t>(w));
   std::vector<double> omega(static_cast<std::size_t>(w));
