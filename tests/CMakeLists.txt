@@ -128,6 +128,7 @@ set(SHBAKE_TEST_SOURCES
   cli/rotation_table_cli_test.cpp
   cli/irradiance_cli_test.cpp
   cli/irradiance_targets_cli_test.cpp
+  cli/irradiance_fit_cli_test.cpp
   cli/engines_cli_test.cpp
   cli/shader_cli_test.cpp
   cli/runtime_shaders_test.cpp

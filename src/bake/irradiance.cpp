@@ -14,6 +14,7 @@
 #include "io/target_json.h"
 #include "sh/basis.h"
 #include "sh/irradiance.h"
+#include "sh/nonneg_fit.h"
 #include "sh/sphere_min.h"
 
 namespace shbake::bake {
@@ -142,6 +143,61 @@ IrradianceBake irradiance_with_sun(const MapInput& input, const IrradianceOption
 
 namespace {
 
+/// The band weights of a window (not nonnegative_fit) for the irradiance e, with the
+/// window's parameters recorded in w.
+std::vector<double> band_weights(const sh::ShCoeffs& e, const IrradianceOptions& options, io::WindowRecord& w) {
+  const int lmax = e.lmax();
+  const sh::WindowSpec& spec = options.window;
+  switch (spec.kind) {
+    case sh::WindowKind::none:
+      return sh::window_weights(spec, lmax);
+    case sh::WindowKind::hann:
+    case sh::WindowKind::lanczos:
+    case sh::WindowKind::sinc4:
+      w.width = sh::resolved_width(spec, lmax);
+      w.applied = true;
+      return sh::window_weights(spec, lmax);
+    case sh::WindowKind::gaussian:
+      w.strength = sh::resolved_strength(spec, lmax);
+      w.applied = true;
+      return sh::window_weights(spec, lmax);
+    case sh::WindowKind::nonnegative: {
+      const sh::NonNegativeWindow nn = sh::nonnegative_window(e, options.exec);
+      w.family = "sinc4";
+      w.applied = nn.needed;
+      if (nn.needed) w.width = 1.0 / nn.s;
+      return nn.weights;
+    }
+    case sh::WindowKind::nonnegative_fit:
+      break;
+  }
+  throw Error(ErrorKind::internal, "band_weights: the non-negative fit has no band weights");
+}
+
+/// The non-negative fit of e (irradiance bands only: sh/nonneg_fit.h) in place, recorded in
+/// w; returns the radiance whose irradiance it is: L'_lm = E'_lm / (scale A_l) where A_l != 0,
+/// the map's L_lm in the odd bands l >= 3 (A_l = 0: the irradiance does not see them).
+sh::ShCoeffs apply_fit(sh::ShCoeffs& e, const sh::ShCoeffs& radiance, double scale, const Exec& exec,
+                       io::WindowRecord& w) {
+  sh::NonNegativeFitOptions fit_options;
+  fit_options.bands = sh::FitBands::irradiance;
+  const sh::NonNegativeFit fit = sh::nonnegative_fit(e, fit_options, exec);
+  w.applied = fit.needed;
+  w.rms_change = fit.rms_change;
+  w.min_after = fit.min_after;
+  e = fit.coeffs;
+  const std::vector<double> a = sh::lambert_coefficients(e.lmax());
+  sh::ShCoeffs out = radiance;
+  for (int l = 0; l <= e.lmax(); ++l) {
+    const double al = a[static_cast<std::size_t>(l)];
+    if (al == 0.0) continue;
+    for (int i = sh::sh_index(l, -l); i <= sh::sh_index(l, l); ++i) {
+      for (int ch = 0; ch < e.channels(); ++ch) out(i, ch) = e(i, ch) / (scale * al);
+    }
+  }
+  return out;
+}
+
 sh::ShCoeffs finish_unscaled(const sh::ShCoeffs& radiance, const IrradianceOptions& options,
                              io::IrradianceDocument& doc) {
   const int lmax = radiance.lmax();
@@ -152,41 +208,19 @@ sh::ShCoeffs finish_unscaled(const sh::ShCoeffs& radiance, const IrradianceOptio
   }
 
   io::WindowRecord& w = doc.window;
-  const sh::WindowSpec& spec = options.window;
-  w.name = std::string(sh::window_name(spec.kind));
+  w.name = std::string(sh::window_name(options.window.kind));
   w.min_before = minima(e, options.exec);
-  std::vector<double> h;
-  switch (spec.kind) {
-    case sh::WindowKind::none:
-      h = sh::window_weights(spec, lmax);
-      break;
-    case sh::WindowKind::hann:
-    case sh::WindowKind::lanczos:
-    case sh::WindowKind::sinc4:
-      h = sh::window_weights(spec, lmax);
-      w.width = sh::resolved_width(spec, lmax);
-      w.applied = true;
-      break;
-    case sh::WindowKind::gaussian:
-      h = sh::window_weights(spec, lmax);
-      w.strength = sh::resolved_strength(spec, lmax);
-      w.applied = true;
-      break;
-    case sh::WindowKind::nonnegative: {
-      const sh::NonNegativeWindow nn = sh::nonnegative_window(e, options.exec);
-      h = nn.weights;
-      w.family = "sinc4";
-      w.applied = nn.needed;
-      if (nn.needed) w.width = 1.0 / nn.s;
-      break;
-    }
-  }
-  w.weights = h;
-  w.rms_change = sh::window_rms_change(e, h);
   sh::ShCoeffs windowed_radiance = radiance;
-  sh::scale_bands(windowed_radiance, h);
-  sh::scale_bands(e, h);
-  w.min_after = w.applied ? minima(e, options.exec) : w.min_before;
+  if (options.window.kind == sh::WindowKind::nonnegative_fit) {
+    windowed_radiance = apply_fit(e, radiance, scale, options.exec, w);
+  } else {
+    const std::vector<double> h = band_weights(e, options, w);
+    w.weights = h;
+    w.rms_change = sh::window_rms_change(e, h);
+    sh::scale_bands(windowed_radiance, h);
+    sh::scale_bands(e, h);
+    w.min_after = w.applied ? minima(e, options.exec) : w.min_before;
+  }
 
   doc.kind = options.divide_by_pi ? io::kKindIrradianceOverPi : io::kKindIrradiance;
   doc.coeffs = e;
@@ -201,7 +235,7 @@ sh::ShCoeffs finish_unscaled(const sh::ShCoeffs& radiance, const IrradianceOptio
 
 // Every value finish_unscaled computes is positively homogeneous of degree 1 in the radiance
 // (coefficients, matrices, minima, RMS changes; the window weights do not change with
-// scale), and no intermediate exceeds 2^30 times the largest coefficient (A_l <= pi, point
+// scale; the non-negative fit scales with a power of two exactly, sh/nonneg_fit.h), and no intermediate exceeds 2^30 times the largest coefficient (A_l <= pi, point
 // values of up to (lmax + 1)^2 terms of |Y| <= 15). So coefficients up to 2^900 are
 // computed as they are and larger ones scaled down by a power of two and back (exact).
 constexpr double kUnscaledLimit = 0x1p900;
@@ -326,6 +360,13 @@ IrradianceBake irradiance_from_coeff_file(const std::string& path, const Irradia
 
 void check_request(const IrradianceOptions& options, const TargetRequest& request, bool shader) {
   const targets::TargetInfo& info = targets::target_info(request.target);
+  if (options.window.kind == sh::WindowKind::nonnegative_fit && options.lmax > sh::kMaxNonNegativeFitLmax) {
+    throw Error(ErrorKind::unsupported, "--window nonnegative-fit: the non-negative fit solves for up to lmax " +
+                                            std::to_string(sh::kMaxNonNegativeFitLmax) + " (" +
+                                            std::to_string((sh::kMaxNonNegativeFitLmax + 1) * (sh::kMaxNonNegativeFitLmax + 1)) +
+                                            " coefficients a channel), not --lmax " + std::to_string(options.lmax) +
+                                            "; use --window nonnegative above it");
+  }
   const bool keeps_frame = request.target == targets::Target::native ||
                            request.target == targets::Target::directx;
   if (!keeps_frame && !options.axes.is_identity()) {

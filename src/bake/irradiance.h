@@ -69,7 +69,15 @@ IrradianceBake irradiance_from_coeff_file(const std::string& path, const Irradia
 
 /// The shared last stage: window, irradiance, matrices, window record. `radiance` holds L_lm
 /// of the map (or its residual after sun extraction) at options.lmax. Returns the windowed
-/// radiance.
+/// radiance, from which the matrices and engine targets are built.
+///
+/// The non-negative fit (window kind nonnegative_fit, sh/nonneg_fit.h) works on the
+/// irradiance E_lm = A_l L_lm (E / pi with divide_by_pi), coefficient by coefficient, and
+/// only in the bands an irradiance can have (l = 0, 1 and even l; A_l = 0 for odd l >= 3,
+/// whose E_lm stay 0). The radiance returned is the one whose irradiance is the fit,
+/// L'_lm = E'_lm / A_l, in those bands, and the map's L_lm in the odd bands l >= 3, which
+/// no irradiance sees; L' itself need not be >= 0, only its irradiance is. The window
+/// record then has no weights: name, applied, min_before, min_after, rms_change.
 sh::ShCoeffs finish_irradiance(const sh::ShCoeffs& radiance, const IrradianceOptions& options,
                                io::IrradianceDocument& doc);
 
@@ -81,7 +89,8 @@ struct TargetRequest {
 /// Checks option mixes before any work is done, with the errors output_text and shader_text
 /// would give (Error(invalid_argument)): --axes with an engine target, --target-axes with
 /// native, an lmax the target cannot hold, --divide-by-pi for a fixed quantity, a shader
-/// above lmax 2.
+/// above lmax 2; and Error(unsupported) for the non-negative fit above
+/// sh::kMaxNonNegativeFitLmax.
 void check_request(const IrradianceOptions& options, const TargetRequest& request, bool shader);
 
 /// The engine numbers for `request` (targets::convert on the bake's radiance and lights).

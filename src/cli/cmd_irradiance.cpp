@@ -231,8 +231,10 @@ Command setup_irradiance(CLI::App& parent) {
               {"lanczos", sh::WindowKind::lanczos},
               {"gaussian", sh::WindowKind::gaussian},
               {"sinc4", sh::WindowKind::sinc4},
-              {"nonnegative", sh::WindowKind::nonnegative}},
-             "Band window; nonnegative searches the smallest sinc4 window with E >= 0");
+              {"nonnegative", sh::WindowKind::nonnegative},
+              {"nonnegative-fit", sh::WindowKind::nonnegative_fit}},
+             "Band window; nonnegative searches the smallest sinc4 window with E >= 0; nonnegative-fit "
+             "is the least-squares nearest irradiance with E >= 0 (lmax <= 8)");
   app->add_option("--window-width", args->options.window.width,
                   "Width w of hann, lanczos and sinc4 (bands l >= w are removed)")
       ->check(positive_number())

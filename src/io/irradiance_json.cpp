@@ -22,7 +22,7 @@ Json window_json(const WindowRecord& w) {
   if (w.width) j["width"] = finite_number(*w.width, "window width");
   if (w.strength) j["strength"] = finite_number(*w.strength, "window strength");
   j["applied"] = w.applied;
-  j["weights"] = finite_numbers(w.weights, "window weight");
+  if (!w.weights.empty()) j["weights"] = finite_numbers(w.weights, "window weight");
   if (!w.min_before.empty()) j["min_before"] = finite_numbers(w.min_before, "minimum before the window");
   if (!w.min_after.empty()) j["min_after"] = finite_numbers(w.min_after, "minimum after the window");
   j["rms_change"] = finite_numbers(w.rms_change, "RMS change of the window");

@@ -30,13 +30,15 @@ inline constexpr int kIrradianceSchemaVersion = 1;
 inline constexpr const char* kKindIrradiance = "irradiance";
 inline constexpr const char* kKindIrradianceOverPi = "irradiance_over_pi";
 
+/// The window, or the non-negative fit (name nonnegative-fit), and what it changed.
 struct WindowRecord {
-  std::string name = "none";      ///< none|hann|lanczos|gaussian|sinc4|nonnegative
+  std::string name = "none";      ///< none|hann|lanczos|gaussian|sinc4|nonnegative|nonnegative-fit
   std::string family;             ///< the family searched by nonnegative ("sinc4")
   std::optional<double> width;    ///< hann, lanczos, sinc4, nonnegative
   std::optional<double> strength; ///< gaussian
-  bool applied = false;           ///< false for none, or nonnegative when nothing was needed
-  std::vector<double> weights;    ///< h_l for l = 0 .. lmax
+  bool applied = false;           ///< false for none, or nonnegative(-fit) when nothing was needed
+  /// h_l for l = 0 .. lmax; empty for nonnegative-fit, which changes coefficients one by one.
+  std::vector<double> weights;
   std::vector<double> min_before; ///< per channel: minimum over the sphere without window
   std::vector<double> min_after;  ///< per channel: minimum with the window
   std::vector<double> rms_change; ///< per channel: RMS over the sphere of the change

@@ -177,44 +177,123 @@ double channel_minimum(const std::vector<double>& x, int lmax, const Exec& exec,
   return m.value;
 }
 
+/// The coefficient indices the fit may change, ascending.
+std::vector<std::size_t> free_indices(int lmax, FitBands bands) {
+  std::vector<std::size_t> out;
+  for (int l = 0; l <= lmax; ++l) {
+    if (bands == FitBands::irradiance && l > 1 && l % 2 == 1) continue;
+    for (int m = -l; m <= l; ++m) out.push_back(static_cast<std::size_t>(sh_index(l, m)));
+  }
+  return out;
+}
+
+/// The entries `free` of a full-length vector.
+void gather(std::span<const double> full, const std::vector<std::size_t>& free, std::span<double> out) {
+  for (std::size_t j = 0; j < free.size(); ++j) out[j] = full[free[j]];
+}
+
+/// Dips below 0 of the channel x between the constraint normals: every local minimum of x
+/// on the check grid (lower than its four neighbours along the row and the column) below
+/// `seed_below` is refined by compass search (sh/sphere_min.h); the refined minima below 0,
+/// in grid order.
+std::vector<SphereMinimum> dips(const std::vector<double>& x, int lmax, const SphereSamples& check,
+                                const Basis& basis, double seed_below, const Exec& exec) {
+  ShCoeffs c(lmax, 1);
+  for (int i = 0; i < c.size(); ++i) c(i, 0) = x[static_cast<std::size_t>(i)];
+  const std::size_t rows = static_cast<std::size_t>(check.rows), cols = 2 * rows;
+  std::vector<double> v(check.size());
+  parallel_for(exec, rows, [&](std::size_t r) {
+    std::vector<double> y(static_cast<std::size_t>(basis.size()));
+    for (std::size_t k = r * cols; k < (r + 1) * cols; ++k) {
+      basis.eval(check.dirs[k], y);
+      double sum = 0.0;
+      for (std::size_t i = 0; i < y.size(); ++i) sum += x[i] * y[i];
+      v[k] = sum;
+    }
+  });
+  std::vector<std::size_t> seeds;
+  for (std::size_t r = 0; r < rows; ++r) {
+    for (std::size_t col = 0; col < cols; ++col) {
+      const std::size_t k = r * cols + col;
+      if (!(v[k] < seed_below)) continue;
+      const bool lowest = v[k] <= v[r * cols + (col + 1) % cols] && v[k] <= v[r * cols + (col + cols - 1) % cols] &&
+                          (r == 0 || v[k] <= v[k - cols]) && (r + 1 == rows || v[k] <= v[k + cols]);
+      if (lowest) seeds.push_back(k);
+    }
+  }
+  const double step = kPi / static_cast<double>(rows);
+  std::vector<SphereMinimum> refined(seeds.size());
+  parallel_for(exec, seeds.size(), [&](std::size_t j) {
+    refined[j] = refine_minimum(c, 0, basis, check.dirs[seeds[j]], step, exec.cancel);
+  });
+  std::erase_if(refined, [](const SphereMinimum& m) { return !(m.value < 0.0); });
+  return refined;
+}
+
 struct ChannelFit {
-  std::vector<double> x;
+  std::vector<double> x;  ///< full length, held coefficients 0
   double min_after = 0.0;
   int active = 0;
   int rounds = 0;
 };
 
-ChannelFit fit_channel(const std::vector<double>& e, int lmax, const std::vector<double>& grid_rows,
-                       const Basis& basis, const NonNegativeFitOptions& options, const Exec& exec) {
-  const std::size_t n = e.size();
+/// grid_rows: the free entries of the basis at the samples, free.size() a row.
+ChannelFit fit_channel(const std::vector<double>& e, int lmax, const std::vector<std::size_t>& free,
+                       const std::vector<double>& grid_rows, const SphereSamples& check, const Basis& basis,
+                       const NonNegativeFitOptions& options, const Exec& exec) {
   const double mean = e[0] * kY00;
   const double delta = mean > 0.0 ? options.margin * mean : 0.0;
-  // x = x' + delta / Y00 e_0 turns Y . x >= delta into Y . x' >= 0.
+  // x = x' + delta / Y00 e_0 turns Y . x >= delta into Y . x' >= 0 (index 0 is always free).
   const double lift = delta / kY00;
-  std::vector<double> shifted = e;
+  std::vector<double> shifted(free.size());
+  gather(e, free, shifted);
   shifted[0] -= lift;
   std::vector<double> rows = grid_rows;
-  std::vector<double> y(n);
+  std::vector<double> y(e.size()), y_free(free.size());
   ChannelFit out;
+  out.x.assign(e.size(), 0.0);
   for (out.rounds = 1;; ++out.rounds) {
     const ConeProjection p = project_onto_cone(shifted, rows);
-    out.x = p.x;
+    for (std::size_t j = 0; j < free.size(); ++j) out.x[free[j]] = p.x[j];
     out.x[0] += lift;
     out.active = static_cast<int>(std::count_if(p.multipliers.begin(), p.multipliers.end(),
                                                 [](double l) { return l > 0.0; }));
     Vec3 where;
     out.min_after = channel_minimum(out.x, lmax, exec, &where);
-    if (out.min_after >= 0.0 || out.rounds >= options.max_rounds) break;
-    basis.eval(where, y);
-    rows.insert(rows.end(), y.begin(), y.end());
+    std::vector<SphereMinimum> found = dips(out.x, lmax, check, basis, 2.0 * delta, exec);
+    if (out.min_after < 0.0) found.push_back({out.min_after, where});
+    for (const SphereMinimum& m : found) out.min_after = std::min(out.min_after, m.value);
+    if (found.empty() || out.rounds >= options.max_rounds) break;
+    for (const SphereMinimum& m : found) {
+      basis.eval(m.direction, y);
+      gather(y, free, y_free);
+      rows.insert(rows.end(), y_free.begin(), y_free.end());
+    }
   }
   if (out.min_after < 0.0) {
     // A dip the samples and added directions did not remove: raise the constant term by it.
     // Twice the dip, so that rounding of the raised function cannot leave it below 0.
     out.x[0] += -2.0 * out.min_after / kY00;
     out.min_after = channel_minimum(out.x, lmax, exec);
+    for (const SphereMinimum& m : dips(out.x, lmax, check, basis, 2.0 * delta, exec)) {
+      out.min_after = std::min(out.min_after, m.value);
+    }
   }
   return out;
+}
+
+void check_held_bands(const ShCoeffs& e, const std::vector<std::size_t>& free) {
+  std::vector<char> is_free(static_cast<std::size_t>(e.size()), 0);
+  for (std::size_t i : free) is_free[i] = 1;
+  for (int i = 0; i < e.size(); ++i) {
+    if (is_free[static_cast<std::size_t>(i)]) continue;
+    for (int c = 0; c < e.channels(); ++c) {
+      if (e(i, c) != 0.0) {
+        throw Error(ErrorKind::invalid_argument, "non-negative fit of irradiance bands: coefficient " +
+                                                     std::to_string(i) + " of a band with A_l = 0 is not 0");
+      }
+    }
+  }
 }
 
 }  // namespace
@@ -228,12 +307,20 @@ NonNegativeFit nonnegative_fit(const ShCoeffs& e, const NonNegativeFitOptions& o
   if (!(options.margin >= 0.0 && options.margin < 1.0) || options.max_rounds < 1) {
     throw Error(ErrorKind::invalid_argument, "non-negative fit: margin must be in [0, 1) and rounds >= 1");
   }
+  if (options.check_rows < options.sample_rows) {
+    throw Error(ErrorKind::invalid_argument, "non-negative fit: the check grid must be at least as fine as the samples");
+  }
+  const std::vector<std::size_t> free = free_indices(e.lmax(), options.bands);
+  check_held_bands(e, free);
   const SphereSamples samples = sphere_samples(options.sample_rows);
+  const SphereSamples check = sphere_samples(options.check_rows);
   const Basis basis(e.lmax());
-  const std::size_t n = static_cast<std::size_t>(basis.size());
-  std::vector<double> grid_rows(samples.size() * n);
+  const std::size_t n = static_cast<std::size_t>(basis.size()), nf = free.size();
+  std::vector<double> full_rows(samples.size() * n), grid_rows(samples.size() * nf);
   parallel_for(exec, samples.size(), [&](std::size_t k) {
-    basis.eval(samples.dirs[k], std::span(grid_rows).subspan(k * n, n));
+    const std::span<double> row = std::span(full_rows).subspan(k * n, n);
+    basis.eval(samples.dirs[k], row);
+    gather(row, free, std::span(grid_rows).subspan(k * nf, nf));
   });
 
   NonNegativeFit out;
@@ -249,7 +336,7 @@ NonNegativeFit nonnegative_fit(const ShCoeffs& e, const NonNegativeFitOptions& o
     out.needed = true;
     std::vector<double> ec(n);
     for (std::size_t i = 0; i < n; ++i) ec[i] = e(static_cast<int>(i), static_cast<int>(c));
-    const ChannelFit fit = fit_channel(ec, e.lmax(), grid_rows, basis, options, exec);
+    const ChannelFit fit = fit_channel(ec, e.lmax(), free, grid_rows, check, basis, options, exec);
     double change = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
       out.coeffs(static_cast<int>(i), static_cast<int>(c)) = fit.x[i];

@@ -22,11 +22,26 @@
 // end to rounding; tests/unit/sh/nonneg_fit_test.cpp checks each one.
 //
 // Samples: the grid of sh/sphere_samples.h (64 rows, 8192 normals by default). The sampled
-// constraints leave dips between samples of up to about h^2 |E''| / 2 (h ~ 0.05 rad); after
-// each solve the minimum over the sphere is searched (sh/sphere_min.h) and, while it is
-// negative, its direction joins the constraints and the programme is solved again (at most
-// 8 rounds). If a dip of rounding size remains, the constant term is raised by exactly it,
-// so the reported minimum is >= 0.
+// constraints leave dips between samples of up to about h^2 |E''| / 8 (h ~ 0.05 rad): a
+// fit pressed against the floor has a narrow dip between every two active samples, which
+// the coarser grid of sh/sphere_min.h can miss (measured: -2.4e-3 against a mean of 20 at
+// lmax 4 on a 1e5 sun). So after each solve the fit is also evaluated on a check grid four
+// times finer (256 rows, 131 072 normals), every local minimum of it below 2 delta is
+// refined by the compass search of sh/sphere_min.h, and every refined minimum below 0, with
+// the sphere search's own, joins the constraints; the programme is solved again, at most 8
+// rounds. If a dip remains, the constant term is raised by twice the deepest one found, so
+// the reported minimum is >= 0.
+//
+// Bands (FitBands): `all` lets the fit change every coefficient. `irradiance` holds the
+// bands in which no irradiance has content at 0 (odd l >= 3, where the clamped-cosine factor
+// A_l of sh/irradiance.h is 0) and fits only l = 0, 1 and even l: the result is then still
+// the irradiance A_l L'_lm of some radiance L' (L'_lm = x_lm / A_l), which engine formats
+// that store radiance or A_l L can carry. For lmax <= 2 both are the same programme. The
+// held bands of e must be 0; the constraint rows and unknowns are those of the free
+// coefficients only.
+//
+// Scaling: every step is a sum, product, quotient, comparison or square root of a sum of
+// squares, so scaling e by a power of two scales the fit by it exactly (barring underflow).
 //
 // Determinism: channels are independent and each is solved by a fixed sequence of
 // operations; results do not depend on the thread count.
@@ -58,8 +73,13 @@ struct ConeProjection {
 /// limit (3 K + 100) is reached.
 ConeProjection project_onto_cone(std::span<const double> e, std::span<const double> rows);
 
+/// Which coefficients the fit may change (see the file comment).
+enum class FitBands { all, irradiance };
+
 struct NonNegativeFitOptions {
+  FitBands bands = FitBands::all;
   int sample_rows = 64;    ///< rows of the constraint grid (sh/sphere_samples.h)
+  int check_rows = 256;    ///< rows of the grid searched for dips between the samples
   double margin = 1e-7;    ///< delta, relative to the channel's mean irradiance
   int max_rounds = 8;      ///< solves with added minimum directions
 };
@@ -76,7 +96,7 @@ struct NonNegativeFit {
 
 /// The fit of every channel of the irradiance coefficients e. Throws
 /// Error(unsupported) for e.lmax() > kMaxNonNegativeFitLmax, Error(invalid_argument) for
-/// bad options.
+/// bad options or, with FitBands::irradiance, a non-zero coefficient in a held band.
 NonNegativeFit nonnegative_fit(const ShCoeffs& e, const NonNegativeFitOptions& options, const Exec& exec);
 
 }  // namespace shbake::sh

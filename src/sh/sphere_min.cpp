@@ -159,6 +159,11 @@ SphereMinimum refine(const ShCoeffs& f, int ch, const Basis& basis, Vec3 start, 
 
 }  // namespace
 
+SphereMinimum refine_minimum(const ShCoeffs& f, int channel, const Basis& basis, Vec3 start, double step,
+                             const CancelToken& cancel) {
+  return refine(f, channel, basis, start, step, cancel);
+}
+
 int minimum_grid_rows(int lmax) noexcept { return std::max(48, 3 * (lmax + 1)); }
 
 std::vector<std::vector<double>> grid_minima(const ShCoeffs& f,

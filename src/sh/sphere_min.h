@@ -25,6 +25,8 @@
 
 namespace shbake::sh {
 
+class Basis;
+
 /// Highest lmax for which minima are searched (the grid has ~18 (lmax+1)^2 points).
 inline constexpr int kMaxMinimumLmax = 128;
 
@@ -42,6 +44,11 @@ int minimum_grid_rows(int lmax) noexcept;
 std::vector<std::vector<double>> grid_minima(const ShCoeffs& f,
                                              const std::vector<std::vector<double>>& weights,
                                              const Exec& exec);
+
+/// The refinement above from `start` for channel `channel` of f: a local minimum (the
+/// compass search, first step `step` radians). Thread-safe; `basis` of f's lmax.
+SphereMinimum refine_minimum(const ShCoeffs& f, int channel, const Basis& basis, Vec3 start, double step,
+                             const CancelToken& cancel);
 
 /// Minimum of every channel of f over the sphere: grid, then refinement.
 /// Throws Error(unsupported) if f.lmax() > kMaxMinimumLmax.

@@ -32,6 +32,7 @@ std::string_view window_name(WindowKind kind) noexcept {
     case WindowKind::gaussian: return "gaussian";
     case WindowKind::sinc4: return "sinc4";
     case WindowKind::nonnegative: return "nonnegative";
+    case WindowKind::nonnegative_fit: return "nonnegative-fit";
   }
   return "none";
 }
@@ -79,6 +80,8 @@ std::vector<double> window_weights(const WindowSpec& spec, int lmax) {
     }
     case WindowKind::nonnegative:
       throw Error(ErrorKind::internal, "window_weights: nonnegative is a search, not a fixed window");
+    case WindowKind::nonnegative_fit:
+      throw Error(ErrorKind::internal, "window_weights: nonnegative-fit changes coefficients, not bands");
   }
   return h;
 }

@@ -21,6 +21,10 @@
 // need not be monotonic in s; the result is the smallest s found with a non-negative
 // reconstruction, which is confirmed, not necessarily the global smallest.
 //
+// nonnegative-fit is no window: it names the non-negative least-squares fit of
+// sh/nonneg_fit.h as the same kind of option, which changes coefficients one by one, not
+// by band weights (it has no h_l; bake/irradiance.h applies it).
+//
 // The RMS change a window causes is exact by Parseval:
 //   sqrt( (1 / 4 pi) sum_lm (1 - h_l)^2 f_lm^2 ).
 //
@@ -39,7 +43,7 @@
 
 namespace shbake::sh {
 
-enum class WindowKind { none, hann, lanczos, gaussian, sinc4, nonnegative };
+enum class WindowKind { none, hann, lanczos, gaussian, sinc4, nonnegative, nonnegative_fit };
 
 std::string_view window_name(WindowKind kind) noexcept;
 
@@ -53,7 +57,8 @@ struct WindowSpec {
 double resolved_width(const WindowSpec& spec, int lmax) noexcept;
 double resolved_strength(const WindowSpec& spec, int lmax) noexcept;
 
-/// h_l for l = 0 .. lmax of a fixed window (not nonnegative; none gives all ones).
+/// h_l for l = 0 .. lmax of a fixed window (not nonnegative or nonnegative_fit, which throw
+/// Error(internal); none gives all ones).
 /// Throws Error(invalid_argument) for a width <= 0 or a negative strength given explicitly.
 std::vector<double> window_weights(const WindowSpec& spec, int lmax);
 

@@ -144,3 +144,46 @@ TEST_CASE("the non-negative fit of a 1e5 sun is >= 0 everywhere and closer than 
   ShCoeffs high(shbake::sh::kMaxNonNegativeFitLmax + 1, 1);
   CHECK_THROWS_AS(shbake::sh::nonnegative_fit(high, {}, exec), shbake::Error);
 }
+
+TEST_CASE("the non-negative fit of irradiance bands keeps the odd bands above 1 at 0", "[sh][nonneg]") {
+  // The sun of sun_irradiance() at lmax 4 (its radiance bands 3 and 4 from the delta).
+  const double radius = 0.2665 * kPi / 180;
+  const double flux = 1e5 * 2 * kPi * (1 - std::cos(radius));
+  const Vec3 d{std::cos(kPi / 6), 0.0, std::sin(kPi / 6)};
+  std::vector<double> y(25);
+  shbake::sh::Basis(4).eval(d, y);
+  ShCoeffs l(4, 1);
+  for (int i = 0; i < 25; ++i) l(i, 0) = flux * y[static_cast<std::size_t>(i)];
+  l(0, 0) += std::sqrt(kPi);
+  l(2, 0) += std::sqrt(3 * kPi) / 2;
+  const ShCoeffs e = shbake::sh::irradiance_from_radiance(l);  // band 3 is 0 (A_3 = 0)
+  const shbake::Exec exec;
+  shbake::sh::NonNegativeFitOptions held;
+  held.bands = shbake::sh::FitBands::irradiance;
+  const auto fit = shbake::sh::nonnegative_fit(e, held, exec);
+  const auto free = shbake::sh::nonnegative_fit(e, {}, exec);
+  REQUIRE(fit.needed);
+  for (int i = 9; i < 16; ++i) CHECK(fit.coeffs(i, 0) == 0.0);
+  CHECK(fit.min_after[0] >= 0.0);
+  // Independent check of both fits at 200 000 random normals (see the test above for why
+  // no tolerance is needed).
+  double lowest = 1e300, lowest_free = 1e300;
+  for (const Vec3 n : shbake::test::random_dirs(200000, 22)) {
+    lowest = std::min(lowest, shbake::sh::evaluate(fit.coeffs, n)[0]);
+    lowest_free = std::min(lowest_free, shbake::sh::evaluate(free.coeffs, n)[0]);
+  }
+  CHECK(lowest >= 0.0);
+  CHECK(lowest_free >= 0.0);
+  // Three nested feasible sets: the free fit's is the largest, the window's result (band
+  // scaling keeps band 3 at 0) lies in the held one, so the changes are ordered (the
+  // margin, 1e-7 of the mean, is far below their gaps).
+  const auto window = shbake::sh::nonnegative_window(e, exec);
+  const double window_change = shbake::sh::window_rms_change(e, window.weights)[0];
+  INFO("free " << free.rms_change[0] << ", held " << fit.rms_change[0] << ", window " << window_change);
+  CHECK(free.rms_change[0] <= fit.rms_change[0]);
+  CHECK(fit.rms_change[0] < window_change);
+  // A held band that is not 0 is a caller's error.
+  ShCoeffs odd = e;
+  odd(12, 0) = 1.0;
+  CHECK_THROWS_AS(shbake::sh::nonnegative_fit(odd, held, exec), shbake::Error);
+}
