@@ -12,7 +12,9 @@
 // candidates exist only for maps with a compact source.
 //
 // Tables: per representation, the median, 90th percentile and largest error over the maps
-// for each metric and the share of maps with E < 0; then, per metric and budget, how many
+// for each metric and the share of maps with E < 0; the windows and the non-negative fit at
+// lmax 2 (the --window options) with their ringing (least E / peak) and the change they
+// make (RMS change / peak, sh::IrradianceRepresentation::rms_change); then, per metric and budget, how many
 // maps each representation is the cheapest for (bake::choose_representation: fewest floats
 // meeting the budget) and how many none meets. Floats per channel count what an engine
 // stores (a "+sun" light: direction and colour, 2 a channel; maps have 1 to a few). Outputs in --out DIR: representations.csv
@@ -95,7 +97,15 @@ struct Stats {
   std::vector<double> floats;  // per map: floats() / channels (a "+sun" light adds 2 a channel)
   std::map<sh::ErrorMetric, std::vector<double>> errors;
   int negative = 0;
+  std::vector<double> least;   // per map: the least E / peak over the channels (ringing below 0)
+  std::vector<double> change;  // per map, lN with a modifier: the largest RMS change / peak
 };
+
+// The --window of each l2 row of the window table (l2+nonneg is --window nonnegative-fit:
+// the same fit at lmax 2, where every band is one an irradiance has).
+const std::vector<std::pair<std::string, std::string>> kWindowRows{
+    {"l2", "none"},         {"l2+nonneg", "nonnegative-fit"}, {"l2+nonneg-window", "nonnegative"},
+    {"l2+hann", "hann"},    {"l2+lanczos", "lanczos"},        {"l2+sinc4", "sinc4"}};
 
 // The floats per channel over the maps: one number, or the range (lights vary per map).
 std::string floats_text(const Stats& s) {
@@ -152,6 +162,12 @@ int main(int argc, char** argv) {
         least = std::min(least, row.error.minimum[c] / std::max(row.error.peak[c], 1e-300));
       }
       s.negative += least < 0.0 ? 1 : 0;
+      s.least.push_back(least);
+      double change = 0.0;
+      for (std::size_t c = 0; c < row.representation.rms_change.size() && c < row.error.peak.size(); ++c) {
+        change = std::max(change, row.representation.rms_change[c] / std::max(row.error.peak[c], 1e-300));
+      }
+      s.change.push_back(change);
       csv << m.name << "," << row.name << "," << per_channel;
       for (const sh::ErrorMetric metric : {sh::ErrorMetric::max_relative, sh::ErrorMetric::rms_relative,
                                            sh::ErrorMetric::max_over_peak}) {
@@ -187,6 +203,22 @@ int main(int argc, char** argv) {
              std::to_string(s.negative) + " (" + fmt(100.0 * s.negative / static_cast<double>(rms.size()), 0) + " %)"});
   }
   per.print(markdown);
+
+  std::printf("\nWindows and the non-negative fit at lmax 2 (shbake irradiance --window): error, minimum, "
+              "ringing (the deepest negative lobe, least E / peak over the maps) and the change each makes "
+              "(RMS over the sphere / peak, worst channel)\n\n");
+  Table windows({"--window", "representation", "rms-rel median", "max/peak median", "max/peak max",
+                 "maps with E < 0", "least E / peak", "RMS change / peak median", "RMS change / peak max"});
+  for (const auto& [name, window] : kWindowRows) {
+    if (!stats.count(name)) continue;
+    const Stats& s = stats.at(name);
+    const auto& peak = s.errors.at(sh::ErrorMetric::max_over_peak);
+    windows.add({window, name, sci(quantile(s.errors.at(sh::ErrorMetric::rms_relative), 0.5)),
+                 sci(quantile(peak, 0.5)), sci(quantile(peak, 1.0)),
+                 std::to_string(s.negative) + " (" + fmt(100.0 * s.negative / static_cast<double>(peak.size()), 0) + " %)",
+                 sci(quantile(s.least, 0.0)), sci(quantile(s.change, 0.5)), sci(quantile(s.change, 1.0))});
+  }
+  windows.print(markdown);
 
   for (const sh::ErrorMetric metric : kMetrics) {
     std::printf("\nCheapest representation meeting the budget (%s): maps per representation\n\n", metric_name(metric));
