@@ -106,6 +106,7 @@ set(SHBAKE_TEST_SOURCES
   unit/io/image_inputs_test.cpp
   unit/io/exr_header_scan_test.cpp
   cli/bake_cli_test.cpp
+  cli/bake_budget_cli_test.cpp
   cli/bake_examples_test.cpp
   cli/brdf_cli_test.cpp
   cli/docs_test.cpp

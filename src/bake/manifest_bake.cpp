@@ -9,12 +9,14 @@
 #include <utility>
 
 #include "bake/irradiance.h"
+#include "bake/representations.h"
 #include "core/error.h"
 #include "core/sha256.h"
 #include "core/version.h"
 #include "io/bake_record.h"
 #include "io/coeff_json.h"
 #include "io/image_reader.h"
+#include "io/representation_json.h"
 #include "io/rotation_table_io.h"
 
 namespace shbake::bake {
@@ -85,8 +87,17 @@ ItemCheck check_outputs(const PlanItem& item, const Expected& e, std::vector<std
   return {true, "up to date"};
 }
 
+// What an item's bake chose, for its outputs' records.
+struct Choices {
+  std::optional<brdf::DegreeChoice> degree;                          ///< output 0 (the texture)
+  std::optional<io::RepresentationChoiceRecord> representation;      ///< kIrradianceOutput
+};
+
+// The index of NAME.irradiance.json among an environment's outputs.
+constexpr std::size_t kIrradianceOutput = 1;
+
 void write_records(const PlanItem& item, const Expected& e, std::span<const io::OutputFile> files,
-                   const std::optional<brdf::DegreeChoice>& choice, const BakeOptions& options) {
+                   const Choices& choices, const BakeOptions& options) {
   for (std::size_t k = 0; k < files.size(); ++k) {
     io::BakeRecord r;
     r.output = item.outputs[k].file;
@@ -95,11 +106,12 @@ void write_records(const PlanItem& item, const Expected& e, std::span<const io::
     r.options = item.options;
     r.options_sha256 = e.options_sha256;
     r.tool_version = kToolVersion;
-    if (k == 0 && choice) {
+    if (const auto& choice = choices.degree; k == 0 && choice) {
       r.degree_choice = io::DegreeChoiceRecord{
           choice->lmax, choice->out_of_band, {choice->worst_wo.x, choice->worst_wo.y, choice->worst_wo.z},
           choice->worst_by_lmax};
     }
+    if (item.kind == ItemKind::environment && k == kIrradianceOutput) r.representation_choice = choices.representation;
     const std::string path = io::record_path(files[k].path);
     check_output_path(path);
     // Not cancellable: the outputs are in place, and a record that matches them saves the
@@ -111,15 +123,51 @@ void write_records(const PlanItem& item, const Expected& e, std::span<const io::
 
 std::string portable(const std::string& manifest_path) { return io::portable_path(manifest_path); }
 
-std::vector<io::OutputFile> bake_environment(const Plan& plan, const PlanItem& item,
-                                             const BakeOptions& options, BakeSink& sink) {
+// Sources as the manifest names them: the files do not depend on the folder shbake ran in.
+void name_sources(std::optional<io::SourceRecord>& source, const PlannedEnvironment& env) {
+  if (!source) return;
+  source->path = portable(env.manifest_paths.front());
+  for (std::size_t k = 0; k < source->faces.size() && k < env.manifest_paths.size(); ++k) {
+    source->faces[k].path = portable(env.manifest_paths[k]);
+  }
+}
+
+// The representation the environment's budget chooses, as `shbake irradiance
+// --max-irradiance-error` writes it; Error(limit) when none meets the budget.
+std::string budget_representation(const PlannedEnvironment& env, const BakeOptions& options, BakeSink& sink,
+                                  std::optional<io::RepresentationChoiceRecord>& choice) {
+  const IrradianceBudget& budget = *env.budget;
+  RepresentationsOptions ro;
+  ro.exec = options.exec;
+  io::RepresentationsReport report = measure_representations(env.input, budget_candidates(budget), ro);
+  name_sources(report.map.source, env);
+  for (const auto& w : report.warnings) sink.warn(w);
+  for (const auto& n : report.notes) sink.note(n);
+  const std::size_t index = require_budget(report, budget.max_error, budget.metric);
+  io::RepresentationChoiceRecord c;
+  c.budget = budget.max_error;
+  c.metric = std::string(sh::error_metric_name(budget.metric));
+  c.chosen = report.rows[index].name;
+  c.floats = report.rows[index].representation.floats();
+  c.error = report.rows[index].error.worst(budget.metric);
+  for (const io::MeasuredRepresentation& row : report.rows) {
+    c.candidates.push_back({row.name, row.representation.floats(), row.error.worst(budget.metric)});
+  }
+  choice = c;
+  return io::format_representation_json(report, index, budget.max_error, budget.metric);
+}
+
+std::vector<io::OutputFile> bake_environment(const Plan& plan, const PlanItem& item, const BakeOptions& options,
+                                             BakeSink& sink, std::optional<io::RepresentationChoiceRecord>& choice) {
   const PlannedEnvironment& env = plan.environments[item.index];
   envmap::ProjectOptions po;
   po.lmax = env.lmax;
   po.exec = options.exec;
+  // A budget's measurement reads the map three more times (measure_plan's cost).
+  const double share = env.budget ? 0.25 : 1.0;
   ProjectedMap map = project_map(env.input, po, env.rotations,
                                  [&](const envmap::Layout& layout, int y0, int rows, std::span<const float>) {
-                                   sink.item_progress(static_cast<double>(y0 + rows) / layout.height());
+                                   sink.item_progress(share * (y0 + rows) / layout.height());
                                  });
   for (const auto& n : map.notes) sink.note(n);
   for (const auto& w : map.warnings) sink.warn(w);
@@ -127,19 +175,17 @@ std::vector<io::OutputFile> bake_environment(const Plan& plan, const PlanItem& i
     sink.warn(map.negative_file + ": " + std::to_string(map.texels.negative) +
               " negative texel values (policy " + std::string(envmap::policy_name(env.input.texels.negative)) + ")");
   }
-  // Sources as the manifest names them: the files do not depend on the folder shbake ran in.
-  if (map.document.source) {
-    io::SourceRecord& s = *map.document.source;
-    s.path = portable(env.manifest_paths.front());
-    for (std::size_t k = 0; k < s.faces.size() && k < env.manifest_paths.size(); ++k) {
-      s.faces[k].path = portable(env.manifest_paths[k]);
-    }
-  }
+  name_sources(map.document.source, env);
   std::vector<io::OutputFile> files;
   const auto add = [&](std::string bytes) {
     files.push_back({item.outputs[files.size()].path, std::move(bytes)});
   };
   add(io::format_coeff_json(map.document, options.exec.cancel));
+  if (env.budget) {
+    add(budget_representation(env, options, sink, choice));
+    sink.note(item.name + ": irradiance as " + io::explain_choice(*choice));
+    return files;  // no engine targets (make_plan refuses them with a budget)
+  }
   IrradianceOptions irr;
   irr.lmax = 2;
   irr.exec = options.exec;
@@ -199,17 +245,19 @@ std::optional<std::pair<ErrorKind, std::string>> bake_item(const Plan& plan, con
     }
     for (const PlannedOutput& out : item.outputs) check_output_path(out.path);
     std::vector<io::OutputFile> files;
+    Choices choices;
     switch (item.kind) {
-      case ItemKind::environment: files = bake_environment(plan, item, options, sink); break;
+      case ItemKind::environment:
+        files = bake_environment(plan, item, options, sink, choices.representation);
+        break;
       case ItemKind::material: files = bake_material(plan, item, options, sink); break;
       case ItemKind::rotation_table: files = bake_table(plan, item, options); break;
     }
     sink.write(files);
-    std::optional<brdf::DegreeChoice> choice;
     if (item.kind == ItemKind::material && !plan.materials[item.index].job.lmax) {
-      choice = plan.materials[item.index].job.choice;
+      choices.degree = plan.materials[item.index].job.choice;
     }
-    write_records(item, e, files, choice, options);
+    write_records(item, e, files, choices, options);
     return std::nullopt;
   } catch (const Error& err) {
     return std::make_pair(err.kind(), std::string(err.what()));
@@ -237,6 +285,20 @@ void check_folder(const fs::path& p) {
   }
 }
 
+// The plan's account of a budget: the choice the record of an up-to-date irradiance
+// output keeps (the bake that wrote it measured the map), else none yet.
+io::PlanBudgetRecord budget_record(const IrradianceBudget& budget, const PlanItem& item, bool up_to_date) {
+  io::PlanBudgetRecord b;
+  b.max_error = budget.max_error;
+  b.metric = std::string(sh::error_metric_name(budget.metric));
+  b.candidates = budget.candidates;
+  if (!up_to_date) return b;
+  const std::optional<std::string> text = read_if_regular(io::record_path(item.outputs[kIrradianceOutput].path));
+  if (!text) return b;
+  if (const std::optional<io::BakeRecord> r = io::parse_bake_record(*text)) b.choice = r->representation_choice;
+  return b;
+}
+
 }  // namespace
 
 void measure_plan(Plan& plan) {
@@ -260,6 +322,12 @@ void measure_plan(Plan& plan) {
     }
     item.texels = texels;
     item.cost = static_cast<double>(texels) * (env.lmax + 1.0) * (env.lmax + 1.0);
+    if (env.budget) {
+      // The measurement reads the map three times (projection with the brute-force bins,
+      // then twice for the "+sun" candidates).
+      const double n = env.budget->candidate_lmax + 1.0;
+      item.cost += 3.0 * static_cast<double>(texels) * n * n;
+    }
   }
 }
 
@@ -370,6 +438,9 @@ io::PlanRecord describe_plan(const Plan& plan) {
     const ItemCheck check = check_item(plan, item);
     i.up_to_date = check.up_to_date;
     i.state = check.reason;
+    if (item.kind == ItemKind::environment && plan.environments[item.index].budget) {
+      i.budget = budget_record(*plan.environments[item.index].budget, item, check.up_to_date);
+    }
     for (const PlannedOutput& o : item.outputs) i.outputs.push_back({o.path, o.why});
     r.items.push_back(std::move(i));
   }

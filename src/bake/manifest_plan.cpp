@@ -204,6 +204,58 @@ std::string target_file(const std::string& env, const targets::TargetInfo& info)
   return env + "." + std::string(info.name) + (info.text_output ? ".txt" : ".json");
 }
 
+std::vector<std::pair<std::string, sh::ErrorMetric>> metric_choices() {
+  std::vector<std::pair<std::string, sh::ErrorMetric>> out;
+  for (const sh::ErrorMetric m : {sh::ErrorMetric::max_over_peak, sh::ErrorMetric::max_relative,
+                                  sh::ErrorMetric::rms_relative}) {
+    out.emplace_back(std::string(sh::error_metric_name(m)), m);
+  }
+  return out;
+}
+
+// The environment's irradiance budget (its own settings, else the defaults'), checked
+// against what it cannot go with.
+std::optional<IrradianceBudget> environment_budget(const Problems& p, const std::string& at,
+                                                   const io::ManifestEnvironment& e,
+                                                   const io::ManifestMapSettings& d,
+                                                   const PlannedEnvironment& env) {
+  const io::ManifestMapSettings& s = e.settings;
+  const std::optional<double>& max_error = setting(s.max_irradiance_error, d.max_irradiance_error);
+  const std::string budget_key = s.max_irradiance_error ? at + ".max_irradiance_error" : "defaults.max_irradiance_error";
+  if (!max_error) {
+    if (s.error_metric) p.fail(at + ".error_metric", "applies with max_irradiance_error (here or in defaults)");
+    return std::nullopt;
+  }
+  IrradianceBudget b;
+  b.max_error = *max_error;
+  if (const auto& metric = setting(s.error_metric, d.error_metric)) {
+    b.metric = pick(p, s.error_metric ? at + ".error_metric" : "defaults.error_metric", *metric, metric_choices());
+  }
+  if (!env.targets.empty()) {
+    p.fail(s.targets ? at + ".targets" : "defaults.targets",
+           "engine targets take SH irradiance, but with " + budget_key +
+               " the irradiance output is a representation file; give the environment one or the other");
+  }
+  if (!e.rotation.empty()) {
+    p.fail(at + ".rotation",
+           "an irradiance budget (" + budget_key + ") measures the representations in the map's own frame; a rotated "
+           "environment with max_irradiance_error is not supported",
+           ErrorKind::unsupported);
+  }
+  b.candidate_lmax = std::clamp(e.lmax.value_or(2), 2, sh::kMaxRepresentationLmax);
+  b.candidates = "l0 .. l" + std::to_string(b.candidate_lmax) + " and the other representations, each also +sun";
+  if (e.lmax && *e.lmax > sh::kMaxRepresentationLmax) {
+    b.candidates += " (l" + std::to_string(sh::kMaxRepresentationLmax) + " is the highest representation)";
+  }
+  return b;
+}
+
+std::string budget_options(const IrradianceBudget& b) {
+  return "representation within max_irradiance_error " + number_text(b.max_error) + " (" +
+         std::string(sh::error_metric_name(b.metric)) + "), candidates up to l" + std::to_string(b.candidate_lmax) +
+         " and +sun";
+}
+
 std::string material_options(const PlannedMaterial& pm, const std::string& quality) {
   Lines l;
   l.add("item", "material");
@@ -229,6 +281,10 @@ std::string material_options(const PlannedMaterial& pm, const std::string& quali
 }
 
 }  // namespace
+
+std::vector<sh::RepresentationSpec> budget_candidates(const IrradianceBudget& budget) {
+  return sh::default_representations(budget.candidate_lmax, true);
+}
 
 std::vector<std::string> known_qualities() {
   std::vector<std::string> out;
@@ -376,8 +432,14 @@ Plan make_plan(const io::ManifestDocument& doc, const PlanContext& context) {
     std::vector<std::string> target_names;
     for (const targets::Target t : env.targets) target_names.emplace_back(targets::target_info(t).name);
     l.add("targets", joined(target_names, ","));
-    l.add("irradiance", "lmax 2, window none");
+    env.budget = environment_budget(p, at, e, d, env);
+    l.add("irradiance", env.budget ? budget_options(*env.budget) : "lmax 2, window none");
     drafts.push_back(std::move(draft));
+  }
+
+  if (doc.defaults.error_metric &&
+      std::none_of(drafts.begin(), drafts.end(), [](const EnvDraft& dr) { return dr.env.budget.has_value(); })) {
+    p.fail("defaults.error_metric", "applies with max_irradiance_error, which no environment has");
   }
 
   // Glossy materials that some environment lights: their degree.
@@ -527,7 +589,13 @@ Plan make_plan(const io::ManifestDocument& doc, const PlanContext& context) {
     };
     out(name + ".radiance.json", "radiance coefficients at the planned lmax " + std::to_string(env.lmax) +
                                      (env.materials.empty() ? "" : ", for " + joined(env.materials, ", ")));
-    out(name + ".irradiance.json", "irradiance (lmax 2) for diffuse shading");
+    if (env.budget) {
+      out(name + ".irradiance.json", "the irradiance representation with the fewest floats whose " +
+                                         std::string(sh::error_metric_name(env.budget->metric)) + " error is <= " +
+                                         number_text(env.budget->max_error) + ", chosen when baked");
+    } else {
+      out(name + ".irradiance.json", "irradiance (lmax 2) for diffuse shading");
+    }
     for (const targets::Target t : env.targets) {
       const targets::TargetInfo& info = targets::target_info(t);
       out(target_file(name, info), "engine target " + std::string(info.name));

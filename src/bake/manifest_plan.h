@@ -10,6 +10,15 @@
 //    it writes NAME.radiance.json (coefficients at that lmax), NAME.irradiance.json
 //    (irradiance, lmax 2) and one export per engine target (NAME.TARGET.json, Filament
 //    NAME.filament.txt);
+//  * with an irradiance budget (`max_irradiance_error`, its own or the defaults', with
+//    `error_metric`), NAME.irradiance.json is instead the representation file
+//    `shbake irradiance MAP --max-irradiance-error E --error-metric M --lmax N` writes
+//    (bake/representations.h), N the environment's own `lmax` within 2..8 (2 when it has
+//    none): the candidates are l0 .. lN and the other representations, each also "+sun"
+//    (the --sun-* defaults). The choice needs the map's texels, so it is made when the item
+//    is baked, not planned; the bake record keeps it (io/bake_record.h). A budget with
+//    engine targets is refused (they take SH irradiance), and with a rotation (the
+//    representations are measured in the map's frame: unsupported);
 //  * every glossy material (any model but lambert) that some environment lights gets a BRDF
 //    texture, NAME.brdf.exr with NAME.brdf.json, at its own degree: `lmax` if given, else the
 //    smallest lmax whose out-of-band energy is at most `max_error` at the worst texel within
@@ -40,6 +49,8 @@
 #include "io/manifest_json.h"
 #include "io/rotation_table_io.h"
 #include "io/run_paths.h"
+#include "sh/representation.h"
+#include "sh/representation_error.h"
 #include "targets/targets.h"
 
 namespace shbake::bake {
@@ -52,6 +63,17 @@ struct PlannedOutput {
   std::string why;   ///< why the scene needs it
 };
 
+/// An environment's irradiance budget (see the file comment).
+struct IrradianceBudget {
+  double max_error = 0;
+  sh::ErrorMetric metric = sh::kDefaultErrorMetric;
+  int candidate_lmax = 2;        ///< the highest lN candidate
+  std::string candidates;        ///< what is measured, e.g. "l0 .. l2 and the others, each also +sun"
+};
+
+/// The candidates of `budget`, as `shbake irradiance --max-irradiance-error` measures them.
+std::vector<sh::RepresentationSpec> budget_candidates(const IrradianceBudget& budget);
+
 struct PlannedEnvironment {
   MapInput input;                      ///< paths joined to the manifest's folder
   std::vector<std::string> manifest_paths;  ///< as the manifest writes them
@@ -60,6 +82,7 @@ struct PlannedEnvironment {
   std::string lmax_reason;
   std::vector<targets::Target> targets;
   std::vector<std::string> materials;  ///< every material it lights (names)
+  std::optional<IrradianceBudget> budget;
 };
 
 struct PlannedMaterial {
@@ -144,8 +167,9 @@ struct PlanContext {
 std::vector<std::string> known_qualities();
 
 /// Builds the plan. Throws Error(invalid_input) naming the manifest and the field for
-/// unknown names (layout, model, target, material), duplicate names, parameters that do
-/// not apply to a model, an unknown or removed quality (draft, balanced: the message says what
+/// unknown names (layout, model, target, material, error metric), duplicate names,
+/// parameters that do not apply to a model, an error_metric without a budget, a budget with
+/// engine targets, Error(unsupported) for a budget with a rotation, an unknown or removed quality (draft, balanced: the message says what
 /// to use instead); Error(limit) when a material's degree choice
 /// fails (no lmax <= max_lmax meets max_error: the message names the material); others as
 /// bake::make_material and bake::choose_texture_lmax.

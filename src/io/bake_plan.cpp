@@ -15,6 +15,45 @@ std::string cost_text(double cost) {
   return buf;
 }
 
+std::string error_text(double e) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", e);
+  return buf;
+}
+
+Json candidate_json(const RepresentationCandidateRecord& c) {
+  Json e;
+  e["representation"] = c.name;
+  e["floats"] = c.floats;
+  e["error"] = finite_number(c.error, "error");
+  return e;
+}
+
+Json budget_json(const PlanBudgetRecord& b) {
+  Json j;
+  j["max_irradiance_error"] = finite_number(b.max_error, "max_irradiance_error");
+  j["error_metric"] = b.metric;
+  j["candidates"] = b.candidates;
+  if (!b.choice) {
+    j["choice"] = "made when the environment is baked: it measures every candidate on the map";
+    return j;
+  }
+  j["choice"] = "recorded by the bake of the up-to-date irradiance output";
+  j["representation"] = b.choice->chosen;
+  j["floats"] = b.choice->floats;
+  j["error"] = finite_number(b.choice->error, "error");
+  j["rejected"] = Json::array();
+  for (const RepresentationCandidateRecord& c : cheaper_rejected(*b.choice)) j["rejected"].push_back(candidate_json(c));
+  return j;
+}
+
+std::string budget_text(const PlanBudgetRecord& b) {
+  const std::string s = "  irradiance budget: " + b.metric + " error <= " + error_text(b.max_error) + " over " +
+                        b.candidates + "; ";
+  if (!b.choice) return s + "chosen when baked (the map is measured then)\n";
+  return s + "the last bake chose " + explain_choice(*b.choice) + "\n";
+}
+
 }  // namespace
 
 std::string format_plan_json(const PlanRecord& plan) {
@@ -47,6 +86,7 @@ std::string format_plan_json(const PlanRecord& plan) {
       e["why"] = o.why;
       i["outputs"].push_back(e);
     }
+    if (item.budget) i["irradiance_budget"] = budget_json(*item.budget);
     j["items"].push_back(i);
   }
   j["notes"] = plan.notes;
@@ -62,6 +102,7 @@ std::string format_plan_text(const PlanRecord& plan) {
     s += ", cost ~" + cost_text(item.cost) + " basis evaluations, " +
          (item.up_to_date ? std::string("up to date") : "to bake: " + item.state) + "\n";
     for (const PlanOutputRecord& o : item.outputs) s += "  " + o.path + "  " + o.why + "\n";
+    if (item.budget) s += budget_text(*item.budget);
   }
   for (const std::string& n : plan.notes) s += "note: " + n + "\n";
   return s;

@@ -1,13 +1,17 @@
 // SPDX-License-Identifier: MIT
 // What `shbake bake --dry-run` prints: the plan of a scene bake as text, or with --json as
 // JSON (formats/bake-plan.schema.json): every item with its outputs and why each is needed,
-// the lmax chosen for each environment and material and why, the estimated cost and
-// whether the item is already up to date.
+// the lmax chosen for each environment and material and why, the estimated cost,
+// whether the item is already up to date, and an environment's irradiance budget with the
+// representation it chose (and the cheaper ones it rejected) when the last bake recorded it.
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "io/bake_record.h"
 
 namespace shbake::io {
 
@@ -17,6 +21,16 @@ inline constexpr int kBakePlanSchemaVersion = 1;
 struct PlanOutputRecord {
   std::string path;
   std::string why;
+};
+
+/// An environment's irradiance budget as the plan explains it: the budget, and the choice
+/// when the last bake's record of the (up-to-date) irradiance output holds it; otherwise it
+/// is made when the item is baked (it needs the map's texels).
+struct PlanBudgetRecord {
+  double max_error = 0;
+  std::string metric;                     ///< sh::error_metric_name
+  std::string candidates;                 ///< what is measured
+  std::optional<RepresentationChoiceRecord> choice;  ///< the recorded choice, when up to date
 };
 
 struct PlanItemRecord {
@@ -31,6 +45,7 @@ struct PlanItemRecord {
   bool up_to_date = false;
   std::string state;                ///< "up to date" or why not
   std::vector<PlanOutputRecord> outputs;
+  std::optional<PlanBudgetRecord> budget;  ///< environments with an irradiance budget
 };
 
 struct PlanRecord {

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "io/bake_record.h"
 
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 
 #include "core/error.h"
@@ -9,6 +11,34 @@
 #include "io/records.h"
 
 namespace shbake::io {
+
+std::vector<RepresentationCandidateRecord> cheaper_rejected(const RepresentationChoiceRecord& choice) {
+  std::vector<RepresentationCandidateRecord> out;
+  for (const RepresentationCandidateRecord& c : choice.candidates) {
+    if (c.name != choice.chosen && c.floats <= choice.floats) out.push_back(c);
+  }
+  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.floats < b.floats; });
+  return out;
+}
+
+std::string explain_choice(const RepresentationChoiceRecord& choice) {
+  const auto num = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3g", v);
+    return std::string(buf);
+  };
+  std::string s = choice.chosen + ", " + std::to_string(choice.floats) + " floats, " + choice.metric + " error " +
+                  num(choice.error) + " <= " + num(choice.budget);
+  const std::vector<RepresentationCandidateRecord> rejected = cheaper_rejected(choice);
+  if (rejected.empty()) return s + "; no candidate has fewer floats";
+  s += "; rejected with no more floats:";
+  for (std::size_t k = 0; k < rejected.size(); ++k) {
+    const RepresentationCandidateRecord& c = rejected[k];
+    s += std::string(k == 0 ? " " : ", ") + c.name + " (" + std::to_string(c.floats) + " floats) " + num(c.error) +
+         (c.error > choice.budget ? " > " + num(choice.budget) : ", same floats, larger error");
+  }
+  return s;
+}
 
 std::string format_bake_record(const BakeRecord& r) {
   Json j;
@@ -38,6 +68,24 @@ std::string format_bake_record(const BakeRecord& r) {
     for (const double v : d.worst_by_lmax) c["worst_by_lmax"].push_back(finite_number(v, "worst_by_lmax"));
     j["degree_choice"] = c;
   }
+  if (r.representation_choice) {
+    const RepresentationChoiceRecord& rc = *r.representation_choice;
+    Json c;
+    c["budget"] = finite_number(rc.budget, "budget");
+    c["metric"] = rc.metric;
+    c["representation"] = rc.chosen;
+    c["floats"] = rc.floats;
+    c["error"] = finite_number(rc.error, "error");
+    c["candidates"] = Json::array();
+    for (const RepresentationCandidateRecord& k : rc.candidates) {
+      Json e;
+      e["representation"] = k.name;
+      e["floats"] = k.floats;
+      e["error"] = finite_number(k.error, "error");
+      c["candidates"].push_back(e);
+    }
+    j["representation_choice"] = c;
+  }
   return to_json_text(j);
 }
 
@@ -65,6 +113,19 @@ std::optional<BakeRecord> parse_bake_record(std::string_view text) {
       for (std::size_t k = 0; k < 3; ++k) d.worst_wo[k] = w[k].get<double>();
       d.worst_by_lmax = c->at("worst_by_lmax").get<std::vector<double>>();
       r.degree_choice = d;
+    }
+    if (const auto c = j.find("representation_choice"); c != j.end()) {
+      RepresentationChoiceRecord rc;
+      rc.budget = c->at("budget").get<double>();
+      rc.metric = c->at("metric").get<std::string>();
+      rc.chosen = c->at("representation").get<std::string>();
+      rc.floats = c->at("floats").get<int>();
+      rc.error = c->at("error").get<double>();
+      for (const InputJson& e : c->at("candidates")) {
+        rc.candidates.push_back(
+            {e.at("representation").get<std::string>(), e.at("floats").get<int>(), e.at("error").get<double>()});
+      }
+      r.representation_choice = rc;
     }
     return r;
   } catch (const nlohmann::json::exception&) {

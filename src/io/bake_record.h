@@ -38,6 +38,36 @@ struct DegreeChoiceRecord {
   bool operator==(const DegreeChoiceRecord&) const = default;
 };
 
+/// One representation measured for an irradiance budget: its floats and its value of the
+/// budget's metric.
+struct RepresentationCandidateRecord {
+  std::string name;
+  int floats = 0;
+  double error = 0;
+  bool operator==(const RepresentationCandidateRecord&) const = default;
+};
+
+/// The representation an environment's irradiance budget chose (bake/representations.h),
+/// kept in the record of its irradiance output so that a later plan can explain it
+/// without measuring the map again.
+struct RepresentationChoiceRecord {
+  double budget = 0;
+  std::string metric;     ///< sh::error_metric_name
+  std::string chosen;     ///< the representation's name
+  int floats = 0;
+  double error = 0;
+  std::vector<RepresentationCandidateRecord> candidates;  ///< every one measured, in order
+  bool operator==(const RepresentationChoiceRecord&) const = default;
+};
+
+/// The candidates the choice passed over that cost no more floats than it: fewer floats
+/// (error above the budget), or as many with a larger error; by floats, then in order.
+std::vector<RepresentationCandidateRecord> cheaper_rejected(const RepresentationChoiceRecord& choice);
+
+/// One line: "l1-hazel, 12 floats, max-over-peak error 0.031 <= 0.05; rejected with no more
+/// floats: l0 (3 floats) 0.41 > 0.05, ...".
+std::string explain_choice(const RepresentationChoiceRecord& choice);
+
 struct BakeRecord {
   std::string output;            ///< the output's file name in the output folder
   std::string output_sha256;     ///< of the output's bytes
@@ -46,6 +76,8 @@ struct BakeRecord {
   std::string options_sha256;    ///< SHA-256 of `options`
   std::string tool_version;
   std::optional<DegreeChoiceRecord> degree_choice;  ///< BRDF textures whose lmax was chosen
+  /// Irradiance outputs of an environment with an irradiance budget.
+  std::optional<RepresentationChoiceRecord> representation_choice;
 };
 
 /// The record as JSON text (deterministic).

@@ -29,6 +29,7 @@ const NumberRange kExponent{0.0, kInf};
 const NumberRange kAlpha{0.001, 1.0};
 const NumberRange kRoughness{0.0, 1.0, true, false};
 const NumberRange kSigma{0.0, 1.5};
+const NumberRange kIrradianceBudget{0.0, 1e6, true, true};  // as --max-irradiance-error
 
 // Reads the fields of one JSON object, remembering which keys were used so that unknown
 // ones (most often typos) are refused rather than ignored.
@@ -164,6 +165,8 @@ void read_settings(Fields& f, ManifestMapSettings& s) {
   s.max_resolution = f.small_integer("max_resolution", 1, 1 << 20);
   s.targets = f.strings("targets");
   s.materials = f.strings("materials");
+  s.max_irradiance_error = f.number("max_irradiance_error", kIrradianceBudget);
+  s.error_metric = f.string("error_metric");
 }
 
 void read_degree(Fields& f, ManifestDegree& d) {

@@ -29,6 +29,10 @@ struct ManifestMapSettings {
   std::optional<int> max_resolution;           ///< as `--max-resolution`
   std::optional<std::vector<std::string>> targets;    ///< engine targets (`--target` names)
   std::optional<std::vector<std::string>> materials;  ///< names of the materials it lights
+  /// As `shbake irradiance --max-irradiance-error`: the irradiance output becomes the
+  /// cheapest representation within this error (bake/manifest_plan.h).
+  std::optional<double> max_irradiance_error;
+  std::optional<std::string> error_metric;     ///< as `--error-metric`
 };
 
 /// How a material's degree is chosen (as `shbake brdf --max-error ...`).
