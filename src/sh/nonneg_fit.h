@@ -24,7 +24,7 @@
 // Samples: the grid of sh/sphere_samples.h (64 rows, 8192 normals by default). The sampled
 // constraints leave dips between samples of up to about h^2 |E''| / 8 (h ~ 0.05 rad): a
 // fit pressed against the floor has a narrow dip between every two active samples, which
-// the coarser grid of sh/sphere_min.h can miss (measured: -2.4e-3 against a mean of 20 at
+// the coarser grid of sh/sphere_min.h can miss (measured: -2.4e-3 against a mean of 17 at
 // lmax 4 on a 1e5 sun). So after each solve the fit is also evaluated on a check grid four
 // times finer (256 rows, 131 072 normals), every local minimum of it below 2 delta is
 // refined by the compass search of sh/sphere_min.h, and every refined minimum below 0, with
@@ -32,9 +32,9 @@
 // rounds. If a dip remains, the constant term is raised by twice the deepest one found, so
 // the reported minimum is >= 0.
 //
-// Bands (FitBands): `all` lets the fit change every coefficient. `irradiance` holds the
-// bands in which no irradiance has content at 0 (odd l >= 3, where the clamped-cosine factor
-// A_l of sh/irradiance.h is 0) and fits only l = 0, 1 and even l: the result is then still
+// Bands (FitBands): `all` lets the fit change every coefficient. `irradiance` holds at 0
+// the bands no irradiance has content in (odd l >= 3, where the clamped-cosine factor A_l
+// of sh/irradiance.h is 0) and fits only l = 0, 1 and even l: the result is then still
 // the irradiance A_l L'_lm of some radiance L' (L'_lm = x_lm / A_l), which engine formats
 // that store radiance or A_l L can carry. For lmax <= 2 both are the same programme. The
 // held bands of e must be 0; the constraint rows and unknowns are those of the free

@@ -113,7 +113,7 @@ TEST_CASE("irradiance --window nonnegative-fit of a 1e5 sun is >= 0 and closer t
     CHECK_FALSE(w.contains("width"));
     const auto c = coefficients(fit), e = coefficients(plain);
     // The plain irradiance rings below zero in every channel; the fit's is >= 0 at 120 000
-    // normals of its own. The fit keeps a margin of 1e-7 of the mean irradiance (about 20
+    // normals of its own. The fit keeps a margin of 1e-7 of the mean irradiance (about 17
     // here) above 0, far above the rounding of a sum of at most 25 terms, so no tolerance.
     const auto low_plain = lowest(e, l), low_fit = lowest(c, l);
     for (std::size_t ch = 0; ch < 3; ++ch) {
@@ -126,7 +126,7 @@ TEST_CASE("irradiance --window nonnegative-fit of a 1e5 sun is >= 0 and closer t
     // The recorded RMS change is the distance to the plain coefficients (Parseval), and at
     // most the window's: the window's result is one non-negative irradiance (its bands
     // scaled, odd bands above 1 still 0), the fit the nearest one. The fit's margin can
-    // cost at most 1e-7 of the mean (2e-6 here) beyond the nearest point.
+    // cost up to 1e-7 of the mean (2e-6 here) beyond the nearest point: allowed 1e-5.
     const auto change = rms_between(c, e);
     for (std::size_t ch = 0; ch < 3; ++ch) {
       INFO("channel " << ch << ": fit " << change[ch] << ", window " << window["window"]["rms_change"][ch]);
