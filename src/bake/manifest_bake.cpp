@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "bake/irradiance.h"
+#include "bake/representation_targets.h"
 #include "bake/representations.h"
 #include "core/error.h"
 #include "core/sha256.h"
@@ -133,9 +134,10 @@ void name_sources(std::optional<io::SourceRecord>& source, const PlannedEnvironm
 }
 
 // The representation the environment's budget chooses, as `shbake irradiance
-// --max-irradiance-error` writes it; Error(limit) when none meets the budget.
-std::string budget_representation(const PlannedEnvironment& env, const BakeOptions& options, BakeSink& sink,
-                                  std::optional<io::RepresentationChoiceRecord>& choice) {
+// --max-irradiance-error [--target ...]` writes it: the representation file, then one file
+// per engine target; Error(limit) when none meets the budget.
+std::vector<std::string> budget_representation(const PlannedEnvironment& env, const BakeOptions& options,
+                                               BakeSink& sink, std::optional<io::RepresentationChoiceRecord>& choice) {
   const IrradianceBudget& budget = *env.budget;
   RepresentationsOptions ro;
   ro.exec = options.exec;
@@ -154,7 +156,14 @@ std::string budget_representation(const PlannedEnvironment& env, const BakeOptio
     c.candidates.push_back({row.name, row.representation.floats(), row.error.worst(budget.metric)});
   }
   choice = c;
-  return io::format_representation_json(report, index, budget.max_error, budget.metric);
+  std::vector<std::string> out{io::format_representation_json(report, index, budget.max_error, budget.metric)};
+  const io::TargetRepresentation which{&report, index, budget.max_error, budget.metric};
+  for (const targets::Target t : env.targets) {
+    RepresentationTarget target;
+    target.request.target = t;
+    out.push_back(representation_target_text(which, target));
+  }
+  return out;
 }
 
 std::vector<io::OutputFile> bake_environment(const Plan& plan, const PlanItem& item, const BakeOptions& options,
@@ -182,9 +191,9 @@ std::vector<io::OutputFile> bake_environment(const Plan& plan, const PlanItem& i
   };
   add(io::format_coeff_json(map.document, options.exec.cancel));
   if (env.budget) {
-    add(budget_representation(env, options, sink, choice));
+    for (std::string& bytes : budget_representation(env, options, sink, choice)) add(std::move(bytes));
     sink.note(item.name + ": irradiance as " + io::explain_choice(*choice));
-    return files;  // no engine targets (make_plan refuses them with a budget)
+    return files;
   }
   IrradianceOptions irr;
   irr.lmax = 2;

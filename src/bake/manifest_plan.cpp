@@ -12,6 +12,7 @@
 
 #include "core/constants.h"
 #include "core/error.h"
+#include "bake/representation_targets.h"
 #include "envmap/quality.h"
 #include "io/bake_record.h"
 #include "io/coeff_json.h"
@@ -231,11 +232,6 @@ std::optional<IrradianceBudget> environment_budget(const Problems& p, const std:
   if (const auto& metric = setting(s.error_metric, d.error_metric)) {
     b.metric = pick(p, s.error_metric ? at + ".error_metric" : "defaults.error_metric", *metric, metric_choices());
   }
-  if (!env.targets.empty()) {
-    p.fail(s.targets ? at + ".targets" : "defaults.targets",
-           "engine targets take SH irradiance, but with " + budget_key +
-               " the irradiance output is a representation file; give the environment one or the other");
-  }
   if (!e.rotation.empty()) {
     p.fail(at + ".rotation",
            "an irradiance budget (" + budget_key + ") measures the representations in the map's own frame; a rotated "
@@ -246,6 +242,12 @@ std::optional<IrradianceBudget> environment_budget(const Problems& p, const std:
   b.candidates = "l0 .. l" + std::to_string(b.candidate_lmax) + " and the other representations, each also +sun";
   if (e.lmax && *e.lmax > sh::kMaxRepresentationLmax) {
     b.candidates += " (l" + std::to_string(sh::kMaxRepresentationLmax) + " is the highest representation)";
+  }
+  b.targets = env.targets;
+  if (!b.targets.empty()) {
+    for (const targets::Target t : b.targets) b.candidate_lmax = std::min(b.candidate_lmax, targets::target_info(t).max_lmax);
+    b.candidates = "the SH forms l0 .. l" + std::to_string(b.candidate_lmax) +
+                   " every target holds, each also +sun, with nonneg or a window";
   }
   return b;
 }
@@ -283,7 +285,12 @@ std::string material_options(const PlannedMaterial& pm, const std::string& quali
 }  // namespace
 
 std::vector<sh::RepresentationSpec> budget_candidates(const IrradianceBudget& budget) {
-  return sh::default_representations(budget.candidate_lmax, true);
+  std::vector<sh::RepresentationSpec> out = sh::default_representations(budget.candidate_lmax, true);
+  std::erase_if(out, [&](const sh::RepresentationSpec& s) {
+    return std::any_of(budget.targets.begin(), budget.targets.end(),
+                       [&](targets::Target t) { return !target_holds(s, t); });
+  });
+  return out;
 }
 
 std::vector<std::string> known_qualities() {

@@ -69,9 +69,13 @@ struct IrradianceBudget {
   sh::ErrorMetric metric = sh::kDefaultErrorMetric;
   int candidate_lmax = 2;        ///< the highest lN candidate
   std::string candidates;        ///< what is measured, e.g. "l0 .. l2 and the others, each also +sun"
+  /// The environment's engine targets: the candidates are the forms every one holds
+  /// (bake/representation_targets.h), as with `shbake irradiance --target`.
+  std::vector<targets::Target> targets;
 };
 
-/// The candidates of `budget`, as `shbake irradiance --max-irradiance-error` measures them.
+/// The candidates of `budget`, as `shbake irradiance --max-irradiance-error` (with the
+/// environment's targets as --target) measures them.
 std::vector<sh::RepresentationSpec> budget_candidates(const IrradianceBudget& budget);
 
 struct PlannedEnvironment {

@@ -172,6 +172,41 @@ TEST_CASE("bake: a manifest irradiance budget writes the representation irradian
   CHECK_THAT(text.out, Catch::Contains("the last bake chose " + file["representation"].get<std::string>()));
 }
 
+TEST_CASE("bake: a budget with engine targets writes what irradiance --max-irradiance-error --target writes",
+          "[cli][bake][budget][targets]") {
+  t::TempDir dir;
+  write_maps(dir);
+  write_manifest(dir, manifest(Json::array({Json{{"name", "sun"}, {"path", "maps/sun.exr"}, {"lmax", 4},
+                                                 {"targets", {"three", "unity"}}}}),
+                               Json{{"max_irradiance_error", 0.1}}));
+  const t::RunResult r = bake(dir);
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  // The candidates are the SH forms both targets hold (l0 .. l2 with their modifiers and
+  // +sun), whatever the environment's lmax: the CLI's choice with the same targets.
+  const std::string native = t::read_bytes(dir.file("out/sun.irradiance.json"));
+  t::RunOptions in_folder;
+  in_folder.cwd = dir.path().string();
+  const t::RunResult cli = t::run_shbake({"irradiance", "maps/sun.exr", "--max-irradiance-error", "0.1", "--target",
+                                          "three,unity", "-o", "cli.{target}.json", "--native-output", "cli.json"},
+                                         in_folder);
+  INFO(cli.err);
+  REQUIRE(cli.exit_code == 0);
+  CHECK(native == t::read_bytes(dir.file("cli.json")));
+  const Json file = Json::parse(native);
+  for (const Json& c : file["choice"]["candidates"]) {
+    const std::string name = c["name"];
+    INFO(name);
+    CHECK((name.size() >= 2 && name[0] == 'l' && name[1] >= '0' && name[1] <= '2'));
+  }
+  for (const char* target : {"three", "unity"}) {
+    INFO(target);
+    const std::string got = t::read_bytes(dir.file(std::string("out/sun.") + target + ".json"));
+    SHBAKE_CHECK_SCHEMA(got, "irradiance-targets.schema.json");
+    CHECK(got == t::read_bytes(dir.file(std::string("cli.") + target + ".json")));
+  }
+}
+
 TEST_CASE("bake: an environment without a budget keeps the SH irradiance file beside one with a budget",
           "[cli][bake][budget]") {
   t::TempDir dir;
@@ -267,10 +302,6 @@ TEST_CASE("bake refuses budgets it cannot honour before anything is read, naming
     return e;
   };
   const std::vector<Case> cases{
-      {with(sky, {{"max_irradiance_error", 0.05}, {"targets", {"unity"}}}), Json::object(), code(ExitCode::invalid_input),
-       "environments[0].targets: engine targets take SH irradiance, but with environments[0].max_irradiance_error"},
-      {with(sky, {{"targets", {"unity"}}}), Json{{"max_irradiance_error", 0.05}}, code(ExitCode::invalid_input),
-       "environments[0].targets: engine targets take SH irradiance, but with defaults.max_irradiance_error"},
       {with(sky, {{"error_metric", "max-relative"}}), Json::object(), code(ExitCode::invalid_input),
        "environments[0].error_metric: applies with max_irradiance_error"},
       {sky, Json{{"error_metric", "max-relative"}}, code(ExitCode::invalid_input),
