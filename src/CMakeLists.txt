@@ -135,6 +135,9 @@ add_library(shbake_io STATIC
   io/target_json.cpp
   io/target_lights.cpp
   io/target_read.cpp
+  io/target_read_scene.cpp
+  io/target_read_engines.cpp
+  io/target_read_filament.cpp
   io/shader_text.cpp
   io/representation_shader.cpp
   io/representation_json.cpp
