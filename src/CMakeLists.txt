@@ -129,6 +129,8 @@ add_library(shbake_io STATIC
   io/coeff_convention.cpp
   io/json_input.cpp
   io/color.cpp
+  io/color_apply.cpp
+  io/color_builtin.cpp
   io/rotation_table_io.cpp
   io/irradiance_json.cpp
   io/records.cpp

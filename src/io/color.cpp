@@ -7,20 +7,18 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <sstream>
 #include <system_error>
 #include <vector>
 
 #include "core/error.h"
 #include "core/text.h"
+#include "io/color_ocio.h"
 #include "io/files.h"
 #include "io/rgbe_header.h"
 
 namespace shbake::io {
 namespace {
-
-namespace OCIO = OCIO_NAMESPACE;
 
 constexpr const char* kBuiltinLabel = "built-in";
 constexpr const char* kSourceFlag = "flag";
@@ -34,124 +32,6 @@ constexpr const char* kSourcePrimariesLine = "PRIMARIES header line";  // ImageH
 constexpr double kIdentityTolerance = 1e-12;
 // Lists of known spaces in messages stop after this many names.
 constexpr std::size_t kMaxListed = 40;
-
-// ---------------------------------------------------------------------------------------
-// The built-in config.
-
-OCIO::MatrixTransformRcPtr matrix_transform(const Mat3& m) {
-  const double m44[16] = {m(0, 0), m(0, 1), m(0, 2), 0, m(1, 0), m(1, 1), m(1, 2), 0,
-                          m(2, 0), m(2, 1), m(2, 2), 0, 0,       0,       0,       1};
-  auto t = OCIO::MatrixTransform::Create();
-  t->setMatrix(m44);
-  return t;
-}
-
-// RGB of a space -> CIE XYZ with the D65 white (the built-in reference), adapting the
-// space's white to D65 with Bradford.
-Mat3 to_xyz_d65(const Primaries& p) {
-  return bradford_adaptation(p.white, primaries::kD65) * rgb_to_xyz(p);
-}
-
-OCIO::ColorSpaceRcPtr linear_space(const char* name, const char* description,
-                                   const char* family, const Primaries& p,
-                                   std::initializer_list<const char*> aliases) {
-  auto cs = OCIO::ColorSpace::Create(OCIO::REFERENCE_SPACE_SCENE);
-  cs->setName(name);
-  cs->setDescription(description);
-  cs->setFamily(family);
-  cs->setEncoding("scene-linear");
-  for (const char* a : aliases) cs->addAlias(a);
-  cs->setTransform(matrix_transform(to_xyz_d65(p)), OCIO::COLORSPACE_DIR_TO_REFERENCE);
-  return cs;
-}
-
-OCIO::ConstConfigRcPtr build_builtin_config() {
-  namespace pr = primaries;
-  auto config = OCIO::Config::Create();
-  config->setMajorVersion(2);
-  config->setMinorVersion(1);
-  config->setName("shbake-builtin-1");
-  config->setDescription(
-      "shbake's built-in config: scene-linear spaces defined by their published primaries, "
-      "reference CIE XYZ (D65), Bradford adaptation from the ACES white to D65");
-
-  auto xyz = OCIO::ColorSpace::Create(OCIO::REFERENCE_SPACE_SCENE);
-  xyz->setName("cie_xyz_d65");
-  xyz->setDescription("CIE 1931 XYZ, white D65 at Y = 1; the reference space");
-  xyz->setFamily("Utility");
-  xyz->setEncoding("scene-linear");
-  xyz->addAlias("CIE-XYZ-D65");
-  xyz->addAlias("XYZ");
-  config->addColorSpace(xyz);
-
-  config->addColorSpace(linear_space(
-      "lin_rec709", "Linear light, ITU-R BT.709 / sRGB primaries, D65 white", "Utility",
-      pr::kRec709,
-      {"lin_srgb", "lin_rec709_srgb", "lin_rec709_scene", "Linear Rec.709 (sRGB)",
-       "Utility - Linear - sRGB", "Utility - Linear - Rec.709"}));
-
-  auto srgb = OCIO::ColorSpace::Create(OCIO::REFERENCE_SPACE_SCENE);
-  srgb->setName("srgb_texture");
-  srgb->setDescription(
-      "sRGB encoded (IEC 61966-2-1 piecewise transfer function), Rec.709 primaries, D65");
-  srgb->setFamily("Utility");
-  srgb->setEncoding("sdr-video");
-  for (const char* a : {"sRGB", "srgb_tx", "srgb_rec709_scene", "sRGB - Texture",
-                        "Utility - sRGB - Texture", "Input - Generic - sRGB - Texture"}) {
-    srgb->addAlias(a);
-  }
-  {
-    auto decode = OCIO::ExponentWithLinearTransform::Create();
-    const double gamma[4] = {2.4, 2.4, 2.4, 1.0};
-    const double offset[4] = {0.055, 0.055, 0.055, 0.0};
-    decode->setGamma(gamma);
-    decode->setOffset(offset);
-    auto group = OCIO::GroupTransform::Create();
-    group->appendTransform(decode);
-    group->appendTransform(matrix_transform(to_xyz_d65(pr::kRec709)));
-    srgb->setTransform(group, OCIO::COLORSPACE_DIR_TO_REFERENCE);
-  }
-  config->addColorSpace(srgb);
-
-  config->addColorSpace(linear_space(
-      "ACEScg", "ACEScg: linear, ACES AP1 primaries, ACES white (Academy S-2014-004)", "ACES",
-      pr::kAp1, {"ACES - ACEScg", "lin_ap1", "lin_ap1_scene"}));
-  config->addColorSpace(linear_space(
-      "ACES2065-1", "ACES2065-1: linear, ACES AP0 primaries, ACES white (SMPTE ST 2065-1)",
-      "ACES", pr::kAp0, {"ACES - ACES2065-1", "aces2065_1", "lin_ap0", "lin_ap0_scene"}));
-  config->addColorSpace(linear_space(
-      "lin_rec2020", "Linear light, ITU-R BT.2020 primaries, D65 white", "Utility",
-      pr::kRec2020, {"lin_rec2020_scene", "Linear Rec.2020", "Utility - Linear - Rec.2020"}));
-  config->addColorSpace(linear_space(
-      "lin_p3d65", "Linear light, P3 primaries (SMPTE EG 432-1), D65 white (Display P3 gamut)",
-      "Utility", pr::kP3D65,
-      {"lin_p3d65_scene", "lin_displayp3", "Linear P3-D65", "Linear Display P3",
-       "Utility - Linear - P3-D65"}));
-
-  auto raw = OCIO::ColorSpace::Create(OCIO::REFERENCE_SPACE_SCENE);
-  raw->setName("raw");
-  raw->setDescription("Data: values are used as stored, never converted");
-  raw->setFamily("Utility");
-  raw->setEncoding("data");
-  raw->setIsData(true);
-  raw->addAlias("Utility - Raw");
-  raw->addAlias("Non-Color");
-  config->addColorSpace(raw);
-
-  config->setRole(OCIO::ROLE_SCENE_LINEAR, "lin_rec709");
-  config->setRole(OCIO::ROLE_RENDERING, "lin_rec709");
-  config->setRole(OCIO::ROLE_INTERCHANGE_SCENE, "ACES2065-1");
-  config->setRole(OCIO::ROLE_DATA, "raw");
-  config->setRole(OCIO::ROLE_COLOR_PICKING, "srgb_texture");
-  // OCIO requires a display; this one only makes the config complete for other OCIO tools.
-  config->addDisplayView("sRGB", "Standard", "srgb_texture", "");
-  config->addDisplayView("sRGB", "Raw", "raw", "");
-  auto rules = config->getFileRules()->createEditableCopy();
-  rules->setDefaultRuleColorSpace("raw");
-  config->setFileRules(rules);
-  config->validate();
-  return config;
-}
 
 // ---------------------------------------------------------------------------------------
 // Names.
@@ -275,120 +155,18 @@ bool near_identity(const Mat3& m) {
   return true;
 }
 
-}  // namespace
-
-// ---------------------------------------------------------------------------------------
-
-struct ColorConversion::Cpu {
-  OCIO::ConstCPUProcessorRcPtr processor;
-};
-
-namespace {
-
-// working = m * input for every texel, in double, rounded to float once; values beyond the
-// float range are saturated and counted.
-// n texels whose R, G, B are r[t s], g[t s], b[t s].
-std::int64_t apply_matrix(const Mat3& m, float* r, float* g, float* b, std::size_t n,
-                          std::size_t s) {
-  constexpr double kMax = std::numeric_limits<float>::max();
-  const double m00 = m(0, 0), m01 = m(0, 1), m02 = m(0, 2);
-  const double m10 = m(1, 0), m11 = m(1, 1), m12 = m(1, 2);
-  const double m20 = m(2, 0), m21 = m(2, 1), m22 = m(2, 2);
-  std::int64_t saturated = 0;
-  auto store = [&](float& out, double v) {
-    if (!(std::fabs(v) <= kMax)) {
-      v = std::copysign(kMax, v);
-      ++saturated;
-    }
-    out = static_cast<float>(v);
-  };
-  for (std::size_t t = 0; t < n * s; t += s) {
-    const double vr = r[t], vg = g[t], vb = b[t];
-    store(r[t], m00 * vr + m01 * vg + m02 * vb);
-    store(g[t], m10 * vr + m11 * vg + m12 * vb);
-    store(b[t], m20 * vr + m21 * vg + m22 * vb);
+// OpenColorIO's text of each of the processor's transforms, for the record.
+std::vector<std::string> transform_texts(const OCIO::ConstGroupTransformRcPtr& steps) {
+  std::vector<std::string> out;
+  for (int i = 0; i < steps->getNumTransforms(); ++i) {
+    std::ostringstream text;
+    text << *steps->getTransform(i);
+    out.push_back(text.str());
   }
-  return saturated;
+  return out;
 }
-
-// After an OCIO transform: throws for a NaN, saturates infinities (returns how many).
-std::int64_t check_ocio_output(std::span<float> values, const ColorSpaceRecord& record) {
-  std::int64_t saturated = 0;
-  for (float& v : values) {
-    if (std::isnan(v)) {
-      throw Error(ErrorKind::unsupported,
-                  "colour conversion " + record.input + " -> " + record.working +
-                      " turned a finite value into NaN; give another --input-colorspace");
-    }
-    if (std::isinf(v)) {
-      v = std::copysign(std::numeric_limits<float>::max(), v);
-      ++saturated;
-    }
-  }
-  return saturated;
-}
-
-// Texels per part: parts are converted independently, each texel on its own, so the result
-// does not depend on how parts are spread over threads.
-constexpr std::size_t kPartTexels = 8192;
 
 }  // namespace
-
-std::int64_t ColorConversion::apply(std::span<float> rgb, const Exec& exec) const {
-  if (kind_ == Kind::none) return 0;
-  const std::size_t texels = rgb.size() / 3;
-  const std::size_t parts = (texels + kPartTexels - 1) / kPartTexels;
-  std::vector<std::int64_t> saturated(parts, 0);
-  parallel_for(exec, parts, [&](std::size_t p) {
-    const std::size_t t0 = p * kPartTexels;
-    const std::size_t n = std::min(kPartTexels, texels - t0);
-    const std::span<float> part = rgb.subspan(3 * t0, 3 * n);
-    if (kind_ == Kind::matrix) {
-      saturated[p] = apply_matrix(matrix_, part.data(), part.data() + 1, part.data() + 2, n, 3);
-      return;
-    }
-    OCIO::PackedImageDesc desc(part.data(), static_cast<long>(n), 1, 3);
-    cpu_->processor->apply(desc);
-    saturated[p] = check_ocio_output(part, record_);
-  });
-  std::int64_t total = 0;
-  for (const std::int64_t s : saturated) total += s;
-  return total;
-}
-
-std::int64_t ColorConversion::apply(std::span<float> rgb, int width, RgbLayout layout,
-                                    const Exec& exec) const {
-  if (layout == RgbLayout::interleaved) return apply(rgb, exec);
-  if (kind_ == Kind::none) return 0;
-  // Parts of whole rows, about kPartTexels each.
-  const auto w = static_cast<std::size_t>(width);
-  const std::size_t rows = rgb.size() / (3 * w);
-  const std::size_t part_rows = std::max<std::size_t>(1, kPartTexels / w);
-  const std::size_t parts = (rows + part_rows - 1) / part_rows;
-  std::vector<std::int64_t> saturated(parts, 0);
-  parallel_for(exec, parts, [&](std::size_t p) {
-    const std::size_t r0 = p * part_rows, n = std::min(part_rows, rows - r0);
-    const std::span<float> part = rgb.subspan(3 * w * r0, 3 * w * n);
-    if (kind_ == Kind::matrix) {
-      for (std::size_t y = 0; y < n; ++y) {
-        float* r = part.data() + 3 * w * y;
-        saturated[p] += apply_matrix(matrix_, r, r + w, r + 2 * w, w, 1);
-      }
-      return;
-    }
-    float* r = part.data();
-    OCIO::PlanarImageDesc desc(r, r + w, r + 2 * w, nullptr, static_cast<long>(w),
-                               static_cast<long>(n), OCIO::BIT_DEPTH_F32, sizeof(float),
-                               static_cast<std::ptrdiff_t>(3 * w * sizeof(float)));
-    cpu_->processor->apply(desc);
-    saturated[p] = check_ocio_output(part, record_);
-  });
-  std::int64_t total = 0;
-  for (const std::int64_t s : saturated) total += s;
-  return total;
-}
-
-// ---------------------------------------------------------------------------------------
 
 struct ColorContext::Impl {
   OCIO::ConstConfigRcPtr config;
@@ -458,15 +236,21 @@ struct ColorContext::Impl {
     // File RGB -> XYZ (file white) -> Bradford to the ACES white -> AP0.
     const Mat3 to_ap0 = rgb_conversion(p, primaries::kAp0);
     const char* name = source == kSourceChromaticities ? "exr_chromaticities" : "hdr_primaries";
-    return InputSpace{name, source, matrix_transform(to_ap0), OCIO::ROLE_INTERCHANGE_SCENE, p};
+    return InputSpace{name, source, color_ocio::matrix_transform(to_ap0), OCIO::ROLE_INTERCHANGE_SCENE, p};
   }
+
+  // The input space of `file` (io/color.h, "Input space"); `note` gets what the user should
+  // be told about the choice (ColorConversion::note).
+  InputSpace input_space(const FileColor& file, const std::string& path, std::string& note) const;
+  // The processor from `in` to the working space.
+  OCIO::ConstProcessorRcPtr processor_for(const InputSpace& in, const std::string& path) const;
 };
 
 ColorContext::ColorContext(const ColorOptions& options) : impl_(std::make_unique<Impl>()) {
   Impl& s = *impl_;
   const std::string file = config_file_in_use(options);
   if (file.empty()) {
-    s.config = build_builtin_config();
+    s.config = color_ocio::build_builtin_config();
     s.config_label = kBuiltinLabel;
     s.config_source = kBuiltinLabel;
   } else {
@@ -519,19 +303,18 @@ ColorContext::~ColorContext() = default;
 std::vector<std::string> ColorContext::color_space_names() const { return impl_->names(); }
 const std::string& ColorContext::working_space() const noexcept { return impl_->working; }
 
-ColorConversion ColorContext::conversion(const FileColor& file, const std::string& path) const {
-  const Impl& s = *impl_;
+InputSpace ColorContext::Impl::input_space(const FileColor& file, const std::string& path,
+                                          std::string& note) const {
   InputSpace in;
-  std::string note;
-  if (s.flagged) {
-    in = *s.flagged;
+  if (flagged) {
+    in = *flagged;
   } else if (!file.metadata.empty() && !is_generic_linear(file.metadata)) {
-    const auto found = s.lookup(file.metadata, kSourceMetadata);
+    const auto found = lookup(file.metadata, kSourceMetadata);
     if (!found) {
       throw Error(ErrorKind::unsupported,
                   path + ": choosing the input colour space: the file's oiio:ColorSpace '" +
-                      printable(file.metadata) + "' is not a colour space of " + s.where() + " (" +
-                      s.known() + "); give --input-colorspace");
+                      printable(file.metadata) + "' is not a colour space of " + where() + " (" +
+                      known() + "); give --input-colorspace");
     }
     in = *found;
     // A power law is defined on Rec.709 primaries: other stated primaries are not ignored.
@@ -544,28 +327,57 @@ ColorConversion ColorContext::conversion(const FileColor& file, const std::strin
                       "; give --input-colorspace");
     }
   } else if (file.chromaticities) {
-    in = s.from_chromaticities(file, path);
+    in = from_chromaticities(file, path);
   } else if (file.linear_unstated_primaries) {
-    in = *s.lookup(s.working, kSourceDefault);  // the working space: no conversion
+    in = *lookup(working, kSourceDefault);  // the working space: no conversion
     note = "the values are linear light with no stated primaries (PFM): taken to be in the "
-           "working space " + s.working + ", unconverted";
+           "working space " + working + ", unconverted";
   } else {
     const bool linear = !file.metadata.empty() || !file.integer_data;
     const std::string name = linear ? kDefaultWorkingSpace : "srgb_texture";
-    const auto found = s.lookup(name, file.metadata.empty() ? kSourceDefault : kSourceMetadata);
+    const auto found = lookup(name, file.metadata.empty() ? kSourceDefault : kSourceMetadata);
     if (!found) {
       throw Error(ErrorKind::unsupported,
                   path + ": choosing the input colour space: the file is taken to be " + name +
-                      ", which " + s.where() + " does not define; give --input-colorspace");
+                      ", which " + where() + " does not define; give --input-colorspace");
     }
     in = *found;
   }
-  if (!in.anchor.empty() && !s.find(in.anchor)) {
+  if (!in.anchor.empty() && !find(in.anchor)) {
     throw Error(ErrorKind::unsupported,
                 path + ": choosing the input colour space: " + in.name + " is defined on " +
-                    in.anchor + ", which " + s.where() +
+                    in.anchor + ", which " + where() +
                     " does not define; give --input-colorspace");
   }
+  return in;
+}
+
+OCIO::ConstProcessorRcPtr ColorContext::Impl::processor_for(const InputSpace& in, const std::string& path) const {
+  OCIO::ConstProcessorRcPtr processor;
+  try {
+    if (in.to_anchor) {
+      auto group = OCIO::GroupTransform::Create();
+      group->appendTransform(in.to_anchor->createEditableCopy());
+      auto rest = OCIO::ColorSpaceTransform::Create();
+      rest->setSrc(in.anchor.c_str());
+      rest->setDst(working.c_str());
+      group->appendTransform(rest);
+      processor = config->getProcessor(group);
+    } else {
+      processor = config->getProcessor(in.name.c_str(), working.c_str());
+    }
+  } catch (const OCIO::Exception& e) {
+    throw Error(ErrorKind::invalid_input, path + ": building the colour conversion " + in.name +
+                                              " -> " + working + " in " + where() + ": " +
+                                              one_line(e.what()));
+  }
+  return processor;
+}
+
+ColorConversion ColorContext::conversion(const FileColor& file, const std::string& path) const {
+  const Impl& s = *impl_;
+  std::string note;
+  const InputSpace in = s.input_space(file, path, note);
 
   ColorConversion out;
   out.note_ = std::move(note);
@@ -578,25 +390,7 @@ ColorConversion ColorContext::conversion(const FileColor& file, const std::strin
   r.file_color_space = file.metadata;
   r.chromaticities = in.chromaticities;
 
-  OCIO::ConstProcessorRcPtr processor;
-  try {
-    if (in.to_anchor) {
-      auto group = OCIO::GroupTransform::Create();
-      group->appendTransform(in.to_anchor->createEditableCopy());
-      auto rest = OCIO::ColorSpaceTransform::Create();
-      rest->setSrc(in.anchor.c_str());
-      rest->setDst(s.working.c_str());
-      group->appendTransform(rest);
-      processor = s.config->getProcessor(group);
-    } else {
-      processor = s.config->getProcessor(in.name.c_str(), s.working.c_str());
-    }
-  } catch (const OCIO::Exception& e) {
-    throw Error(ErrorKind::invalid_input, path + ": building the colour conversion " + in.name +
-                                              " -> " + s.working + " in " + s.where() + ": " +
-                                              one_line(e.what()));
-  }
-
+  const OCIO::ConstProcessorRcPtr processor = s.processor_for(in, path);
   const OCIO::ConstGroupTransformRcPtr steps = processor->createGroupTransform();
   Mat3 m;
   if (processor->isNoOp() || steps->getNumTransforms() == 0) {
@@ -621,11 +415,7 @@ ColorConversion ColorContext::conversion(const FileColor& file, const std::strin
                                                 one_line(e.what()));
     }
     out.kind_ = ColorConversion::Kind::ocio;
-    for (int i = 0; i < steps->getNumTransforms(); ++i) {
-      std::ostringstream text;
-      text << *steps->getTransform(i);
-      r.ocio_ops.push_back(text.str());
-    }
+    r.ocio_ops = transform_texts(steps);
   }
   r.conversion = out.kind_ == ColorConversion::Kind::none     ? "none"
                  : out.kind_ == ColorConversion::Kind::matrix ? "matrix"
@@ -651,12 +441,6 @@ FileColor file_color(const ImageHeader& h) {
   }
   f.linear_unstated_primaries = h.linear_unstated_primaries;
   return f;
-}
-
-std::string builtin_config_yaml() {
-  std::ostringstream text;
-  build_builtin_config()->serialize(text);
-  return text.str();
 }
 
 std::string config_file_in_use(const ColorOptions& options) {
