@@ -145,6 +145,7 @@ add_library(shbake_io STATIC
   io/representation_json.cpp
   io/json_text.cpp
   io/files.cpp
+  io/files_input.cpp
   io/run_paths.cpp
   io/depfile.cpp
   io/run_report.cpp
