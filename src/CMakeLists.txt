@@ -193,6 +193,7 @@ add_library(shbake_bake STATIC
   bake/verify.cpp
   bake/verify_file.cpp
   bake/preview.cpp
+  bake/preview_irradiance.cpp
   bake/preview_glossy.cpp
 )
 target_include_directories(shbake_bake PRIVATE "${shbake_layer_roots}/bake" "${shbake_generated}")
