@@ -9,9 +9,7 @@
 #include <string>
 
 #include "core/axes.h"
-#include "core/constants.h"
 #include "core/error.h"
-#include "envmap/latlong.h"
 #include "io/brdf_texture_read.h"
 #include "io/coeff_json.h"
 

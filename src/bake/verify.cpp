@@ -151,33 +151,31 @@ std::vector<Vec3> fibonacci_sphere(int count) {
   return dirs;
 }
 
-VerifyResult verify_map(const MapInput& input, const std::string& sh_path, const VerifyOptions& options) {
-  if (options.normals < 1) {
-    throw Error(ErrorKind::invalid_argument, "--normals must be at least 1, not " + std::to_string(options.normals));
-  }
-  const ShFile file = read_sh_file(sh_path, options.file, options.exec.cancel);
-  const FileFunction fn(file);
-  const Mat3 frame = file.frame();
-  const bool radiance = file.radiance();
+namespace {
 
-  // Radiance error: per-row sums, added in row order.
-  struct RowSums {
+// The radiance error's sums: per row, added in row order.
+struct RadianceSums {
+  struct Row {
     std::array<double, 3> err{}, map{};
     double omega = 0.0;
   };
-  std::array<double, 3> err_sum{}, map_sum{};
-  double omega_sum = 0.0;
-  std::vector<RowSums> rows;
-  auto observe = [&](int width, std::span<const Vec3>, std::span<const Vec3> framed,
-                     std::span<const double> omega, std::span<const float> rgb) {
+  std::array<double, 3> err{}, map{};
+  double omega = 0.0;
+  std::vector<Row> rows;
+};
+
+// Adds each strip's (L - f)^2 dOmega, L^2 dOmega and dOmega to `sums`.
+TexelObserver radiance_observer(const FileFunction& fn, const Exec& exec, RadianceSums& sums) {
+  return [&fn, &exec, &sums](int width, std::span<const Vec3>, std::span<const Vec3> framed,
+                             std::span<const double> omega, std::span<const float> rgb) {
     const std::size_t w = static_cast<std::size_t>(width);
     const std::size_t count = framed.size() / w;
-    rows.assign(count, RowSums{});
-    parallel_for(options.exec, count, [&](std::size_t r) {
+    sums.rows.assign(count, RadianceSums::Row{});
+    parallel_for(exec, count, [&](std::size_t r) {
       std::vector<double> scratch(static_cast<std::size_t>(fn.scratch_size()));
       // An evaluation is 4 n multiply-adds: a row at lmax 2800 is seconds of work.
-      CancelPoll poll(options.exec.cancel, 4 * scratch.size());
-      RowSums& s = rows[r];
+      CancelPoll poll(exec.cancel, 4 * scratch.size());
+      RadianceSums::Row& s = sums.rows[r];
       for (std::size_t i = r * w; i < (r + 1) * w; ++i) {
         poll.step();
         if (omega[i] == 0.0) continue;
@@ -190,21 +188,29 @@ VerifyResult verify_map(const MapInput& input, const std::string& sh_path, const
         s.omega += omega[i];
       }
     });
-    for (const RowSums& s : rows) {
+    for (const RadianceSums::Row& s : sums.rows) {
       for (std::size_t c = 0; c < 3; ++c) {
-        err_sum[c] += s.err[c];
-        map_sum[c] += s.map[c];
+        sums.err[c] += s.err[c];
+        sums.map[c] += s.map[c];
       }
-      omega_sum += s.omega;
+      sums.omega += s.omega;
     }
   };
-  MapPass pass = read_map_in_frame(input, file.coeffs.lmax(), &file, options.max_level, options.exec,
-                                   radiance ? TexelObserver(observe) : TexelObserver());
+}
 
-  VerifyResult out;
-  out.warnings = pass.projected.warnings;
-  out.notes = pass.projected.notes;
-  out.notes.insert(out.notes.end(), file.assumptions.begin(), file.assumptions.end());
+io::RadianceErrorRecord radiance_error(const RadianceSums& sums) {
+  io::RadianceErrorRecord r;
+  for (std::size_t c = 0; c < 3; ++c) {
+    r.rms_error[c] = sums.omega > 0.0 ? std::sqrt(sums.err[c] / sums.omega) : 0.0;
+    r.map_rms[c] = sums.omega > 0.0 ? std::sqrt(sums.map[c] / sums.omega) : 0.0;
+    r.rms_relative[c] = r.map_rms[c] > 0.0 ? r.rms_error[c] / r.map_rms[c] : 0.0;
+  }
+  return r;
+}
+
+// The document's record of the map and the file; a note when the file was made from
+// another map, a warning for negative texels.
+void describe(VerifyResult& out, const MapInput& input, const ShFile& file, const MapPass& pass) {
   io::VerifyDocument& doc = out.document;
   const io::CoeffDocument& projected = pass.projected.document;
   doc.map = *projected.source;
@@ -233,33 +239,32 @@ VerifyResult verify_map(const MapInput& input, const std::string& sh_path, const
                            " negative texel values (policy " +
                            std::string(envmap::policy_name(input.texels.negative)) + ")");
   }
+}
 
-  if (radiance) {
-    io::RadianceErrorRecord r;
-    for (std::size_t c = 0; c < 3; ++c) {
-      r.rms_error[c] = omega_sum > 0.0 ? std::sqrt(err_sum[c] / omega_sum) : 0.0;
-      r.map_rms[c] = omega_sum > 0.0 ? std::sqrt(map_sum[c] / omega_sum) : 0.0;
-      r.rms_relative[c] = r.map_rms[c] > 0.0 ? r.rms_error[c] / r.map_rms[c] : 0.0;
-    }
-    doc.radiance = r;
-  }
-
-  // Irradiance over the Fibonacci sphere.
-  const std::vector<Vec3> normals = fibonacci_sphere(options.normals);
-  std::vector<envmap::IrradianceEstimate> ref(normals.size());
+// E at the file-frame images of base-frame normals, in fixed parts.
+std::vector<std::array<double, 3>> irradiance_at(const std::vector<Vec3>& normals, const FileFunction& fn,
+                                                 const Mat3& frame, const Exec& exec) {
   std::vector<std::array<double, 3>> sh_e(normals.size());
-  pass.reference.evaluate(normals, ref, options.exec);
-  parallel_for(options.exec, (normals.size() + kNormalPart - 1) / kNormalPart, [&](std::size_t part) {
+  parallel_for(exec, (normals.size() + kNormalPart - 1) / kNormalPart, [&](std::size_t part) {
     std::vector<double> scratch(static_cast<std::size_t>(fn.scratch_size()));
-    CancelPoll poll(options.exec.cancel, 4 * scratch.size());
+    CancelPoll poll(exec.cancel, 4 * scratch.size());
     const std::size_t end = std::min(normals.size(), (part + 1) * kNormalPart);
     for (std::size_t k = part * kNormalPart; k < end; ++k) {
       poll.step();
       sh_e[k] = fn.irradiance(frame * normals[k], scratch);
     }
   });
-  io::IrradianceErrorRecord& e = doc.irradiance;
-  e.normals = options.normals;
+  return sh_e;
+}
+
+// The irradiance comparison over the Fibonacci sphere (bake/verify.h) into `e`.
+void compare_irradiance(io::IrradianceErrorRecord& e, int count, const FileFunction& fn, const Mat3& frame,
+                        const envmap::IrradianceReference& reference, const Exec& exec) {
+  const std::vector<Vec3> normals = fibonacci_sphere(count);
+  std::vector<envmap::IrradianceEstimate> ref(normals.size());
+  reference.evaluate(normals, ref, exec);
+  const std::vector<std::array<double, 3>> sh_e = irradiance_at(normals, fn, frame, exec);
+  e.normals = count;
   e.relative_floor = kRelativeFloor;
   for (const envmap::IrradianceEstimate& r : ref) {
     for (std::size_t c = 0; c < 3; ++c) e.peak[c] = std::max(e.peak[c], r.value[c]);
@@ -282,26 +287,25 @@ VerifyResult verify_map(const MapInput& input, const std::string& sh_path, const
     }
   }
   for (std::size_t c = 0; c < 3; ++c) e.mean_relative[c] = rel_sum[c] / static_cast<double>(normals.size());
-  e.reference_columns = pass.reference.leaf_columns();
-  e.reference_rows = pass.reference.leaf_rows();
-  e.reference_occupied = pass.reference.occupied_leaves();
+  e.reference_columns = reference.leaf_columns();
+  e.reference_rows = reference.leaf_rows();
+  e.reference_occupied = reference.occupied_leaves();
+}
 
-  if (fn.radiance()) doc.radiance_minimum = minimum_of(*fn.radiance(), options.exec);
-  doc.irradiance_minimum = minimum_of(fn.irradiance_coeffs(), options.exec);
-  if (file.coeffs.lmax() > sh::kMaxMinimumLmax) {
-    out.notes.push_back("the minimum over the sphere is searched for lmax <= " +
-                        std::to_string(sh::kMaxMinimumLmax) + "; not reported");
-  }
-
-  sh::ShCoeffs p = projected.coeffs;
-  if (!radiance) {
+// |c - p| / |p| against the map's own projection p, in the file's quantity.
+io::Rgb3 projection_difference(const ShFile& file, const sh::ShCoeffs& projected) {
+  sh::ShCoeffs p = projected;
+  if (!file.radiance()) {
     p = sh::irradiance_from_radiance(p);
     if (file.kind == io::kKindIrradianceOverPi) {
       for (double& v : p.data()) v /= kPi;
     }
   }
-  doc.projection_difference = relative_difference(file.coeffs, p);
+  return relative_difference(file.coeffs, p);
+}
 
+// A warning when the reference is too coarse for the error it measures.
+void warn_of_coarse_reference(const io::IrradianceErrorRecord& e, std::vector<std::string>& warnings) {
   const double worst = std::max({e.max_relative[0], e.max_relative[1], e.max_relative[2]});
   if (e.reference_bound > 0.1 * worst && e.reference_bound > 1e-12) {
     char buf[160];
@@ -309,8 +313,42 @@ VerifyResult verify_map(const MapInput& input, const std::string& sh_path, const
                   "the brute-force reference is only known to %.2g relative, not far below the measured error "
                   "%.2g; raise --reference-level for a sharper figure",
                   e.reference_bound, worst);
-    out.warnings.push_back(buf);
+    warnings.push_back(buf);
   }
+}
+
+}  // namespace
+
+VerifyResult verify_map(const MapInput& input, const std::string& sh_path, const VerifyOptions& options) {
+  if (options.normals < 1) {
+    throw Error(ErrorKind::invalid_argument, "--normals must be at least 1, not " + std::to_string(options.normals));
+  }
+  const ShFile file = read_sh_file(sh_path, options.file, options.exec.cancel);
+  const FileFunction fn(file);
+  const Mat3 frame = file.frame();
+  const bool radiance = file.radiance();
+
+  RadianceSums sums;
+  MapPass pass = read_map_in_frame(input, file.coeffs.lmax(), &file, options.max_level, options.exec,
+                                   radiance ? radiance_observer(fn, options.exec, sums) : TexelObserver());
+
+  VerifyResult out;
+  out.warnings = pass.projected.warnings;
+  out.notes = pass.projected.notes;
+  out.notes.insert(out.notes.end(), file.assumptions.begin(), file.assumptions.end());
+  describe(out, input, file, pass);
+  io::VerifyDocument& doc = out.document;
+  if (radiance) doc.radiance = radiance_error(sums);
+  compare_irradiance(doc.irradiance, options.normals, fn, frame, pass.reference, options.exec);
+
+  if (fn.radiance()) doc.radiance_minimum = minimum_of(*fn.radiance(), options.exec);
+  doc.irradiance_minimum = minimum_of(fn.irradiance_coeffs(), options.exec);
+  if (file.coeffs.lmax() > sh::kMaxMinimumLmax) {
+    out.notes.push_back("the minimum over the sphere is searched for lmax <= " +
+                        std::to_string(sh::kMaxMinimumLmax) + "; not reported");
+  }
+  doc.projection_difference = projection_difference(file, pass.projected.document.coeffs);
+  warn_of_coarse_reference(doc.irradiance, out.warnings);
   return out;
 }
 
