@@ -188,6 +188,7 @@ struct ImageReader::Impl {
   bool whole_read = false;   // raw holds every stored row (orientations 3..8)
   CancelToken cancel;        // checked per strip of the whole read
 
+  void take_channels(const SourcePart& part, ChannelChoice choice, const RgbeHeaderFacts& radiance);
   void choose_strips(const SourcePart& part);
   void read_stored(int y0, int y1, float* dst, RgbLayout layout);
   void read_whole();
@@ -236,26 +237,20 @@ void ImageReader::Impl::read_whole() {
   whole_read = true;
 }
 
-ImageReader::ImageReader(const std::string& path, const ReadOptions& options)
-    : impl_(std::make_unique<Impl>()) {
-  Impl& s = *impl_;
-  s.path = path;
-  s.cancel = options.cancel;
-  check_readable(path);
-  OpenedSource opened = open_source(path, options);
-  s.source = std::move(opened.source);
-  const std::string& decoder = opened.decoder;
-  const std::vector<SourcePart>& parts = s.source->parts();
-  const int count = static_cast<int>(parts.size());
-  std::vector<std::string> part_names;
-  for (const SourcePart& p : parts) part_names.push_back(p.name);
+namespace {
+
+// The part to read: options.subimage, or the part named by options.layer (then
+// layer_is_part).
+int choose_part(const std::string& path, const ReadOptions& options, const std::vector<std::string>& part_names,
+                bool& layer_is_part) {
+  const int count = static_cast<int>(part_names.size());
   if (options.subimage < 0 || options.subimage >= count) {
     throw Error(ErrorKind::invalid_input,
                 path + ": subimage " + std::to_string(options.subimage) +
                     " does not exist (the file has " + std::to_string(count) + ")");
   }
   int subimage = options.subimage;
-  bool layer_is_part = false;
+  layer_is_part = false;
   if (!options.layer.empty()) {
     const auto it = std::find(part_names.begin(), part_names.end(), options.layer);
     if (it != part_names.end()) {
@@ -270,7 +265,11 @@ ImageReader::ImageReader(const std::string& path, const ReadOptions& options)
       layer_is_part = true;
     }
   }
-  const SourcePart& part = parts[static_cast<std::size_t>(subimage)];
+  return subimage;
+}
+
+// Refuses a part that is not a plain image of a plausible size.
+void check_part(const std::string& path, const SourcePart& part, int subimage, const ReadOptions& options) {
   if (part.deep) {
     throw Error(ErrorKind::unsupported,
                 path + ": reading header: part " + std::to_string(subimage) +
@@ -278,37 +277,8 @@ ImageReader::ImageReader(const std::string& path, const ReadOptions& options)
                     " holds deep data (several samples per texel), which is not supported; "
                     "flatten it to a plain image first (e.g. oiiotool IN --flatten -o OUT.exr)");
   }
-  ImageHeader& h = s.header;
-  h.orientation = part.orientation;
-  if (h.orientation < 1 || h.orientation > 8) {
-    h.warnings.push_back("Orientation " + std::to_string(part.orientation) +
-                         " is not one of the 8 EXIF orientations; the rows are used as stored");
-    h.orientation = 1;
-  }
-  const bool transposed = h.orientation >= 5;
-  s.stored_width = part.width;
-  s.stored_height = part.height;
-  h.width = transposed ? part.height : part.width;
-  h.height = transposed ? part.width : part.height;
-  h.nchannels = static_cast<int>(part.channel_names.size());
-  h.subimage = subimage;
-  h.subimage_count = count;
-  h.subimage_name = part.name;
-  if (layer_is_part) h.layer = options.layer;
-  h.format_name = s.source->format_name();
-  h.decoder = decoder;
-  h.compression = part.compression;
-  h.tiled = part.tiled;
-  h.tile_width = part.tile_width;
-  h.tile_height = part.tile_height;
-  h.texture_format = part.texture_format;
-  h.color_space = part.color_space;
-  h.chromaticities = part.chromaticities;
-  if (!h.chromaticities.empty()) h.chromaticities_source = "chromaticities attribute";
-  h.miplevel_count = part.miplevels;
-  h.linear_unstated_primaries = part.linear_unstated_primaries;
-
-  if (part.width < 1 || part.height < 1 || h.nchannels < 1) {
+  const auto nchannels = static_cast<int>(part.channel_names.size());
+  if (part.width < 1 || part.height < 1 || nchannels < 1) {
     throw Error(ErrorKind::invalid_input, path + ": reading header: empty image (" +
                                               std::to_string(part.width) + "x" +
                                               std::to_string(part.height) + ")");
@@ -325,17 +295,47 @@ ImageReader::ImageReader(const std::string& path, const ReadOptions& options)
                     std::to_string(part.height) + " is " + std::to_string(pixels) +
                     " pixels, more than --max-pixels " + std::to_string(options.max_pixels));
   }
-  if (h.nchannels > 1024) {
+  if (nchannels > 1024) {
     throw Error(ErrorKind::invalid_input, path + ": reading header: " +
-                                              std::to_string(h.nchannels) +
+                                              std::to_string(nchannels) +
                                               " channels is not a plausible image");
   }
+}
+
+// The header fields the part states (before the channel choice).
+void describe_part(ImageHeader& h, const SourcePart& part, const ImageSource& source) {
+  h.orientation = part.orientation;
+  if (h.orientation < 1 || h.orientation > 8) {
+    h.warnings.push_back("Orientation " + std::to_string(part.orientation) +
+                         " is not one of the 8 EXIF orientations; the rows are used as stored");
+    h.orientation = 1;
+  }
+  const bool transposed = h.orientation >= 5;
+  h.width = transposed ? part.height : part.width;
+  h.height = transposed ? part.width : part.height;
+  h.nchannels = static_cast<int>(part.channel_names.size());
+  h.subimage_name = part.name;
+  h.format_name = source.format_name();
+  h.compression = part.compression;
+  h.tiled = part.tiled;
+  h.tile_width = part.tile_width;
+  h.tile_height = part.tile_height;
+  h.texture_format = part.texture_format;
+  h.color_space = part.color_space;
+  h.chromaticities = part.chromaticities;
+  if (!h.chromaticities.empty()) h.chromaticities_source = "chromaticities attribute";
+  h.miplevel_count = part.miplevels;
+  h.linear_unstated_primaries = part.linear_unstated_primaries;
   h.channel_names = part.channel_names;
   h.channel_types = part.channel_types;
+}
 
-  ChannelChoice choice =
-      choose_channels(path, part, layer_is_part ? std::string() : options.layer, part_names);
-  s.source_channel = choice.source;
+}  // namespace
+
+// The channels read as R, G, B, and what follows from them (model, divisors, notes).
+void ImageReader::Impl::take_channels(const SourcePart& part, ChannelChoice choice, const RgbeHeaderFacts& radiance) {
+  ImageHeader& h = header;
+  source_channel = choice.source;
   h.layers = std::move(choice.layers);
   if (!choice.layer.empty()) h.layer = choice.layer;
   h.channel_model = choice.model;
@@ -343,18 +343,18 @@ ImageReader::ImageReader(const std::string& path, const ReadOptions& options)
   h.notes = std::move(choice.notes);
   if (h.channel_model == "xyz") h.color_space = "XYZ";
   // PRIMARIES describe RGB data; XYZE files are CIE XYZ whatever the header says.
-  if (!opened.radiance.primaries.empty() && h.channel_model != "xyz") {
-    h.chromaticities = opened.radiance.primaries;
+  if (!radiance.primaries.empty() && h.channel_model != "xyz") {
+    h.chromaticities = radiance.primaries;
     h.chromaticities_source = "PRIMARIES header line";
   }
-  s.luminance_chroma = h.channel_model == "luminance-chroma";
-  if (s.luminance_chroma) s.luminance_weights = luminance_weights(part.chromaticities);
+  luminance_chroma = h.channel_model == "luminance-chroma";
+  if (luminance_chroma) luminance_weights = io::luminance_weights(part.chromaticities);
   for (std::size_t i = 0; i < 3; ++i) {
     if (i) h.channel_mapping += ',';
-    h.rgb_sources[i] = h.channel_names[static_cast<std::size_t>(s.source_channel[i])];
+    h.rgb_sources[i] = h.channel_names[static_cast<std::size_t>(source_channel[i])];
     h.channel_mapping += h.rgb_sources[i];
   }
-  const std::string& type = h.channel_types[static_cast<std::size_t>(s.source_channel[0])];
+  const std::string& type = h.channel_types[static_cast<std::size_t>(source_channel[0])];
   h.integer_divisor = integer_divisor(type);
   if (h.integer_divisor == 4294967295u) {
     h.warnings.push_back("channels " + printable(h.channel_mapping) +
@@ -368,13 +368,40 @@ ImageReader::ImageReader(const std::string& path, const ReadOptions& options)
                       " picture they describe");
   }
   for (std::size_t i = 0; i < 3; ++i) {
-    const auto c = static_cast<std::size_t>(s.source_channel[i]);
-    h.value_divisor[i] = c < 3 ? opened.radiance.divisor[c] : 1.0;
+    const auto c = static_cast<std::size_t>(source_channel[i]);
+    h.value_divisor[i] = c < 3 ? radiance.divisor[c] : 1.0;
   }
-  s.divide = h.value_divisor != std::array<double, 3>{1.0, 1.0, 1.0};
-  if (s.divide) h.notes.push_back(divisor_note(h.value_divisor, opened.radiance.scale_lines));
-  s.first_channel = *std::min_element(s.source_channel.begin(), s.source_channel.end());
-  s.end_channel = *std::max_element(s.source_channel.begin(), s.source_channel.end()) + 1;
+  divide = h.value_divisor != std::array<double, 3>{1.0, 1.0, 1.0};
+  if (divide) h.notes.push_back(divisor_note(h.value_divisor, radiance.scale_lines));
+  first_channel = *std::min_element(source_channel.begin(), source_channel.end());
+  end_channel = *std::max_element(source_channel.begin(), source_channel.end()) + 1;
+}
+
+ImageReader::ImageReader(const std::string& path, const ReadOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& s = *impl_;
+  s.path = path;
+  s.cancel = options.cancel;
+  check_readable(path);
+  OpenedSource opened = open_source(path, options);
+  s.source = std::move(opened.source);
+  const std::vector<SourcePart>& parts = s.source->parts();
+  std::vector<std::string> part_names;
+  for (const SourcePart& p : parts) part_names.push_back(p.name);
+  bool layer_is_part = false;
+  const int subimage = choose_part(path, options, part_names, layer_is_part);
+  const SourcePart& part = parts[static_cast<std::size_t>(subimage)];
+  check_part(path, part, subimage, options);
+  ImageHeader& h = s.header;
+  describe_part(h, part, *s.source);
+  s.stored_width = part.width;
+  s.stored_height = part.height;
+  h.subimage = subimage;
+  h.subimage_count = static_cast<int>(parts.size());
+  if (layer_is_part) h.layer = options.layer;
+  h.decoder = opened.decoder;
+  s.take_channels(part, choose_channels(path, part, layer_is_part ? std::string() : options.layer, part_names),
+                  opened.radiance);
   s.choose_strips(part);
 }
 
