@@ -59,21 +59,23 @@ Json convention() {
   throw Error(ErrorKind::invalid_input, name + ": reading the rotation list: " + what);
 }
 
-}  // namespace
-
-EncodedTable encode_rotation_table(const RotationTableDocument& doc, TablePrecision precision,
-                                   const std::string& sidecar_name, const CancelToken& cancel) {
-  const std::size_t real_bytes = precision == TablePrecision::float32 ? 4 : 8;
-  // Offsets first, then the bytes.
+// Where each section starts (aligned, after the header); `size` gets the sidecar's bytes.
+std::vector<std::size_t> section_offsets(const RotationTableDocument& doc, std::size_t real_bytes, std::size_t& size) {
   std::vector<std::size_t> offsets;
-  std::size_t size = kSidecarHeaderBytes;
+  size = kSidecarHeaderBytes;
   for (const TableSection& s : doc.sections) {
     size = align(size);
     offsets.push_back(size);
     size += static_cast<std::size_t>(s.count()) * (s.is_index ? 4 : real_bytes);
   }
-  EncodedTable out;
-  std::string& bin = out.sidecar;
+  return offsets;
+}
+
+// The binary sidecar: header, then each section at its offset, zero padding between.
+std::string sidecar_bytes(const RotationTableDocument& doc, const std::vector<std::size_t>& offsets, std::size_t size,
+                          TablePrecision precision, const CancelToken& cancel) {
+  const std::size_t real_bytes = precision == TablePrecision::float32 ? 4 : 8;
+  std::string bin;
   // Zeroed (the padding) 64 MiB at a time: up to a gigabyte of page faults.
   bin.reserve(size);
   while (bin.size() < size) {
@@ -108,7 +110,63 @@ EncodedTable encode_rotation_table(const RotationTableDocument& doc, TablePrecis
       }
     }
   }
-  const std::string digest = sha256_hex(bin, cancel);
+  return bin;
+}
+
+Json sections_json(const RotationTableDocument& doc, const std::vector<std::size_t>& offsets,
+                   TablePrecision precision) {
+  Json sections = Json::array();
+  for (std::size_t k = 0; k < doc.sections.size(); ++k) {
+    const TableSection& s = doc.sections[k];
+    Json e;
+    e["name"] = s.name;
+    e["type"] = s.is_index ? "uint32" : (precision == TablePrecision::float32 ? "float32" : "float64");
+    e["offset"] = offsets[k];
+    e["count"] = s.count();
+    e["layout"] = s.layout;
+    sections.push_back(std::move(e));
+  }
+  return sections;
+}
+
+Json rotations_json(const std::vector<TableRotation>& rotations) {
+  Json rs = Json::array();
+  for (const TableRotation& r : rotations) {
+    Json e;
+    e["name"] = r.name;
+    e["rotation"] = r.spec;
+    e["matrix"] = matrix_json(r.matrix);
+    e["determinant"] = determinant(r.matrix) > 0 ? 1 : -1;
+    rs.push_back(std::move(e));
+  }
+  return rs;
+}
+
+Json grid_json(const TableGrid& g) {
+  Json e;
+  e["type"] = g.type;
+  e["resolution"] = g.resolution;
+  e["width"] = g.width;
+  e["height"] = g.height;
+  e["texels"] = static_cast<std::uint64_t>(g.width) * static_cast<std::uint64_t>(g.height);
+  e["texel_order"] = "row-major, row 0 at the top, texel (i, j) at index j * width + i";
+  e["mapping"] = g.mapping;
+  e["tangent_frame"] = g.tangent_frame;
+  e["storage"] = g.storage;
+  return e;
+}
+
+}  // namespace
+
+EncodedTable encode_rotation_table(const RotationTableDocument& doc, TablePrecision precision,
+                                   const std::string& sidecar_name, const CancelToken& cancel) {
+  const std::size_t real_bytes = precision == TablePrecision::float32 ? 4 : 8;
+  // Offsets first, then the bytes.
+  std::size_t size = 0;
+  const std::vector<std::size_t> offsets = section_offsets(doc, real_bytes, size);
+  EncodedTable out;
+  out.sidecar = sidecar_bytes(doc, offsets, size, precision, cancel);
+  const std::string digest = sha256_hex(out.sidecar, cancel);
 
   Json j;
   j["format"] = kRotationTableFormat;
@@ -126,18 +184,7 @@ EncodedTable encode_rotation_table(const RotationTableDocument& doc, TablePrecis
   data["header_bytes"] = kSidecarHeaderBytes;
   data["alignment"] = kSidecarAlignment;
   j["data"] = data;
-  Json sections = Json::array();
-  for (std::size_t k = 0; k < doc.sections.size(); ++k) {
-    const TableSection& s = doc.sections[k];
-    Json e;
-    e["name"] = s.name;
-    e["type"] = s.is_index ? "uint32" : (precision == TablePrecision::float32 ? "float32" : "float64");
-    e["offset"] = offsets[k];
-    e["count"] = s.count();
-    e["layout"] = s.layout;
-    sections.push_back(std::move(e));
-  }
-  j["sections"] = std::move(sections);
+  j["sections"] = sections_json(doc, offsets, precision);
   if (doc.x90_nonzeros > 0) {
     Json x;
     x["nonzeros"] = doc.x90_nonzeros;
@@ -147,32 +194,8 @@ EncodedTable encode_rotation_table(const RotationTableDocument& doc, TablePrecis
         "X^T = D(Rx(-90 deg)) uses the same entries transposed";
     j["x90"] = std::move(x);
   }
-  if (!doc.rotations.empty()) {
-    Json rs = Json::array();
-    for (const TableRotation& r : doc.rotations) {
-      Json e;
-      e["name"] = r.name;
-      e["rotation"] = r.spec;
-      e["matrix"] = matrix_json(r.matrix);
-      e["determinant"] = determinant(r.matrix) > 0 ? 1 : -1;
-      rs.push_back(std::move(e));
-    }
-    j["rotations"] = std::move(rs);
-  }
-  if (doc.grid) {
-    const TableGrid& g = *doc.grid;
-    Json e;
-    e["type"] = g.type;
-    e["resolution"] = g.resolution;
-    e["width"] = g.width;
-    e["height"] = g.height;
-    e["texels"] = static_cast<std::uint64_t>(g.width) * static_cast<std::uint64_t>(g.height);
-    e["texel_order"] = "row-major, row 0 at the top, texel (i, j) at index j * width + i";
-    e["mapping"] = g.mapping;
-    e["tangent_frame"] = g.tangent_frame;
-    e["storage"] = g.storage;
-    j["grid"] = std::move(e);
-  }
+  if (!doc.rotations.empty()) j["rotations"] = rotations_json(doc.rotations);
+  if (doc.grid) j["grid"] = grid_json(*doc.grid);
   j["tool"] = tool_json();
   out.json = to_json_text(j);
   return out;
