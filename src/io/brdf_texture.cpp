@@ -67,29 +67,7 @@ Json map_block(TextureForm form) {
   return m;
 }
 
-}  // namespace
-
-std::string path_relative_to(const std::string& target, const std::string& from) {
-  namespace fs = std::filesystem;
-  const fs::path t = fs::absolute(fs::path(target)).lexically_normal();
-  const fs::path base = fs::absolute(fs::path(from)).lexically_normal().parent_path();
-  const fs::path rel = t.lexically_relative(base);
-  return rel.empty() ? t.filename().string() : rel.generic_string();
-}
-
-std::string format_brdf_sidecar(const BrdfTextureDocument& doc) {
-  if (doc.material == nullptr || doc.table == nullptr ||
-      doc.table->count != doc.width * doc.height) {
-    throw Error(ErrorKind::internal, "format_brdf_sidecar: incomplete document");
-  }
-  const brdf::LobeTable& t = *doc.table;
-  const brdf::Material& mat = *doc.material;
-  Json j;
-  j["format"] = kBrdfTextureFormat;
-  j["schema_version"] = kBrdfTextureSchemaVersion;
-  j["form"] = doc.form == TextureForm::paraboloid ? "paraboloid" : "isotropic";
-  j["texture"] = texture_json(doc);
-
+Json material_json(const brdf::Material& mat) {
   Json m;
   m["model"] = std::string(mat.name());
   m["description"] = mat.description();
@@ -103,12 +81,10 @@ std::string format_brdf_sidecar(const BrdfTextureDocument& doc) {
   }
   m["parameters"] = params;
   m["channels"] = mat.channels() == 1 ? Json::array({"value"}) : Json::array({"R", "G", "B"});
-  j["material"] = m;
+  return m;
+}
 
-  j["lmax"] = t.lmax;
-  j["num_coeffs"] = sh::num_coeffs(t.lmax);
-  j["stored_coeffs"] = doc.form == TextureForm::isotropic ? (t.lmax + 1) * (t.lmax + 2) / 2 : sh::num_coeffs(t.lmax);
-
+Json degree_json(const BrdfTextureDocument& doc) {
   Json deg;
   deg["source"] = doc.degree.source;
   deg["max_error"] = doc.degree.max_error ? Json(*doc.degree.max_error) : Json(nullptr);
@@ -116,8 +92,11 @@ std::string format_brdf_sidecar(const BrdfTextureDocument& doc) {
       doc.degree.max_error_angle ? Json(*doc.degree.max_error_angle) : Json(nullptr);
   deg["max_lmax"] = doc.degree.max_lmax;
   deg["worst_out_of_band_by_lmax"] = doc.degree.worst_by_lmax;
-  j["degree"] = deg;
+  return deg;
+}
 
+// The largest and the mean out-of-band energy over the texels.
+Json out_of_band_json(const brdf::LobeTable& t, int width) {
   double worst = 0.0, mean = 0.0;
   int worst_k = 0;
   for (int k = 0; k < t.count; ++k) {
@@ -137,11 +116,12 @@ std::string format_brdf_sidecar(const BrdfTextureDocument& doc) {
       "|L_o - L_o(lmax)| <= |L| |g| sqrt(e) for any lighting L (Cauchy-Schwarz, L2 norms over "
       "the sphere)";
   oob["worst"] = worst;
-  oob["worst_texel"] = Json::array({worst_k % doc.width, worst_k / doc.width});
+  oob["worst_texel"] = Json::array({worst_k % width, worst_k / width});
   oob["mean"] = mean;
-  j["out_of_band_energy"] = oob;
+  return oob;
+}
 
-  j["convention"] = convention_block();
+Json coefficients_json() {
   Json co;
   co["definition"] =
       "B_lm(w_o) = integral over the sphere of f(w_i, w_o) max(0, w_i . z) Y_lm(w_i) dw_i, "
@@ -154,11 +134,10 @@ std::string format_brdf_sidecar(const BrdfTextureDocument& doc) {
   co["units"] =
       "f in 1/sr, so B_lm has the units of Y_lm (1/sqrt(sr)) times sr: L_o has the units of "
       "the radiance L";
-  j["coefficients"] = co;
-  j["map"] = map_block(doc.form);
+  return co;
+}
 
-  j["layers"] = layers_json(brdf_texture_layers(doc.form, t.lmax, t.channels), t.channels);
-
+Json quadrature_json(const BrdfTextureDocument& doc, const brdf::LobeTable& t) {
   double max_est = 0.0;
   int unconverged = 0;
   for (int k = 0; k < t.count; ++k) {
@@ -177,8 +156,41 @@ std::string format_brdf_sidecar(const BrdfTextureDocument& doc) {
   q["max_error_estimate"] = max_est;
   q["unconverged_texels"] = unconverged;
   q["points_per_texel"] = static_cast<double>(t.points) / t.count;
-  j["quadrature"] = q;
+  return q;
+}
 
+}  // namespace
+
+std::string path_relative_to(const std::string& target, const std::string& from) {
+  namespace fs = std::filesystem;
+  const fs::path t = fs::absolute(fs::path(target)).lexically_normal();
+  const fs::path base = fs::absolute(fs::path(from)).lexically_normal().parent_path();
+  const fs::path rel = t.lexically_relative(base);
+  return rel.empty() ? t.filename().string() : rel.generic_string();
+}
+
+std::string format_brdf_sidecar(const BrdfTextureDocument& doc) {
+  if (doc.material == nullptr || doc.table == nullptr ||
+      doc.table->count != doc.width * doc.height) {
+    throw Error(ErrorKind::internal, "format_brdf_sidecar: incomplete document");
+  }
+  const brdf::LobeTable& t = *doc.table;
+  Json j;
+  j["format"] = kBrdfTextureFormat;
+  j["schema_version"] = kBrdfTextureSchemaVersion;
+  j["form"] = doc.form == TextureForm::paraboloid ? "paraboloid" : "isotropic";
+  j["texture"] = texture_json(doc);
+  j["material"] = material_json(*doc.material);
+  j["lmax"] = t.lmax;
+  j["num_coeffs"] = sh::num_coeffs(t.lmax);
+  j["stored_coeffs"] = doc.form == TextureForm::isotropic ? (t.lmax + 1) * (t.lmax + 2) / 2 : sh::num_coeffs(t.lmax);
+  j["degree"] = degree_json(doc);
+  j["out_of_band_energy"] = out_of_band_json(t, doc.width);
+  j["convention"] = convention_block();
+  j["coefficients"] = coefficients_json();
+  j["map"] = map_block(doc.form);
+  j["layers"] = layers_json(brdf_texture_layers(doc.form, t.lmax, t.channels), t.channels);
+  j["quadrature"] = quadrature_json(doc, t);
   Json tool;
   tool["name"] = kToolName;
   tool["version"] = kToolVersion;

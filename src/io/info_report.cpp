@@ -19,17 +19,7 @@ std::string number(double v) {
   return buf;
 }
 
-}  // namespace
-
-std::string format_info_json(const InfoDocument& info) {
-  const ImageHeader& h = info.header;
-  Json j;
-  j["format"] = kInfoFormat;
-  j["schema_version"] = kInfoSchemaVersion;
-  Json files = Json::array();
-  for (const std::string& f : info.files) files.push_back(portable_path(f));
-  j["files"] = files;
-
+Json image_json(const ImageHeader& h) {
   Json image;
   image["format"] = h.format_name;
   image["compression"] = h.compression;
@@ -63,8 +53,10 @@ std::string format_info_json(const InfoDocument& info) {
   image["orientation"] = h.orientation;
   image["layer"] = h.layer;
   image["layers"] = h.layers;
-  j["image"] = std::move(image);
+  return image;
+}
 
+Json layout_json(const InfoDocument& info) {
   Json layout;
   if (info.layout.name.empty()) {
     layout["name"] = nullptr;
@@ -75,15 +67,10 @@ std::string format_info_json(const InfoDocument& info) {
     layout["reason"] = info.layout.reason;
     if (!info.layout.cube_convention.empty()) layout["cube_convention"] = info.layout.cube_convention;
   }
-  j["layout"] = std::move(layout);
+  return layout;
+}
 
-  Json cs;
-  cs["name"] = info.color_space.name;
-  cs["source"] = info.color_space.source;
-  cs["working"] = info.color_space.working;
-  cs["conversion"] = info.color_space.conversion;
-  j["color_space"] = std::move(cs);
-
+Json statistics_json(const InfoDocument& info) {
   Json stats;
   stats["texels"] = info.texels;
   stats["nan_texels"] = info.nan_texels;
@@ -110,8 +97,10 @@ std::string format_info_json(const InfoDocument& info) {
     per.push_back(std::move(ch));
   }
   stats["channels"] = std::move(per);
-  j["statistics"] = std::move(stats);
+  return stats;
+}
 
+Json radiance_json(const InfoDocument& info) {
   Json radiance;
   if (info.weighted_mean) {
     radiance["weighted_mean"] = *info.weighted_mean;
@@ -123,8 +112,28 @@ std::string format_info_json(const InfoDocument& info) {
   radiance["definition"] =
       "sum of L dOmega / sum of dOmega over texels with finite R, G, B after the texel "
       "policy, exact texel solid angles of the layout";
-  j["radiance"] = std::move(radiance);
+  return radiance;
+}
 
+}  // namespace
+
+std::string format_info_json(const InfoDocument& info) {
+  Json j;
+  j["format"] = kInfoFormat;
+  j["schema_version"] = kInfoSchemaVersion;
+  Json files = Json::array();
+  for (const std::string& f : info.files) files.push_back(portable_path(f));
+  j["files"] = files;
+  j["image"] = image_json(info.header);
+  j["layout"] = layout_json(info);
+  Json cs;
+  cs["name"] = info.color_space.name;
+  cs["source"] = info.color_space.source;
+  cs["working"] = info.color_space.working;
+  cs["conversion"] = info.color_space.conversion;
+  j["color_space"] = std::move(cs);
+  j["statistics"] = statistics_json(info);
+  j["radiance"] = radiance_json(info);
   j["tool"] = tool_json();
   return to_json_text(j);
 }

@@ -196,6 +196,79 @@ std::string format_filament(const targets::EngineData& data) {
   return out + filament_sun_lines(data);
 }
 
+// three.js: an ObjectLoader scene of a LightProbe (in a Group with the lights, if any).
+Json three_document(const targets::EngineData& data, const IrradianceDocument& doc, const std::string& name) {
+  const sh::ShCoeffs& c = data.coeffs;
+  const EngineNumbers n(data.target);
+  Json j;
+  Json meta;
+  meta["version"] = 4.6;
+  meta["type"] = "Object";
+  meta["generator"] = "shbake";
+  Json flat = Json::array();
+  for (int i = 0; i < c.size(); ++i) {
+    for (int ch = 0; ch < 3; ++ch) flat.push_back(n.coefficient(c, i, ch));
+  }
+  Json probe = three_object("LightProbe", name);
+  probe["color"] = 16777215;
+  probe["intensity"] = 1;
+  probe["sh"] = std::move(flat);
+  // With lights the root is a Group of the probe and the DirectionalLights (and their
+  // targets); the provenance is on the root either way.
+  Json root = std::move(probe);
+  if (!data.lights.empty()) {
+    Json group = three_object("Group", name);
+    group["children"] = Json::array({std::move(root)});
+    for (auto& o : three_light_objects(data, name)) group["children"].push_back(std::move(o));
+    root = std::move(group);
+  }
+  Json user;
+  user["shbake"] = provenance(data, doc);
+  root["userData"] = std::move(user);
+  j["metadata"] = std::move(meta);
+  j["object"] = std::move(root);
+  return j;
+}
+
+Json unity_document(const targets::EngineData& data, const IrradianceDocument& doc) {
+  const sh::ShCoeffs& c = data.coeffs;
+  const EngineNumbers n(data.target);
+  Json j;
+  j["shbake"] = provenance(data, doc);
+  Json sh2;
+  sh2["layout"] = "sh[rgb, coefficient] stored at rgb * 9 + coefficient";
+  Json flat = Json::array();
+  for (int ch = 0; ch < 3; ++ch) {
+    for (int i = 0; i < c.size(); ++i) flat.push_back(n.coefficient(c, i, ch));
+  }
+  sh2["coefficients"] = std::move(flat);
+  j["SphericalHarmonicsL2"] = std::move(sh2);
+  const auto k = targets::unity_shader_constants(c);
+  const char* names[7] = {"unity_SHAr", "unity_SHAg", "unity_SHAb", "unity_SHBr",
+                          "unity_SHBg", "unity_SHBb", "unity_SHC"};
+  Json consts;
+  for (std::size_t i = 0; i < 7; ++i) consts[names[i]] = float4(n, k[i], names[i]);
+  j["shader_constants"] = std::move(consts);
+  if (!data.lights.empty()) j["lights"] = unity_lights(data);
+  return j;
+}
+
+Json unreal_document(const targets::EngineData& data, const IrradianceDocument& doc) {
+  const sh::ShCoeffs& c = data.coeffs;
+  const EngineNumbers n(data.target);
+  Json j;
+  j["shbake"] = provenance(data, doc);
+  Json v;
+  v["R"] = channel_array(n, c, 0);
+  v["G"] = channel_array(n, c, 1);
+  v["B"] = channel_array(n, c, 2);
+  j["FSHVectorRGB3"] = std::move(v);
+  j["SkyIrradianceEnvironmentMap"] =
+      float4x7(n, targets::unreal_sky_irradiance_constants(c), "SkyIrradianceEnvironmentMap");
+  if (!data.lights.empty()) j["lights"] = unreal_lights(data);
+  return j;
+}
+
 }  // namespace
 
 std::string format_target(const targets::EngineData& data, const IrradianceDocument& doc,
@@ -211,66 +284,15 @@ std::string format_target(const targets::EngineData& data, const IrradianceDocum
       throw Error(ErrorKind::internal, "format_target: native is the irradiance file");
     case targets::Target::filament:
       return format_filament(data);
-    case targets::Target::three: {
-      Json meta;
-      meta["version"] = 4.6;
-      meta["type"] = "Object";
-      meta["generator"] = "shbake";
-      Json flat = Json::array();
-      for (int i = 0; i < c.size(); ++i) {
-        for (int ch = 0; ch < 3; ++ch) flat.push_back(n.coefficient(c, i, ch));
-      }
-      Json probe = three_object("LightProbe", name);
-      probe["color"] = 16777215;
-      probe["intensity"] = 1;
-      probe["sh"] = std::move(flat);
-      // With lights the root is a Group of the probe and the DirectionalLights (and their
-      // targets); the provenance is on the root either way.
-      Json root = std::move(probe);
-      if (!data.lights.empty()) {
-        Json group = three_object("Group", name);
-        group["children"] = Json::array({std::move(root)});
-        for (auto& o : three_light_objects(data, name)) group["children"].push_back(std::move(o));
-        root = std::move(group);
-      }
-      Json user;
-      user["shbake"] = provenance(data, doc);
-      root["userData"] = std::move(user);
-      j["metadata"] = std::move(meta);
-      j["object"] = std::move(root);
+    case targets::Target::three:
+      j = three_document(data, doc, name);
       break;
-    }
-    case targets::Target::unity: {
-      j["shbake"] = provenance(data, doc);
-      Json sh2;
-      sh2["layout"] = "sh[rgb, coefficient] stored at rgb * 9 + coefficient";
-      Json flat = Json::array();
-      for (int ch = 0; ch < 3; ++ch) {
-        for (int i = 0; i < c.size(); ++i) flat.push_back(n.coefficient(c, i, ch));
-      }
-      sh2["coefficients"] = std::move(flat);
-      j["SphericalHarmonicsL2"] = std::move(sh2);
-      const auto k = targets::unity_shader_constants(c);
-      const char* names[7] = {"unity_SHAr", "unity_SHAg", "unity_SHAb", "unity_SHBr",
-                              "unity_SHBg", "unity_SHBb", "unity_SHC"};
-      Json consts;
-      for (std::size_t i = 0; i < 7; ++i) consts[names[i]] = float4(n, k[i], names[i]);
-      j["shader_constants"] = std::move(consts);
-      if (!data.lights.empty()) j["lights"] = unity_lights(data);
+    case targets::Target::unity:
+      j = unity_document(data, doc);
       break;
-    }
-    case targets::Target::unreal: {
-      j["shbake"] = provenance(data, doc);
-      Json v;
-      v["R"] = channel_array(n, c, 0);
-      v["G"] = channel_array(n, c, 1);
-      v["B"] = channel_array(n, c, 2);
-      j["FSHVectorRGB3"] = std::move(v);
-      j["SkyIrradianceEnvironmentMap"] =
-          float4x7(n, targets::unreal_sky_irradiance_constants(c), "SkyIrradianceEnvironmentMap");
-      if (!data.lights.empty()) j["lights"] = unreal_lights(data);
+    case targets::Target::unreal:
+      j = unreal_document(data, doc);
       break;
-    }
     case targets::Target::godot: {
       j["shbake"] = provenance(data, doc);
       Json colors = Json::array();
