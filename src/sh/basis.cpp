@@ -19,6 +19,58 @@ const double kScaleUp = std::ldexp(1.0, kScaleExp);
 const double kScaleDown = std::ldexp(1.0, -kScaleExp);
 constexpr double kSqrt2 = 1.41421356237309504880168872420969808;
 
+// Column m of the recurrence, l = m + 1 .. lmax, from P̄_mm = pmm (values scaled by 2^-e,
+// e rising towards 0 as they grow out of the underflow range; emit(l, p) stores P̄_lm).
+// times_z(p) is z p as Basis::eval_recurrence forms it.
+template <class TimesZ, class Emit>
+inline void column(int m, int lmax, double pmm, double first, const std::vector<double>& a,
+                   const std::vector<double>& b, const TimesZ& times_z, int& e, const Emit& emit) {
+  double p_prev = pmm;
+  double p_curr = first * times_z(pmm);
+  emit(m + 1, p_curr);
+  for (int l = m + 2; l <= lmax; ++l) {
+    const std::size_t t = tri(l, m);
+    const double p_next = a[t] * (times_z(p_curr) - b[t] * p_prev);
+    p_prev = p_curr;
+    p_curr = p_next;
+    if (e < 0 && std::fabs(p_curr) > kScaleUp) {
+      p_curr *= kScaleDown;
+      p_prev *= kScaleDown;
+      e += kScaleExp;
+    }
+    emit(l, p_curr);
+  }
+}
+
+// The same column carried as p = q + d: q the recurrence with z = sign(z), d the
+// correction, linear in u = 1 - |z|.
+template <class Emit>
+inline void split_column(int m, int lmax, double pmm, double first, const std::vector<double>& a,
+                         const std::vector<double>& b, double z_sign, double u, int& e, const Emit& emit) {
+  double q_prev = pmm, d_prev = 0.0;
+  double q_curr = first * z_sign * pmm;
+  double d_curr = -first * z_sign * u * pmm;
+  emit(m + 1, q_curr + d_curr);
+  for (int l = m + 2; l <= lmax; ++l) {
+    const std::size_t t = tri(l, m);
+    const double q_next = a[t] * (z_sign * q_curr - b[t] * q_prev);
+    const double d_next =
+        a[t] * (z_sign * d_curr - b[t] * d_prev - z_sign * u * (q_curr + d_curr));
+    q_prev = q_curr;
+    q_curr = q_next;
+    d_prev = d_curr;
+    d_curr = d_next;
+    if (e < 0 && std::fabs(q_curr) > kScaleUp) {
+      q_curr *= kScaleDown;
+      q_prev *= kScaleDown;
+      d_curr *= kScaleDown;
+      d_prev *= kScaleDown;
+      e += kScaleExp;
+    }
+    emit(l, q_curr + d_curr);
+  }
+}
+
 }  // namespace
 
 Basis::Basis(int lmax) : lmax_(lmax) {
@@ -103,45 +155,10 @@ void Basis::eval_recurrence(Vec3 dir, std::span<double> out) const noexcept {
     if (m == lmax) break;
     if (split) {
       // q: the recurrence with z = sign(z); d: the correction, linear in u.
-      double q_prev = pmm, d_prev = 0.0;
-      double q_curr = first_[um] * z_sign * pmm;
-      double d_curr = -first_[um] * z_sign * u * pmm;
-      emit(m + 1, q_curr + d_curr);
-      for (int l = m + 2; l <= lmax; ++l) {
-        const std::size_t t = tri(l, m);
-        const double q_next = a_[t] * (z_sign * q_curr - b_[t] * q_prev);
-        const double d_next =
-            a_[t] * (z_sign * d_curr - b_[t] * d_prev - z_sign * u * (q_curr + d_curr));
-        q_prev = q_curr;
-        q_curr = q_next;
-        d_prev = d_curr;
-        d_curr = d_next;
-        if (e < 0 && std::fabs(q_curr) > kScaleUp) {
-          q_curr *= kScaleDown;
-          q_prev *= kScaleDown;
-          d_curr *= kScaleDown;
-          d_prev *= kScaleDown;
-          e += kScaleExp;
-        }
-        emit(l, q_curr + d_curr);
-      }
+      split_column(m, lmax, pmm, first_[um], a_, b_, z_sign, u, e, emit);
       continue;
     }
-    double p_prev = pmm;
-    double p_curr = first_[um] * times_z(pmm);
-    emit(m + 1, p_curr);
-    for (int l = m + 2; l <= lmax; ++l) {
-      const std::size_t t = tri(l, m);
-      const double p_next = a_[t] * (times_z(p_curr) - b_[t] * p_prev);
-      p_prev = p_curr;
-      p_curr = p_next;
-      if (e < 0 && std::fabs(p_curr) > kScaleUp) {
-        p_curr *= kScaleDown;
-        p_prev *= kScaleDown;
-        e += kScaleExp;
-      }
-      emit(l, p_curr);
-    }
+    column(m, lmax, pmm, first_[um], a_, b_, times_z, e, emit);
   }
 }
 

@@ -60,6 +60,69 @@ std::vector<double> passive_least_squares(std::span<const double> rows, std::siz
   return s;
 }
 
+// The solver's state: the multipliers of the rows, the passive set (rows with a positive
+// multiplier, in the order they joined), and rows left out until another joins.
+struct ActiveSet {
+  std::vector<std::size_t> passive;
+  std::vector<char> in_passive, skip;
+};
+
+// y - sum over the passive rows of lambda_k rows[k].
+void residual(std::span<const double> rows, std::size_t n, const std::vector<std::size_t>& passive,
+              const std::vector<double>& lambda, const std::vector<double>& y, std::vector<double>& res) {
+  res = y;
+  for (std::size_t k : passive) {
+    const double* b = rows.data() + k * n;
+    for (std::size_t t = 0; t < n; ++t) res[t] -= lambda[k] * b[t];
+  }
+}
+
+// The row outside the passive set most aligned with the residual, above `tol`; `count`
+// when there is none (the projection is optimal).
+std::size_t most_violated(std::span<const double> rows, std::size_t n, std::size_t count, const ActiveSet& set,
+                          const std::vector<double>& res, double tol) {
+  std::size_t best = count;
+  double best_w = tol;
+  for (std::size_t k = 0; k < count; ++k) {
+    if (set.in_passive[k] || set.skip[k]) continue;
+    const double w = dot_n(rows.data() + k * n, res.data(), n);
+    if (w > best_w) {
+      best_w = w;
+      best = k;
+    }
+  }
+  return best;
+}
+
+// Steps the passive multipliers towards s until the first reaches 0; drops it (and any
+// other that reached 0 on the way).
+void step_towards(std::vector<double>& lambda, ActiveSet& set, const std::vector<double>& s) {
+  std::vector<std::size_t>& passive = set.passive;
+  double alpha = 2.0;
+  std::size_t blocking = 0;
+  for (std::size_t j = 0; j < passive.size(); ++j) {
+    if (s[j] > 0.0) continue;
+    const double l = lambda[passive[j]];
+    const double a = l > 0.0 ? l / (l - s[j]) : 0.0;
+    if (a < alpha) {
+      alpha = a;
+      blocking = j;
+    }
+  }
+  std::vector<std::size_t> kept;
+  for (std::size_t j = 0; j < passive.size(); ++j) {
+    double& l = lambda[passive[j]];
+    l += alpha * (s[j] - l);
+    if (j == blocking || l <= 0.0) {
+      l = 0.0;
+      set.in_passive[passive[j]] = 0;
+    } else {
+      kept.push_back(passive[j]);
+    }
+  }
+  passive = kept;
+}
+
 }  // namespace
 
 ConeProjection project_onto_cone(std::span<const double> e, std::span<const double> rows) {
@@ -82,31 +145,15 @@ ConeProjection project_onto_cone(std::span<const double> e, std::span<const doub
     row_norm = std::max(row_norm, std::sqrt(dot_n(rows.data() + k * n, rows.data() + k * n, n)));
   }
   const double tol = 1e-13 * row_norm * std::sqrt(dot_n(y.data(), y.data(), n));
-  std::vector<std::size_t> passive;
-  std::vector<char> in_passive(count, 0), skip(count, 0);
+  ActiveSet set{{}, std::vector<char>(count, 0), std::vector<char>(count, 0)};
+  std::vector<std::size_t>& passive = set.passive;
   std::vector<double> res = y;  // y - A lambda
   const long limit = 3 * static_cast<long>(count) + 100;
-  auto residual = [&] {
-    res = y;
-    for (std::size_t k : passive) {
-      const double* b = rows.data() + k * n;
-      for (std::size_t t = 0; t < n; ++t) res[t] -= lambda[k] * b[t];
-    }
-  };
   for (;;) {
-    std::size_t best = count;
-    double best_w = tol;
-    for (std::size_t k = 0; k < count; ++k) {
-      if (in_passive[k] || skip[k]) continue;
-      const double w = dot_n(rows.data() + k * n, res.data(), n);
-      if (w > best_w) {
-        best_w = w;
-        best = k;
-      }
-    }
+    const std::size_t best = most_violated(rows, n, count, set, res, tol);
     if (best == count) break;
     passive.push_back(best);
-    in_passive[best] = 1;
+    set.in_passive[best] = 1;
     bool first = true;
     for (;;) {
       if (++out.iterations > limit) {
@@ -117,46 +164,22 @@ ConeProjection project_onto_cone(std::span<const double> e, std::span<const doub
       if (first && s.back() <= 0.0) {
         // Numerically dependent on the passive set: leave it out until another joins.
         passive.pop_back();
-        in_passive[best] = 0;
-        skip[best] = 1;
+        set.in_passive[best] = 0;
+        set.skip[best] = 1;
         break;
       }
       first = false;
       if (std::all_of(s.begin(), s.end(), [](double v) { return v > 0.0; })) {
         for (std::size_t j = 0; j < passive.size(); ++j) lambda[passive[j]] = s[j];
-        std::fill(skip.begin(), skip.end(), 0);
+        std::fill(set.skip.begin(), set.skip.end(), 0);
         break;
       }
-      // Step towards s until the first passive multiplier reaches 0; drop it (and any other
-      // that reached 0 on the way).
-      double alpha = 2.0;
-      std::size_t blocking = 0;
-      for (std::size_t j = 0; j < passive.size(); ++j) {
-        if (s[j] > 0.0) continue;
-        const double l = lambda[passive[j]];
-        const double a = l > 0.0 ? l / (l - s[j]) : 0.0;
-        if (a < alpha) {
-          alpha = a;
-          blocking = j;
-        }
-      }
-      std::vector<std::size_t> kept;
-      for (std::size_t j = 0; j < passive.size(); ++j) {
-        double& l = lambda[passive[j]];
-        l += alpha * (s[j] - l);
-        if (j == blocking || l <= 0.0) {
-          l = 0.0;
-          in_passive[passive[j]] = 0;
-        } else {
-          kept.push_back(passive[j]);
-        }
-      }
-      passive = kept;
+      step_towards(lambda, set, s);
       if (passive.empty()) break;
     }
-    residual();
+    residual(rows, n, passive, lambda, y, res);
   }
-  residual();
+  residual(rows, n, passive, lambda, y, res);
   out.x.resize(n);
   for (std::size_t i = 0; i < n; ++i) out.x[i] = -res[i];
   return out;

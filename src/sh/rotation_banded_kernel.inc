@@ -55,93 +55,131 @@ template <std::size_t NC>
   SHBAKE_UNROLL for (std::size_t c = 0; c < NC; ++c) out[c] += lane_sum(lo[c] + hi[c]);
 }
 
-// block (2l+1 rows of nc values, row m + l) <- Y block or Y^T block, in place. `seed`
-// holds Delta^l_l,n, n = 0..l.
-void band_y(int l, const long double* seed, bool transpose, std::size_t nc, double* block) {
-  constexpr double kInvSqrt2 = 0.707106781186547524400844362104849039;
-  const auto n = static_cast<std::size_t>(l) + 1;
-  const std::size_t ne = (n + 1) / 2, no = n / 2;  // even and odd columns
-  const std::size_t pe = (ne + 15) / 16 * 16, po = (no + 15) / 16 * 16, cols = pe + po;
-  auto pos = [pe](int col) { return col % 2 == 0 ? static_cast<std::size_t>(col / 2) : pe + static_cast<std::size_t>(col / 2); };
-  std::vector<double> two_n(cols, 0.0), rows(2 * cols, 0.0), xs(nc * cols, 0.0), ys(nc * cols, 0.0),
-      orig(2 * nc * cols, 0.0), gc(n * nc, 0.0), gs(n * nc, 0.0);
-  std::vector<int> exps(cols, 0);
-  for (int col = 0; col <= l; ++col) {
-    const std::size_t p = pos(col);
-    two_n[p] = 2.0 * col;
-    int e = 0;
-    rows[p] = static_cast<double>(std::frexp(seed[col], &e));
-    exps[p] = e;
-    for (std::size_t c = 0; c < nc; ++c) {
-      const double x = block[static_cast<std::size_t>(l + col) * nc + c];
-      orig[c * cols + p] = col == 0 ? x * kInvSqrt2 : x;
-      orig[(nc + c) * cols + p] = col == 0 ? 0.0 : block[static_cast<std::size_t>(l - col) * nc + c];
-    }
+constexpr double kInvSqrt2 = 0.707106781186547524400844362104849039;
+
+// One band's working arrays, columns at pos(col) (even columns first, then odd, each run
+// padded to a multiple of 16): the recurrence's rows (cur, prev) seeded with the mantissas
+// of Delta^l_l,n, their exponents (exps), 2n, the inputs of the cos rows (orig x) and sin
+// rows (orig y) and the same scaled by 2^exps (xs, ys), and the rows' dot products (gc, gs).
+struct Band {
+  int l = 0;
+  std::size_t nc = 0, n = 0, pe = 0, cols = 0;
+  std::vector<double> two_n, rows, xs, ys, orig, gc, gs;
+  std::vector<int> exps;
+  std::vector<std::size_t> small;  // columns of a block still far below the double range
+
+  std::size_t pos(int col) const noexcept {
+    return col % 2 == 0 ? static_cast<std::size_t>(col / 2) : pe + static_cast<std::size_t>(col / 2);
   }
-  auto scale_inputs = [&](std::size_t p) {
+  void scale_inputs(std::size_t p) {
     for (std::size_t c = 0; c < nc; ++c) {
       xs[c * cols + p] = std::ldexp(orig[c * cols + p], exps[p]);
       ys[c * cols + p] = std::ldexp(orig[(nc + c) * cols + p], exps[p]);
     }
-  };
-  for (std::size_t p = 0; p < cols; ++p) scale_inputs(p);
-  const double big = std::ldexp(1.0, 600), down = std::ldexp(1.0, -600);
-  std::vector<std::size_t> small;
-  std::vector<std::pair<std::size_t, std::size_t>> blocks;  // [b0, b1), tiling each run
-  for (std::size_t b0 = 0; b0 < pe; b0 += kColumnBlock) blocks.emplace_back(b0, std::min(b0 + kColumnBlock, pe));
-  for (std::size_t b0 = pe; b0 < cols; b0 += kColumnBlock) blocks.emplace_back(b0, std::min(b0 + kColumnBlock, cols));
-  for (const auto& [b0, b1] : blocks) {
-    const bool even_run = b0 < pe;
-    double* cur = rows.data();
-    double* prev = rows.data() + cols;
-    small.clear();
-    for (std::size_t p = b0; p < b1; ++p) {
-      if (exps[p] < -900) small.push_back(p);
-    }
-    for (int m = l; m >= 0; --m) {
-      // Row m of this block: cos row when its run has the parity l + m, else sin row (none
-      // at m = 0).
-      const bool cos_row = even_run == ((l + m) % 2 == 0);
-      const bool used = cos_row || m > 0;
-      const double* x = (cos_row ? xs.data() : ys.data()) + b0;
-      double* out = (cos_row ? gc.data() : gs.data()) + static_cast<std::size_t>(m) * nc;
-      if (m < l) {
-        const double q = static_cast<double>(l - m) * static_cast<double>(l + m + 1);
-        const double a = 1.0 / std::sqrt(q);
-        const double b = m + 2 <= l ? std::sqrt(static_cast<double>(l - m - 1) * static_cast<double>(l + m + 2) / q) : 0.0;
-        if (used && nc == 3) {
-          advance<3>(a, b, two_n.data() + b0, cur + b0, prev + b0, b1 - b0, x, cols, out);
-        } else {
-          advance<0>(a, b, two_n.data() + b0, cur + b0, prev + b0, b1 - b0, x, cols, out);
-        }
-        std::swap(cur, prev);
-      }
-      if (used && (nc != 3 || m == l)) {
-        for (std::size_t c = 0; c < nc; ++c) dots<1>(cur + b0, x + c * cols, cols, b1 - b0, out + c);
-      }
-      if ((l - m) % 16 == 0 && !small.empty()) {
-        std::size_t kept = 0;
-        for (const std::size_t p : small) {
-          if (std::fabs(cur[p]) > big || std::fabs(prev[p]) > big) {
-            cur[p] *= down;
-            prev[p] *= down;
-            exps[p] += 600;
-            scale_inputs(p);
-          }
-          if (exps[p] < -900) small[kept++] = p;
-        }
-        small.resize(kept);
-      }
+  }
+};
+
+Band load_band(int l, const long double* seed, std::size_t nc, const double* block) {
+  Band w;
+  w.l = l;
+  w.nc = nc;
+  w.n = static_cast<std::size_t>(l) + 1;
+  const std::size_t ne = (w.n + 1) / 2, no = w.n / 2;  // even and odd columns
+  const std::size_t pe = (ne + 15) / 16 * 16, po = (no + 15) / 16 * 16, cols = pe + po;
+  w.pe = pe;
+  w.cols = cols;
+  w.two_n.assign(cols, 0.0);
+  w.rows.assign(2 * cols, 0.0);
+  w.xs.assign(nc * cols, 0.0);
+  w.ys.assign(nc * cols, 0.0);
+  w.orig.assign(2 * nc * cols, 0.0);
+  w.gc.assign(w.n * nc, 0.0);
+  w.gs.assign(w.n * nc, 0.0);
+  w.exps.assign(cols, 0);
+  for (int col = 0; col <= l; ++col) {
+    const std::size_t p = w.pos(col);
+    w.two_n[p] = 2.0 * col;
+    int e = 0;
+    w.rows[p] = static_cast<double>(std::frexp(seed[col], &e));
+    w.exps[p] = e;
+    for (std::size_t c = 0; c < nc; ++c) {
+      const double x = block[static_cast<std::size_t>(l + col) * nc + c];
+      w.orig[c * cols + p] = col == 0 ? x * kInvSqrt2 : x;
+      w.orig[(nc + c) * cols + p] = col == 0 ? 0.0 : block[static_cast<std::size_t>(l - col) * nc + c];
     }
   }
+  for (std::size_t p = 0; p < cols; ++p) w.scale_inputs(p);
+  return w;
+}
+
+// Rows m = l .. 0 of the columns [b0, b1) (within one run), their dot products added to
+// gc and gs.
+void run_block(Band& w, std::size_t b0, std::size_t b1) {
+  const int l = w.l;
+  const std::size_t nc = w.nc, cols = w.cols;
+  const double big = std::ldexp(1.0, 600), down = std::ldexp(1.0, -600);
+  const bool even_run = b0 < w.pe;
+  double* cur = w.rows.data();
+  double* prev = w.rows.data() + cols;
+  w.small.clear();
+  for (std::size_t p = b0; p < b1; ++p) {
+    if (w.exps[p] < -900) w.small.push_back(p);
+  }
+  for (int m = l; m >= 0; --m) {
+    // Row m of this block: cos row when its run has the parity l + m, else sin row (none
+    // at m = 0).
+    const bool cos_row = even_run == ((l + m) % 2 == 0);
+    const bool used = cos_row || m > 0;
+    const double* x = (cos_row ? w.xs.data() : w.ys.data()) + b0;
+    double* out = (cos_row ? w.gc.data() : w.gs.data()) + static_cast<std::size_t>(m) * nc;
+    if (m < l) {
+      const double q = static_cast<double>(l - m) * static_cast<double>(l + m + 1);
+      const double a = 1.0 / std::sqrt(q);
+      const double b = m + 2 <= l ? std::sqrt(static_cast<double>(l - m - 1) * static_cast<double>(l + m + 2) / q) : 0.0;
+      if (used && nc == 3) {
+        advance<3>(a, b, w.two_n.data() + b0, cur + b0, prev + b0, b1 - b0, x, cols, out);
+      } else {
+        advance<0>(a, b, w.two_n.data() + b0, cur + b0, prev + b0, b1 - b0, x, cols, out);
+      }
+      std::swap(cur, prev);
+    }
+    if (used && (nc != 3 || m == l)) {
+      for (std::size_t c = 0; c < nc; ++c) dots<1>(cur + b0, x + c * cols, cols, b1 - b0, out + c);
+    }
+    if ((l - m) % 16 == 0 && !w.small.empty()) {
+      std::size_t kept = 0;
+      for (const std::size_t p : w.small) {
+        if (std::fabs(cur[p]) > big || std::fabs(prev[p]) > big) {
+          cur[p] *= down;
+          prev[p] *= down;
+          w.exps[p] += 600;
+          w.scale_inputs(p);
+        }
+        if (w.exps[p] < -900) w.small[kept++] = p;
+      }
+      w.small.resize(kept);
+    }
+  }
+}
+
+// block (2l+1 rows of nc values, row m + l) <- Y block or Y^T block, in place. `seed`
+// holds Delta^l_l,n, n = 0..l.
+void band_y(int l, const long double* seed, bool transpose, std::size_t nc, double* block) {
+  Band w = load_band(l, seed, nc, block);
+  std::vector<std::pair<std::size_t, std::size_t>> blocks;  // [b0, b1), tiling each run
+  for (std::size_t b0 = 0; b0 < w.pe; b0 += kColumnBlock) blocks.emplace_back(b0, std::min(b0 + kColumnBlock, w.pe));
+  for (std::size_t b0 = w.pe; b0 < w.cols; b0 += kColumnBlock) {
+    blocks.emplace_back(b0, std::min(b0 + kColumnBlock, w.cols));
+  }
+  for (const auto& [b0, b1] : blocks) run_block(w, b0, b1);
   const double sign = l % 2 ? -1.0 : 1.0;
   const double cos_scale = transpose ? 2.0 : 2.0 * sign;
   const double sin_scale = transpose ? 2.0 : -2.0 * sign;
-  for (std::size_t m = 0; m < n; ++m) {
+  for (std::size_t m = 0; m < w.n; ++m) {
     for (std::size_t c = 0; c < nc; ++c) {
-      const double g = cos_scale * gc[m * nc + c];
+      const double g = cos_scale * w.gc[m * nc + c];
       block[(static_cast<std::size_t>(l) + m) * nc + c] = m == 0 ? g * kInvSqrt2 : g;
-      if (m > 0) block[(static_cast<std::size_t>(l) - m) * nc + c] = sin_scale * gs[m * nc + c];
+      if (m > 0) block[(static_cast<std::size_t>(l) - m) * nc + c] = sin_scale * w.gs[m * nc + c];
     }
   }
 }
