@@ -130,78 +130,78 @@ std::string_view layout_name(LayoutChoice choice) noexcept {
   return "?";
 }
 
-ChosenLayout choose_layout(const std::string& path, const LayoutRequest& request,
-                           const io::ImageHeader& h, std::vector<std::string>& warnings) {
-  const std::string size = std::to_string(h.width) + "x" + std::to_string(h.height);
-  const std::string stage = path + ": choosing the layout: ";
-  if (request.six_files && request.choice != LayoutChoice::automatic &&
-      request.choice != LayoutChoice::faces) {
-    throw Error(ErrorKind::invalid_argument,
-                stage + "six input files need --layout faces (or auto), not --layout " +
-                    std::string(layout_name(request.choice)));
-  }
-  const LayoutChoice wanted = request.six_files ? LayoutChoice::faces : request.choice;
+namespace {
 
+// What the three ways of choosing a layout are told about the image.
+struct LayoutContext {
+  const std::string& path;
+  const LayoutRequest& request;
+  const io::ImageHeader& h;
+  std::vector<std::string>& warnings;
+  std::string size;       // "WxH"
+  std::string stage;      // "PATH: choosing the layout: "
   std::string attribute;  // the layout the EXR envmap attribute names, if any
-  if (h.texture_format == "LatLong Environment") attribute = "latlong";
-  if (h.texture_format == "CubeFace Environment") attribute = "strip-v";
-  if (attribute.empty() && !h.texture_format.empty() && h.texture_format != "Plain Texture") {
-    warnings.push_back(path + ": textureformat '" + h.texture_format +
-                       "' is not an environment layout; ignored");
-  }
+};
 
-  if (wanted != LayoutChoice::automatic) {
-    if (!fits(wanted, h.width, h.height)) {
-      if (wanted == LayoutChoice::latlong) {
-        warnings.push_back(path + ": lat-long map is " + size +
+// The layout --layout (or six files) asks for.
+ChosenLayout as_given(const LayoutContext& x, LayoutChoice wanted) {
+  const io::ImageHeader& h = x.h;
+  if (!fits(wanted, h.width, h.height)) {
+    if (wanted == LayoutChoice::latlong) {
+      x.warnings.push_back(x.path + ": lat-long map is " + x.size +
                            ", not 2:1; texels are not square in angle");
-      } else {
-        throw Error(ErrorKind::invalid_input,
-                    stage + "a " + size + " image is not a " + std::string(layout_name(wanted)) +
-                        " layout, which needs " + shape_of(wanted));
-      }
-    }
-    if (!request.six_files && !attribute.empty() && attribute != layout_name(wanted)) {
-      warnings.push_back(path + ": the EXR envmap attribute says " + attribute + "; using " +
-                         std::string(layout_name(wanted)) + " as --layout asks");
-    }
-    ChosenLayout out = make(wanted, request, h);
-    out.source = request.six_files && request.choice == LayoutChoice::automatic ? "input files"
-                                                                                 : "flag";
-    out.reason = out.source == "flag" ? "given by --layout" : "six face files";
-    return out;
-  }
-
-  if (!attribute.empty()) {
-    const LayoutChoice c = attribute == "latlong" ? LayoutChoice::latlong : LayoutChoice::strip_v;
-    if (c == LayoutChoice::strip_v && !fits(c, h.width, h.height)) {
+    } else {
       throw Error(ErrorKind::invalid_input,
-                  stage + "the EXR envmap attribute says cube, but a " + size +
-                      " image is not an OpenEXR cube (" + shape_of(c) + ")");
+                  x.stage + "a " + x.size + " image is not a " + std::string(layout_name(wanted)) +
+                      " layout, which needs " + shape_of(wanted));
     }
-    if (c == LayoutChoice::latlong && !fits(c, h.width, h.height)) {
-      warnings.push_back(path + ": lat-long map is " + size +
-                         ", not 2:1; texels are not square in angle");
-    }
-    ChosenLayout out = make(c, request, h);
-    out.source = "envmap attribute";
-    out.reason = "EXR envmap attribute '" + h.texture_format + "'";
-    return out;
   }
+  if (!x.request.six_files && !x.attribute.empty() && x.attribute != layout_name(wanted)) {
+    x.warnings.push_back(x.path + ": the EXR envmap attribute says " + x.attribute + "; using " +
+                         std::string(layout_name(wanted)) + " as --layout asks");
+  }
+  ChosenLayout out = make(wanted, x.request, h);
+  out.source = x.request.six_files && x.request.choice == LayoutChoice::automatic ? "input files"
+                                                                                   : "flag";
+  out.reason = out.source == "flag" ? "given by --layout" : "six face files";
+  return out;
+}
 
+// The layout the EXR envmap attribute names.
+ChosenLayout by_attribute(const LayoutContext& x) {
+  const io::ImageHeader& h = x.h;
+  const LayoutChoice c = x.attribute == "latlong" ? LayoutChoice::latlong : LayoutChoice::strip_v;
+  if (c == LayoutChoice::strip_v && !fits(c, h.width, h.height)) {
+    throw Error(ErrorKind::invalid_input,
+                x.stage + "the EXR envmap attribute says cube, but a " + x.size +
+                    " image is not an OpenEXR cube (" + shape_of(c) + ")");
+  }
+  if (c == LayoutChoice::latlong && !fits(c, h.width, h.height)) {
+    x.warnings.push_back(x.path + ": lat-long map is " + x.size +
+                         ", not 2:1; texels are not square in angle");
+  }
+  ChosenLayout out = make(c, x.request, h);
+  out.source = "envmap attribute";
+  out.reason = "EXR envmap attribute '" + h.texture_format + "'";
+  return out;
+}
+
+// The one layout whose shape the image has.
+ChosenLayout by_shape(const LayoutContext& x) {
+  const io::ImageHeader& h = x.h;
   std::vector<LayoutChoice> candidates;
   for (const LayoutChoice c : kShapeLayouts) {
     if (fits(c, h.width, h.height)) candidates.push_back(c);
   }
   if (candidates.size() == 1) {
-    ChosenLayout out = make(candidates.front(), request, h);
+    ChosenLayout out = make(candidates.front(), x.request, h);
     out.source = "aspect ratio";
     out.reason = "aspect ratio " + ratio(h.width, h.height);
     return out;
   }
   if (candidates.empty()) {
     throw Error(ErrorKind::invalid_input,
-                stage + "cannot tell the layout of a " + size + " image: no layout has a " +
+                x.stage + "cannot tell the layout of a " + x.size + " image: no layout has a " +
                     ratio(h.width, h.height) + " shape (" + std::string(kShapeList) +
                     "); give --layout");
   }
@@ -210,9 +210,33 @@ ChosenLayout choose_layout(const std::string& path, const LayoutRequest& request
     if (i) list += i + 1 == candidates.size() ? " or " : ", ";
     list += layout_name(candidates[i]);
   }
-  throw Error(ErrorKind::invalid_input, stage + "cannot tell the layout of a " + size +
+  throw Error(ErrorKind::invalid_input, x.stage + "cannot tell the layout of a " + x.size +
                                             " image: its shape fits " + list +
                                             "; give --layout " + list);
+}
+
+}  // namespace
+
+ChosenLayout choose_layout(const std::string& path, const LayoutRequest& request,
+                           const io::ImageHeader& h, std::vector<std::string>& warnings) {
+  LayoutContext x{path, request, h, warnings, std::to_string(h.width) + "x" + std::to_string(h.height),
+                  path + ": choosing the layout: ", ""};
+  if (request.six_files && request.choice != LayoutChoice::automatic &&
+      request.choice != LayoutChoice::faces) {
+    throw Error(ErrorKind::invalid_argument,
+                x.stage + "six input files need --layout faces (or auto), not --layout " +
+                    std::string(layout_name(request.choice)));
+  }
+  const LayoutChoice wanted = request.six_files ? LayoutChoice::faces : request.choice;
+  if (h.texture_format == "LatLong Environment") x.attribute = "latlong";
+  if (h.texture_format == "CubeFace Environment") x.attribute = "strip-v";
+  if (x.attribute.empty() && !h.texture_format.empty() && h.texture_format != "Plain Texture") {
+    warnings.push_back(path + ": textureformat '" + h.texture_format +
+                       "' is not an environment layout; ignored");
+  }
+  if (wanted != LayoutChoice::automatic) return as_given(x, wanted);
+  if (!x.attribute.empty()) return by_attribute(x);
+  return by_shape(x);
 }
 
 std::vector<std::string> expand_face_pattern(const std::string& pattern) {

@@ -188,6 +188,43 @@ std::int64_t stream_map(OpenedMap& m, const MapInput& input, const Exec& exec, R
   return saturated;
 }
 
+// The source record of the map: its files (a cube's faces with their own digests), size,
+// layout and channels.
+io::SourceRecord source_record(const std::vector<std::string>& files, const std::vector<std::string>& sha256,
+                               const io::ImageHeader& h, const ChosenLayout& chosen) {
+  io::SourceRecord src;
+  src.path = files.front();
+  src.sha256 = sha256.front();
+  src.width = h.width;
+  src.height = h.height;
+  src.subimage = h.subimage;
+  src.layout = std::string(chosen.layout->name());
+  src.layout_source = chosen.source;
+  src.cube_convention = chosen.cube_convention;
+  src.channels = h.channel_mapping;
+  src.channel_model = h.channel_model;
+  src.integer_divisor = h.integer_divisor;
+  src.value_divisor = h.value_divisor;
+  src.orientation = h.orientation;
+  if (files.size() == 6) {
+    for (std::size_t k = 0; k < files.size(); ++k) src.faces.push_back({files[k], sha256[k]});
+  }
+  return src;
+}
+
+io::ProjectionRecord projection_record(const QualityIntegrator& integrator, const ProjectedMap& out,
+                                       const MapInput& input) {
+  io::ProjectionRecord pr;
+  integrator.record(pr);  // method, quality, grid, exact_lmax, max_resolution
+  pr.texels = integrator.texel_count();
+  pr.solid_angle_sum = integrator.solid_angle_sum();
+  pr.negative_values = out.texels.negative;
+  pr.negative_policy = std::string(envmap::policy_name(input.texels.negative));
+  pr.nonfinite_values = out.texels.nonfinite();
+  pr.nonfinite_policy = std::string(envmap::policy_name(input.texels.nonfinite));
+  return pr;
+}
+
 }  // namespace
 
 void scan_map(const MapInput& input, const StripObserver& observer, const Exec& exec) {
@@ -251,36 +288,8 @@ ProjectedMap project_map(const MapInput& input, const envmap::ProjectOptions& ba
                            std::to_string(saturated) +
                            " values beyond the float range; they were saturated to +-FLT_MAX");
   }
-
-  io::SourceRecord src;
-  src.path = files.front();
-  const std::vector<std::string> sha256 = hashes.get();
-  src.sha256 = sha256.front();
-  src.width = h.width;
-  src.height = h.height;
-  src.subimage = h.subimage;
-  src.layout = std::string(chosen.layout->name());
-  src.layout_source = chosen.source;
-  src.cube_convention = chosen.cube_convention;
-  src.channels = h.channel_mapping;
-  src.channel_model = h.channel_model;
-  src.integer_divisor = h.integer_divisor;
-  src.value_divisor = h.value_divisor;
-  src.orientation = h.orientation;
-  if (files.size() == 6) {
-    for (std::size_t k = 0; k < files.size(); ++k) src.faces.push_back({files[k], sha256[k]});
-  }
-  doc.source = src;
-
-  io::ProjectionRecord pr;
-  integrator->record(pr);  // method, quality, grid, exact_lmax, max_resolution
-  pr.texels = integrator->texel_count();
-  pr.solid_angle_sum = integrator->solid_angle_sum();
-  pr.negative_values = out.texels.negative;
-  pr.negative_policy = std::string(envmap::policy_name(input.texels.negative));
-  pr.nonfinite_values = out.texels.nonfinite();
-  pr.nonfinite_policy = std::string(envmap::policy_name(input.texels.nonfinite));
-  doc.projection = pr;
+  doc.source = source_record(files, hashes.get(), h, chosen);
+  doc.projection = projection_record(*integrator, out, input);
   return out;
 }
 

@@ -97,6 +97,10 @@ class Projector {
 
  private:
   struct Lane;
+  // Lane `lane`'s rows of the strip [y0, end) from row `first` on (every lane_count_-th),
+  // through the row kernel or texel by texel.
+  void add_kernel_rows(Lane& lane, int first, int y0, int end, std::span<const float> rgb, RgbLayout layout) const;
+  void add_texel_rows(Lane& lane, int first, int y0, int end, std::span<const float> rgb, RgbLayout layout) const;
   const Layout& layout_;
   ProjectOptions options_;
   sh::Basis basis_;
