@@ -165,6 +165,82 @@ void run_brdf(const CLI::App& app, BrdfArgs args, const Diagnostics& diag) {
   }
 }
 
+// The output files (in the order --help lists the options).
+void add_file_options(CLI::App& app, bake::BrdfTextureJob& job) {
+  app.add_option("-o,--output", job.output,
+                 "Output texture: multi-part OpenEXR (.exr) or KTX2 texture array (.ktx2), "
+                 "four coefficients per RGBA layer")
+      ->required()
+      ->type_name("FILE");
+  app.add_option("--ktx2-output", job.ktx2_output,
+                 "Also write the layers as a KTX2 texture array (.ktx2) to this file")
+      ->type_name("FILE");
+  app.add_option("--sidecar", job.sidecar,
+                 "Output JSON description (default: the output with .json)")
+      ->type_name("FILE");
+}
+
+// The models' parameters.
+void add_material_options(CLI::App& app, const std::shared_ptr<BrdfArgs>& args) {
+  app.add_option("--albedo", args->material.albedo,
+                 "Directional albedo at normal incidence, 0..1 (lambert, phong, blinn-phong, "
+                 "oren-nayar)")
+      ->default_str("1");
+  app.add_option("--exponent", args->material.exponent,
+                 "Specular exponent n >= 0 (phong, blinn-phong)");
+  app.add_option("--alpha", args->material.alpha, "GGX alpha, 0.001..1 (ggx)");
+  app.add_option_function<double>(
+         "--roughness", [args](double r) { args->material.roughness = r; },
+         "Perceptual roughness, alpha = roughness^2 (ggx)");
+  app.add_option("--f0", args->material.f0, "Fresnel reflectance at normal incidence (ggx)")
+      ->default_str("0.04");
+  app.add_option("--sigma", args->material.sigma,
+                 "Facet slope standard deviation in radians, 0..1.5 (oren-nayar)");
+  app.add_option("--merl", args->material.merl_path, "MERL binary BRDF file (measured)")
+      ->type_name("FILE");
+  add_choice(app, "--merl-lookup", args->material.merl_lookup,
+             {{"linear", brdf::MerlLookup::linear}, {"reference", brdf::MerlLookup::reference}},
+             "Measured table lookup: multilinear, or MERL's reference bin lookup");
+}
+
+// The texture's form, size, degree, texel type and quadrature.
+void add_texture_options(CLI::App& app, BrdfArgs& args) {
+  add_choice(app, "--form", args.job.form,
+             {{"paraboloid", io::TextureForm::paraboloid}, {"isotropic", io::TextureForm::isotropic}},
+             "Texture form: R x R paraboloid map, or the N x 1 isotropic table over theta_o");
+  app.add_option("--resolution", args.job.resolution,
+                 "Texture size: R for the paraboloid (1..4096), N for the isotropic table "
+                 "(2..65536)")
+      ->default_str("64");
+  app.add_option("--lmax", args.lmax, "Highest SH degree (0..64); overrides --max-error")
+      ->transform(integer_in(0, 64));
+  app.add_option("--max-error", args.job.max_error,
+                 "Choose the smallest lmax whose out-of-band BRDF energy fraction at the worst "
+                 "texel is at most this")
+      ->default_str("0.01");
+  app.add_option("--max-error-angle", args.job.max_error_angle,
+                 "Apply --max-error to texels whose view is within this many degrees of the "
+                 "normal (90: every texel)")
+      ->check(number_in(0.0, 90.0, Bound::open))
+      ->default_str("90");
+  app.add_option("--max-lmax", args.job.max_lmax,
+                 "Highest lmax --max-error may choose (0..64)")
+      ->transform(integer_in(0, 64))
+      ->default_str("32");
+  add_choice(app, "--pixel-type", args.job.pixel_type,
+             {{"float", io::PixelType::float32}, {"half", io::PixelType::half}},
+             "Texel type: float (RGBA32F) or half (RGBA16F)");
+  app.add_option("--tolerance", args.job.quadrature.tolerance,
+                 "Quadrature tolerance: absolute on each coefficient, relative on the lobe "
+                 "energy (1e-4 for measured)")
+      ->check(positive_number())
+      ->default_str("1e-06");
+  app.add_option("--max-refinement", args.job.quadrature.max_level,
+                 "Highest quadrature refinement level (1..16; orders grow 1.3x per level)")
+      ->transform(integer_in(1, 16))
+      ->default_str("10");
+}
+
 }  // namespace
 
 Command setup_brdf(CLI::App& parent) {
@@ -181,70 +257,9 @@ Command setup_brdf(CLI::App& parent) {
              "BRDF model")
       ->required()
       ->default_str("");
-  app->add_option("-o,--output", args->job.output,
-                  "Output texture: multi-part OpenEXR (.exr) or KTX2 texture array (.ktx2), "
-                  "four coefficients per RGBA layer")
-      ->required()
-      ->type_name("FILE");
-  app->add_option("--ktx2-output", args->job.ktx2_output,
-                  "Also write the layers as a KTX2 texture array (.ktx2) to this file")
-      ->type_name("FILE");
-  app->add_option("--sidecar", args->job.sidecar,
-                  "Output JSON description (default: the output with .json)")
-      ->type_name("FILE");
-  app->add_option("--albedo", args->material.albedo,
-                  "Directional albedo at normal incidence, 0..1 (lambert, phong, blinn-phong, "
-                  "oren-nayar)")
-      ->default_str("1");
-  app->add_option("--exponent", args->material.exponent,
-                  "Specular exponent n >= 0 (phong, blinn-phong)");
-  app->add_option("--alpha", args->material.alpha, "GGX alpha, 0.001..1 (ggx)");
-  app->add_option_function<double>(
-         "--roughness", [args](double r) { args->material.roughness = r; },
-         "Perceptual roughness, alpha = roughness^2 (ggx)");
-  app->add_option("--f0", args->material.f0, "Fresnel reflectance at normal incidence (ggx)")
-      ->default_str("0.04");
-  app->add_option("--sigma", args->material.sigma,
-                  "Facet slope standard deviation in radians, 0..1.5 (oren-nayar)");
-  app->add_option("--merl", args->material.merl_path, "MERL binary BRDF file (measured)")
-      ->type_name("FILE");
-  add_choice(*app, "--merl-lookup", args->material.merl_lookup,
-             {{"linear", brdf::MerlLookup::linear}, {"reference", brdf::MerlLookup::reference}},
-             "Measured table lookup: multilinear, or MERL's reference bin lookup");
-  add_choice(*app, "--form", args->job.form,
-             {{"paraboloid", io::TextureForm::paraboloid}, {"isotropic", io::TextureForm::isotropic}},
-             "Texture form: R x R paraboloid map, or the N x 1 isotropic table over theta_o");
-  app->add_option("--resolution", args->job.resolution,
-                  "Texture size: R for the paraboloid (1..4096), N for the isotropic table "
-                  "(2..65536)")
-      ->default_str("64");
-  app->add_option("--lmax", args->lmax, "Highest SH degree (0..64); overrides --max-error")
-      ->transform(integer_in(0, 64));
-  app->add_option("--max-error", args->job.max_error,
-                  "Choose the smallest lmax whose out-of-band BRDF energy fraction at the worst "
-                  "texel is at most this")
-      ->default_str("0.01");
-  app->add_option("--max-error-angle", args->job.max_error_angle,
-                  "Apply --max-error to texels whose view is within this many degrees of the "
-                  "normal (90: every texel)")
-      ->check(number_in(0.0, 90.0, Bound::open))
-      ->default_str("90");
-  app->add_option("--max-lmax", args->job.max_lmax,
-                  "Highest lmax --max-error may choose (0..64)")
-      ->transform(integer_in(0, 64))
-      ->default_str("32");
-  add_choice(*app, "--pixel-type", args->job.pixel_type,
-             {{"float", io::PixelType::float32}, {"half", io::PixelType::half}},
-             "Texel type: float (RGBA32F) or half (RGBA16F)");
-  app->add_option("--tolerance", args->job.quadrature.tolerance,
-                  "Quadrature tolerance: absolute on each coefficient, relative on the lobe "
-                  "energy (1e-4 for measured)")
-      ->check(positive_number())
-      ->default_str("1e-06");
-  app->add_option("--max-refinement", args->job.quadrature.max_level,
-                  "Highest quadrature refinement level (1..16; orders grow 1.3x per level)")
-      ->transform(integer_in(1, 16))
-      ->default_str("10");
+  add_file_options(*app, args->job);
+  add_material_options(*app, args);
+  add_texture_options(*app, *args);
   add_exec_options(*app, args->job.exec);
   add_output_options(*app);
   return {app, [args, app](const Diagnostics& diag) { run_brdf(*app, *args, diag); }};

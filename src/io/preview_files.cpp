@@ -32,6 +32,45 @@ std::vector<std::pair<std::string, std::string>> metadata(const PreviewDocument&
   return m;
 }
 
+Json glossy_json(const PreviewGlossy& g) {
+  Json gl;
+  gl["sidecar"] = portable_path(g.sidecar);
+  gl["sidecar_sha256"] = g.sidecar_sha256;
+  gl["texture"] = portable_path(g.texture);
+  gl["model"] = g.model;
+  gl["lmax"] = g.lmax;
+  gl["pixel_type"] = g.pixel_type;
+  gl["resolution"] = g.resolution;
+  gl["shading"] = "sum over l <= lmax of (R L)_lm B_lm(w_o): the lighting rotated into the tangent frame, B "
+                  "bilinear from the stored texels (brdf/glossy_shading.h, shaders/shbake_glossy.glsl)";
+  gl["reference"] = "sum over the cells of L f(w_i, w_o) max(0, cos theta_i) dOmega";
+  gl["reference_columns"] = g.reference_columns;
+  gl["reference_rows"] = g.reference_rows;
+  gl["error"] = "max over R, G, B of |G - G_ref| / max(G_ref, relative_floor * peak), over the disks' pixels";
+  gl["mean_relative_error"] = finite_number(g.mean_relative_error, "glossy error");
+  gl["max_relative_error"] = finite_number(g.max_relative_error, "glossy error");
+  return gl;
+}
+
+Json images_json(const std::vector<PreviewImage>& list) {
+  Json images = Json::array();
+  for (const PreviewImage& im : list) {
+    Json i;
+    i["name"] = im.name;
+    i["png"] = im.name + ".png";
+    i["exr"] = im.name + ".exr";
+    i["view"] = im.view;
+    i["quantity"] = im.quantity;
+    i["description"] = im.description;
+    i["width"] = im.width;
+    i["height"] = im.height;
+    i["channels"] = im.alpha ? Json::array({"R", "G", "B", "A"}) : Json::array({"R", "G", "B"});
+    i["display"] = im.display_encoding;
+    images.push_back(std::move(i));
+  }
+  return images;
+}
+
 }  // namespace
 
 std::string format_preview_json(const PreviewDocument& doc) {
@@ -76,42 +115,8 @@ std::string format_preview_json(const PreviewDocument& doc) {
   ref["rows"] = doc.reference_rows;
   ref["bound_relative"] = finite_number(doc.reference_bound, "reference bound");
   j["reference"] = std::move(ref);
-  if (doc.glossy) {
-    const PreviewGlossy& g = *doc.glossy;
-    Json gl;
-    gl["sidecar"] = portable_path(g.sidecar);
-    gl["sidecar_sha256"] = g.sidecar_sha256;
-    gl["texture"] = portable_path(g.texture);
-    gl["model"] = g.model;
-    gl["lmax"] = g.lmax;
-    gl["pixel_type"] = g.pixel_type;
-    gl["resolution"] = g.resolution;
-    gl["shading"] = "sum over l <= lmax of (R L)_lm B_lm(w_o): the lighting rotated into the tangent frame, B "
-                    "bilinear from the stored texels (brdf/glossy_shading.h, shaders/shbake_glossy.glsl)";
-    gl["reference"] = "sum over the cells of L f(w_i, w_o) max(0, cos theta_i) dOmega";
-    gl["reference_columns"] = g.reference_columns;
-    gl["reference_rows"] = g.reference_rows;
-    gl["error"] = "max over R, G, B of |G - G_ref| / max(G_ref, relative_floor * peak), over the disks' pixels";
-    gl["mean_relative_error"] = finite_number(g.mean_relative_error, "glossy error");
-    gl["max_relative_error"] = finite_number(g.max_relative_error, "glossy error");
-    j["glossy"] = std::move(gl);
-  }
-  Json images = Json::array();
-  for (const PreviewImage& im : doc.images) {
-    Json i;
-    i["name"] = im.name;
-    i["png"] = im.name + ".png";
-    i["exr"] = im.name + ".exr";
-    i["view"] = im.view;
-    i["quantity"] = im.quantity;
-    i["description"] = im.description;
-    i["width"] = im.width;
-    i["height"] = im.height;
-    i["channels"] = im.alpha ? Json::array({"R", "G", "B", "A"}) : Json::array({"R", "G", "B"});
-    i["display"] = im.display_encoding;
-    images.push_back(std::move(i));
-  }
-  j["images"] = std::move(images);
+  if (doc.glossy) j["glossy"] = glossy_json(*doc.glossy);
+  j["images"] = images_json(doc.images);
   j["tool"] = tool_json();
   return to_json_text(j);
 }
