@@ -111,6 +111,7 @@ set(SHBAKE_TEST_SOURCES
   cli/docs_test.cpp
   cli/doc_links_test.cpp
   cli/layers_test.cpp
+  cli/source_size_test.cpp
   cli/build_cli_test.cpp
   cli/completion_cli_test.cpp
   cli/errors_cli_test.cpp

@@ -2,7 +2,7 @@
 // Colorimetry in double precision: RGB <-> CIE XYZ matrices from primaries and a white
 // point, and chromatic adaptation between white points. No colour library: this is the math
 // the built-in OpenColorIO config and the EXR `chromaticities` path are built from
-// (src/io/color.cpp).
+// (src/io/color_builtin.cpp and src/io/color.cpp).
 //
 // - rgb_to_xyz: the normalised primary matrix of SMPTE RP 177-1993, section 3.3: the
 //   columns are the XYZ of the primaries (luminance Y = 1) scaled so that RGB (1, 1, 1) maps
