@@ -299,6 +299,15 @@ std::vector<std::string> long_functions(std::string_view text) {
   return out;
 }
 
+// "NAME:FIRST-LAST" of each function of `text`.
+std::vector<std::string> spans_of(std::string_view text) {
+  std::vector<std::string> out;
+  for (const FunctionSpan& f : functions_of(text)) {
+    out.push_back(f.name + ":" + std::to_string(f.first_line) + "-" + std::to_string(f.last_line));
+  }
+  return out;
+}
+
 std::string lines_of_text(int n, const std::string& line) {
   std::string s;
   for (int i = 0; i < n; ++i) s += line + "\n";
@@ -382,10 +391,7 @@ TEST_CASE("the size checks flag an over-long text and see through literals and c
         "const auto add = [](int p, int q) {\n  return p + q;\n};\n"
         "std::string h(std::vector<int> v = {}) {\n  if (v.empty()) {\n    return \"}\";\n  }\n  return {};\n}\n"
         "}  // namespace a::b\n";
-    std::vector<std::string> found;
-    for (const FunctionSpan& f : functions_of(text)) {
-      found.push_back(f.name + ":" + std::to_string(f.first_line) + "-" + std::to_string(f.last_line));
-    }
+    const std::vector<std::string> found = spans_of(text);
     CHECK(found == std::vector<std::string>{"S:5-5", "get:6-6", "S2::twice:11-14", "add:15-17", "h:18-23"});
   }
   SECTION("braces in comments, strings, characters, raw strings and preprocessor lines are not code") {
@@ -393,10 +399,7 @@ TEST_CASE("the size checks flag an over-long text and see through literals and c
         "// {\n/* } { */\nint f() {\n  const char* s = \"{ \\\" {\";\n  char c = '{';\n  char q = '\\'';\n"
         "  const char* r = R\"x(} \" {)x\";\n#define OPEN {\n  int n = 1'000'000;\n  return n;\n}\n"
         "int g() {\n  return 0;\n}\n";
-    std::vector<std::string> found;
-    for (const FunctionSpan& f : functions_of(text)) {
-      found.push_back(f.name + ":" + std::to_string(f.first_line) + "-" + std::to_string(f.last_line));
-    }
+    const std::vector<std::string> found = spans_of(text);
     CHECK(found == std::vector<std::string>{"f:3-11", "g:12-14"});
     CHECK(code_only("a /* b */ c").size() == 11);
   }
