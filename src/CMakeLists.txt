@@ -131,17 +131,23 @@ add_library(shbake_io STATIC
   io/coeff_convention.cpp
   io/json_input.cpp
   io/color.cpp
+  io/color_apply.cpp
+  io/color_builtin.cpp
   io/rotation_table_io.cpp
   io/irradiance_json.cpp
   io/records.cpp
   io/target_json.cpp
   io/target_lights.cpp
   io/target_read.cpp
+  io/target_read_scene.cpp
+  io/target_read_engines.cpp
+  io/target_read_filament.cpp
   io/shader_text.cpp
   io/representation_shader.cpp
   io/representation_json.cpp
   io/json_text.cpp
   io/files.cpp
+  io/files_input.cpp
   io/run_paths.cpp
   io/depfile.cpp
   io/run_report.cpp
@@ -188,6 +194,7 @@ add_library(shbake_bake STATIC
   bake/verify.cpp
   bake/verify_file.cpp
   bake/preview.cpp
+  bake/preview_irradiance.cpp
   bake/preview_glossy.cpp
 )
 target_include_directories(shbake_bake PRIVATE "${shbake_layer_roots}/bake" "${shbake_generated}")
