@@ -117,6 +117,39 @@ void run_irradiance(const IrradianceArgs& args, const Diagnostics& diag) {
   if (args.out.output == "-") write_output(diag, args.out.output, to_stdout);
 }
 
+// --extract-sun and the detection settings of envmap/sun.h.
+void add_sun_options(CLI::App& app, IrradianceArgs& args) {
+  app.add_flag("--extract-sun", args.extract_sun,
+               "Remove compact bright sources from the map and output them as analytic lights");
+  app.add_option("--sun-threshold", args.sun.threshold_ratio,
+                 "Candidate texels have luminance >= this times the median")
+      ->check(positive_number())
+      ->default_str("1000");
+  app.add_option("--sun-min-flux", args.sun.min_flux_fraction,
+                 "A light carries at least this fraction of the map's luminous flux")
+      ->check(number_in(0.0, 1.0))
+      ->default_str("0.05");
+  app.add_option("--sun-max-solid-angle", args.sun.max_solid_angle_fraction,
+                 "A light covers at most this fraction of the sphere")
+      ->check(number_in(1e-12, 1.0))
+      ->default_str("0.001");
+}
+
+// --target, --target-axes and --native-output (cli/target_outputs.h).
+void add_target_options(CLI::App& app, TargetOutputArgs& out) {
+  std::vector<std::pair<std::string, targets::Target>> target_words;
+  for (const auto& t : targets::all_targets()) target_words.emplace_back(std::string(t.name), t.target);
+  add_choice_list(app, "--target", out.targets, target_words,
+                 "Write the numbers in an engine's convention (frame, sign, pre-scaling, layout); repeat it "
+                 "or give a comma list for several targets from one projection, with {target} in -o");
+  app.add_option("--target-axes", out.target_axes,
+                 "Replace the target's preset frame: a signed permutation from shbake's frame")
+      ->default_str("preset");
+  app.add_option("--native-output", out.native_output,
+                 "Also write the native irradiance JSON (all records) to this file")
+      ->type_name("FILE");
+}
+
 }  // namespace
 
 Command setup_irradiance(CLI::App& parent) {
@@ -171,31 +204,8 @@ Command setup_irradiance(CLI::App& parent) {
                   "Where the snippet goes, {target} for each target's (default: the output's name with "
                   ".glsl or .hlsl)")
       ->type_name("FILE");
-  app->add_flag("--extract-sun", args->extract_sun,
-                "Remove compact bright sources from the map and output them as analytic lights");
-  app->add_option("--sun-threshold", args->sun.threshold_ratio,
-                  "Candidate texels have luminance >= this times the median")
-      ->check(positive_number())
-      ->default_str("1000");
-  app->add_option("--sun-min-flux", args->sun.min_flux_fraction,
-                  "A light carries at least this fraction of the map's luminous flux")
-      ->check(number_in(0.0, 1.0))
-      ->default_str("0.05");
-  app->add_option("--sun-max-solid-angle", args->sun.max_solid_angle_fraction,
-                  "A light covers at most this fraction of the sphere")
-      ->check(number_in(1e-12, 1.0))
-      ->default_str("0.001");
-  std::vector<std::pair<std::string, targets::Target>> target_words;
-  for (const auto& t : targets::all_targets()) target_words.emplace_back(std::string(t.name), t.target);
-  add_choice_list(*app, "--target", args->out.targets, target_words,
-                  "Write the numbers in an engine's convention (frame, sign, pre-scaling, layout); repeat it "
-                  "or give a comma list for several targets from one projection, with {target} in -o");
-  app->add_option("--target-axes", args->out.target_axes,
-                  "Replace the target's preset frame: a signed permutation from shbake's frame")
-      ->default_str("preset");
-  app->add_option("--native-output", args->out.native_output,
-                  "Also write the native irradiance JSON (all records) to this file")
-      ->type_name("FILE");
+  add_sun_options(*app, *args);
+  add_target_options(*app, args->out);
   add_representation_options(*app, args->representation);
   add_map_input_options(*app, args->input);
   add_quality_options(*app, args->input.quality);

@@ -48,8 +48,6 @@ const std::map<std::string, std::string>& function_exceptions() {
   static const std::map<std::string, std::string> table{
       // Being cut into steps, with its file, in the manifest work of issue 21.
       {"bake/manifest_plan.cpp:make_plan", "being cut into the planning steps of a manifest"},
-      // Being edited in the irradiance representations work: cut when that lands.
-      {"cli/cmd_irradiance.cpp:setup_irradiance", "being edited with the irradiance representations"},
   };
   return table;
 }
