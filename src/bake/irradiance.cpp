@@ -358,6 +358,12 @@ IrradianceBake irradiance_from_coeff_file(const std::string& path, const Irradia
   return out;
 }
 
+std::string target_label(const io::IrradianceDocument& doc) {
+  if (doc.input) return std::filesystem::path(doc.input->path).stem().string();
+  if (doc.source) return std::filesystem::path(doc.source->path).stem().string();
+  return "environment";
+}
+
 void check_request(const IrradianceOptions& options, const TargetRequest& request, bool shader) {
   const targets::TargetInfo& info = targets::target_info(request.target);
   if (options.window.kind == sh::WindowKind::nonnegative_fit && options.lmax > sh::kMaxNonNegativeFitLmax) {
@@ -422,11 +428,8 @@ std::string output_text(const IrradianceBake& bake, const IrradianceOptions& opt
     check_request(options, request, false);
     return io::format_irradiance_json(bake.document, options.exec.cancel);
   }
-  std::string name = "environment";
-  if (bake.document.source) name = std::filesystem::path(bake.document.source->path).stem().string();
-  if (bake.document.input) name = std::filesystem::path(bake.document.input->path).stem().string();
   try {
-    return io::format_target(engine_data(bake, options, request), bake.document, name);
+    return io::format_target(engine_data(bake, options, request), bake.document, target_label(bake.document));
   } catch (const Error& e) {
     rethrow_named(e, source_of(bake));
   }

@@ -97,6 +97,10 @@ void check_request(const IrradianceOptions& options, const TargetRequest& reques
 targets::EngineData engine_data(const IrradianceBake& bake, const IrradianceOptions& options,
                                 const TargetRequest& request);
 
+/// What an engine file names its light or probe: the stem of the input coefficient file,
+/// else of the map, else "environment".
+std::string target_label(const io::IrradianceDocument& doc);
+
 /// The primary output: the irradiance JSON for the native target, else the engine file
 /// (io/target_json.h). Throws Error(invalid_argument) for option mixes the target refuses.
 std::string output_text(const IrradianceBake& bake, const IrradianceOptions& options,

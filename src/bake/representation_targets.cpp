@@ -2,7 +2,6 @@
 #include "bake/representation_targets.h"
 
 #include <algorithm>
-#include <filesystem>
 
 #include "core/error.h"
 #include "io/files.h"
@@ -14,11 +13,6 @@ namespace {
 std::string window_of(const sh::RepresentationSpec& spec) {
   if (spec.nonnegative_fit) return "nonnegative-fit";
   return std::string(sh::window_name(spec.window));
-}
-
-std::string label(const io::RepresentationsReport& report) {
-  if (report.map.source) return std::filesystem::path(report.map.source->path).stem().string();
-  return "environment";
 }
 
 }  // namespace
@@ -78,14 +72,13 @@ IrradianceOptions representation_options(const IrradianceBake& bake, const io::R
   o.lmax = bake.radiance.lmax();
   o.axes = Axes::parse(report.map.axes);
   o.divide_by_pi = target.divide_by_pi;
-  o.check.reset();
   return o;
 }
 
 std::string representation_target_text(const io::TargetRepresentation& which, const RepresentationTarget& target) {
   const IrradianceBake bake = representation_bake(which, target.request.target);
   const IrradianceOptions options = representation_options(bake, *which.report, target);
-  return io::format_target(engine_data(bake, options, target.request), bake.document, label(*which.report), which);
+  return io::format_target(engine_data(bake, options, target.request), bake.document, target_label(bake.document), which);
 }
 
 std::string representation_target_shader(const io::TargetRepresentation& which, const RepresentationTarget& target,

@@ -96,25 +96,14 @@ void run_irradiance(const IrradianceArgs& args, const Diagnostics& diag) {
               " negative texel values (policy " +
               std::string(envmap::policy_name(args.input.texels.negative)) + ")");
   }
-  // The files as one group, every target's -o file first: a failure leaves every one of
-  // them as it was (standard output, which cannot be taken back, is written after them).
-  std::vector<io::OutputFile> files, shaders;
-  std::string to_stdout;
-  for (const TargetOutput& out : outputs) {
-    std::string primary = bake::output_text(result, options, out.request);
-    if (out.path == "-") {
-      to_stdout = std::move(primary);
-    } else {
-      files.push_back({out.path, std::move(primary)});
-    }
-    if (args.out.shader) shaders.push_back({out.shader_path, bake::shader_text(result, options, out.request, *args.out.shader)});
-  }
-  if (!args.out.native_output.empty()) {
-    files.push_back({args.out.native_output, io::format_irradiance_json(result.document, diag.cancel)});
-  }
-  for (io::OutputFile& s : shaders) files.push_back(std::move(s));
-  if (!files.empty()) write_outputs(diag, files);
-  if (args.out.output == "-") write_output(diag, args.out.output, to_stdout);
+  write_target_outputs(
+      args.out, outputs,
+      [&](const TargetOutput& out) {
+        TargetTexts t{bake::output_text(result, options, out.request), {}};
+        if (args.out.shader) t.shader = bake::shader_text(result, options, out.request, *args.out.shader);
+        return t;
+      },
+      [&] { return io::format_irradiance_json(result.document, diag.cancel); }, diag);
 }
 
 // --extract-sun and the detection settings of envmap/sun.h.

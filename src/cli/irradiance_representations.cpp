@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <filesystem>
 
 #include "bake/representation_targets.h"
 #include "bake/representations.h"
@@ -57,38 +56,26 @@ std::string num(double v) {
   return buf;
 }
 
-// The run's files as one group, every target's -o file first (a failure leaves every one
-// as it was; standard output, which cannot be taken back, is written after them).
-void write_representation(const io::TargetRepresentation& which, const RepresentationRun& run,
-                          const std::vector<TargetOutput>& outputs, const Diagnostics& diag) {
-  const io::RepresentationsReport& report = *which.report;
-  const io::MeasuredRepresentation& row = report.rows[which.index];
-  const std::string native = io::format_representation_json(report, which.index, which.budget, which.metric);
-  std::vector<io::OutputFile> files, shaders;
-  std::string to_stdout;
-  for (const TargetOutput& out : outputs) {
-    const bake::RepresentationTarget target{out.request, run.divide_by_pi};
-    std::string text = is_engine(out.request.target) ? bake::representation_target_text(which, target) : native;
-    if (out.path == "-") {
-      to_stdout = std::move(text);
-    } else {
-      files.push_back({out.path, std::move(text)});
-    }
-    if (!run.out.shader) continue;
-    if (is_engine(out.request.target)) {
-      shaders.push_back({out.shader_path, bake::representation_target_shader(which, target, *run.out.shader)});
-      continue;
-    }
+// The engine's file of the representation for an engine target, else the representation
+// file (`native`); with --shader the matching snippet.
+TargetTexts representation_texts(const io::TargetRepresentation& which, const RepresentationRun& run,
+                                 const TargetOutput& out, const std::string& native) {
+  const bake::RepresentationTarget target{out.request, run.divide_by_pi};
+  if (is_engine(out.request.target)) {
+    TargetTexts t{bake::representation_target_text(which, target), {}};
+    if (run.out.shader) t.shader = bake::representation_target_shader(which, target, *run.out.shader);
+    return t;
+  }
+  TargetTexts t{native, {}};
+  if (run.out.shader) {
+    const io::MeasuredRepresentation& row = which.report->rows[which.index];
     const std::string description = "shbake " + std::string(kToolVersion) + " irradiance of " +
                                     io::portable_path(run.input.path) + "\nrepresentation " + row.name +
                                     ", max relative irradiance error " + num(row.error.worst()) +
                                     "\nframe: shbake's, by --axes " + run.axes.to_string();
-    shaders.push_back({out.shader_path, io::format_representation_shader(row.representation, *run.out.shader, description)});
+    t.shader = io::format_representation_shader(row.representation, *run.out.shader, description);
   }
-  if (!run.out.native_output.empty()) files.push_back({run.out.native_output, native});
-  for (io::OutputFile& s : shaders) files.push_back(std::move(s));
-  if (!files.empty()) write_outputs(diag, files);
-  if (run.out.output == "-") write_output(diag, run.out.output, to_stdout);
+  return t;
 }
 
 }  // namespace
@@ -190,7 +177,10 @@ void run_representations(const RepresentationArgs& args, const RepresentationRun
               num(chosen.error.worst(args.metric)) + " <= " +
               num(*args.budget) + " with " + std::to_string(chosen.representation.floats()) + " floats");
   }
-  write_representation(which, run, outputs, diag);
+  const std::string native = io::format_representation_json(report, which.index, which.budget, which.metric);
+  write_target_outputs(
+      run.out, outputs, [&](const TargetOutput& out) { return representation_texts(which, run, out, native); },
+      [&] { return native; }, diag);
 }
 
 }  // namespace shbake::cli

@@ -35,6 +35,26 @@ std::string default_shader_path(const std::string& output, io::ShaderLanguage la
   return p.string();
 }
 
+void write_target_outputs(const TargetOutputArgs& args, const std::vector<TargetOutput>& outputs,
+                          const std::function<TargetTexts(const TargetOutput&)>& text,
+                          const std::function<std::string()>& native, const Diagnostics& diag) {
+  std::vector<io::OutputFile> files, shaders;
+  std::string to_stdout;
+  for (const TargetOutput& out : outputs) {
+    TargetTexts t = text(out);
+    if (out.path == "-") {
+      to_stdout = std::move(t.primary);
+    } else {
+      files.push_back({out.path, std::move(t.primary)});
+    }
+    if (args.shader) shaders.push_back({out.shader_path, std::move(t.shader)});
+  }
+  if (!args.native_output.empty()) files.push_back({args.native_output, native()});
+  for (io::OutputFile& s : shaders) files.push_back(std::move(s));
+  if (!files.empty()) write_outputs(diag, files);
+  if (args.output == "-") write_output(diag, args.output, to_stdout);
+}
+
 std::vector<TargetOutput> plan_target_outputs(const TargetOutputArgs& args,
                                               const std::function<void(const bake::TargetRequest&)>& check,
                                               const Diagnostics& diag) {

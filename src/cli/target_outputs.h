@@ -41,6 +41,20 @@ std::vector<TargetOutput> plan_target_outputs(const TargetOutputArgs& args,
                                               const std::function<void(const bake::TargetRequest&)>& check,
                                               const Diagnostics& diag);
 
+/// What one target of the run writes: its -o file's bytes and, with --shader, the snippet's.
+struct TargetTexts {
+  std::string primary;
+  std::string shader;
+};
+
+/// Writes the run's files as one group: every target's -o file first, then --native-output
+/// (`native`, made only when that is given), then the snippets; a failure leaves every one
+/// of them as it was. -o - (standard output, which cannot be taken back) is written after
+/// them. `text` gives a target's bytes.
+void write_target_outputs(const TargetOutputArgs& args, const std::vector<TargetOutput>& outputs,
+                          const std::function<TargetTexts(const TargetOutput&)>& text,
+                          const std::function<std::string()>& native, const Diagnostics& diag);
+
 /// The snippet's default path: `output` with the extension .glsl or .hlsl. Throws
 /// Error(invalid_argument) for "-".
 std::string default_shader_path(const std::string& output, io::ShaderLanguage language);
