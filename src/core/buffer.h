@@ -23,6 +23,8 @@
 
 #include <cstddef>
 #include <new>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace shbake {
@@ -64,5 +66,39 @@ struct BufferAllocator {
 /// A vector of bulk data with BufferAllocator's alignment and huge-page advice.
 template <class T>
 using Buffer = std::vector<T, BufferAllocator<T>>;
+
+/// A fixed number of trivially copyable T in allocate_buffer's storage, left
+/// uninitialised: every element must be written before it is read. For large arrays
+/// that parallel code fills: a fresh page costs its first writer a fault and a clear
+/// (about 0.5 ms per MiB on the virtual machines measured), and here that writer is the
+/// thread that fills it, not one std::vector constructor zeroing everything in advance.
+template <class T>
+class RawBuffer {
+  static_assert(std::is_trivially_copyable_v<T> && alignof(T) <= kCacheLineBytes);
+
+ public:
+  RawBuffer() noexcept = default;
+  explicit RawBuffer(std::size_t n) : size_(n), data_(n == 0 ? nullptr : static_cast<T*>(allocate_buffer(n * sizeof(T)))) {}
+  RawBuffer(RawBuffer&& o) noexcept : size_(std::exchange(o.size_, 0)), data_(std::exchange(o.data_, nullptr)) {}
+  RawBuffer& operator=(RawBuffer&& o) noexcept {
+    std::swap(size_, o.size_);
+    std::swap(data_, o.data_);
+    return *this;
+  }
+  RawBuffer(const RawBuffer&) = delete;
+  RawBuffer& operator=(const RawBuffer&) = delete;
+  ~RawBuffer() {
+    if (data_ != nullptr) deallocate_buffer(data_, size_ * sizeof(T));
+  }
+  T* data() noexcept { return data_; }
+  const T* data() const noexcept { return data_; }
+  std::size_t size() const noexcept { return size_; }
+  T& operator[](std::size_t i) noexcept { return data_[i]; }
+  const T& operator[](std::size_t i) const noexcept { return data_[i]; }
+
+ private:
+  std::size_t size_ = 0;
+  T* data_ = nullptr;
+};
 
 }  // namespace shbake

@@ -51,12 +51,14 @@ struct LatLongTransform::State {
   std::vector<int> bin_of_m;
   std::vector<unsigned char> conj_of_m;
   std::vector<int> split;
-  Buffer<double> upper;  // half x bins x 6: dOmega X of channels 0..2, re then im
-  Buffer<double> lower;  // chunk_rings x bins x 6: the same for the chunk's lower rows
-  Buffer<double> chunk;  // bins x 12 x chunk_rings (RingChunk::data)
+  // Large arrays are left uninitialised and first written by the parallel stages
+  // (core/buffer.h, RawBuffer): scatter writes every row's bins before fill_bin reads
+  // them, and the first chunk's tasks zero their own orders' sums.
+  RawBuffer<double> upper;  // half x bins x 6: dOmega X of channels 0..2, re then im
+  RawBuffer<double> lower;  // chunk_rings x bins x 6: the same for the chunk's lower rows
   std::vector<double> z, u, s;
   std::vector<int> live_until;  // per block of the chunk (RingChunk::live_until)
-  std::vector<double> sums;  // m-major (accumulate_ring_legendre)
+  RawBuffer<double> sums;  // m-major (accumulate_ring_legendre)
   // One per Fourier task: the FFT's workspace and a batch in and out.
   struct Task {
     explicit Task(const RealFft& f)
@@ -72,13 +74,14 @@ struct LatLongTransform::State {
   State(int w, int h, int l, const LatLongTransformOptions& o)
       : width(w), height(h), lmax(l), options(o), bins(std::min(l, w / 2) + 1), half(h / 2),
         pairs(h - h / 2), chunk_rings(std::min(kChunkPairs, (pairs + kRingLanes - 1) / kRingLanes * kRingLanes)),
-        fft(w, o.isa), tables(l) {}
+        fft(w, o.isa), tables(l, o.exec) {}
 
   int chunk_end() const noexcept { return std::min(chunk_first + chunk_rings, pairs); }
   void begin_chunk();
   void fourier(int y0, int y1, std::span<const float> rgb);
   void scatter(int y, int c, const double* re, const double* im, int lane);
-  void assemble_chunk();
+  void chunk_geometry();
+  void fill_bin(int k, std::span<double> out) const;
   void sum_chunk();
 };
 
@@ -103,14 +106,13 @@ LatLongTransform::LatLongTransform(int width, int height, int lmax,
     s.conj_of_m[static_cast<std::size_t>(m)] = conj ? 1 : 0;
   }
   s.split = order_split(lmax);
-  s.upper.resize(static_cast<std::size_t>(s.half) * bins * 6);
-  s.lower.resize(rings * bins * 6);
-  s.chunk.assign(bins * 12 * rings, 0.0);
+  s.upper = RawBuffer<double>(static_cast<std::size_t>(s.half) * bins * 6);
+  s.lower = RawBuffer<double>(rings * bins * 6);
   s.z.assign(rings, 0.0);
   s.u.assign(rings, 1.0);
   s.s.assign(rings, 1.0);
   s.live_until.assign(rings / kRingLanes, 0);
-  s.sums.assign(s.tables.sums_size(), 0.0);
+  s.sums = RawBuffer<double>(s.tables.sums_size());
   // Fourier tasks: one per thread, at most kMaxFourierTasks (each holds about 4 W
   // batch elements of 64 bytes; a strip of 64 rows has 24 batches).
   const int tasks = std::min(resolve_threads(options.exec), kMaxFourierTasks);
@@ -120,16 +122,10 @@ LatLongTransform::LatLongTransform(int width, int height, int lmax,
 
 LatLongTransform::~LatLongTransform() = default;
 
-// Slots beyond the last pair of a partial chunk: zero data on a finite ring.
+// Slots beyond the last pair of a partial chunk: a finite ring (fill_bin gives it zero data).
 void LatLongTransform::State::begin_chunk() {
   const int used = chunk_end() - chunk_first;
-  if (used >= chunk_rings) return;
-  const auto rings = static_cast<std::size_t>(chunk_rings);
-  for (std::size_t a = 0; a < static_cast<std::size_t>(bins) * 12; ++a) {
-    std::fill(chunk.begin() + static_cast<std::ptrdiff_t>(a * rings + static_cast<std::size_t>(used)),
-              chunk.begin() + static_cast<std::ptrdiff_t>((a + 1) * rings), 0.0);
-  }
-  for (auto r = static_cast<std::size_t>(used); r < rings; ++r) {
+  for (auto r = static_cast<std::size_t>(used); r < static_cast<std::size_t>(chunk_rings); ++r) {
     z[r] = 0.0;
     u[r] = 1.0;
     s[r] = 1.0;
@@ -151,14 +147,10 @@ void LatLongTransform::State::scatter(int y, int c, const double* re, const doub
   }
 }
 
-// The complete chunk's S = F_north + F_south and D = F_north - F_south, bin-major
-// (RingChunk::data: for each bin, 12 runs over the rings), and its rings' geometry. At the
-// equator (the pair's two rows are one) S = D = F. Bins in parallel; within one, rings run
-// innermost so that the writes are contiguous.
-void LatLongTransform::State::assemble_chunk() {
+// The complete chunk's ring geometry and the order from which each block is skipped
+// (blocks in parallel: each is independent).
+void LatLongTransform::State::chunk_geometry() {
   const int used = chunk_end() - chunk_first;
-  const auto rings = static_cast<std::size_t>(chunk_rings);
-  const auto nb = static_cast<std::size_t>(bins);
   for (int r = 0; r < used; ++r) {
     // The pair's north ring (the row itself at the equator), as sh::Basis sees it.
     const int mirror = height - 1 - (half + chunk_first + r);
@@ -169,28 +161,36 @@ void LatLongTransform::State::assemble_chunk() {
     u[ur] = d.z * d.z / (1.0 + d.y);
   }
   // Rings run from the equator towards the pole, so a block's first ring has its largest s.
-  for (std::size_t k = 0; k < live_until.size(); ++k) {
+  parallel_for(options.exec, live_until.size(), [&](std::size_t k) {
     const std::size_t r = k * kRingLanes;
     live_until[k] = static_cast<int>(r) < used ? ring_live_until(tables, z[r], s[r]) : 0;
-  }
-  constexpr std::size_t kBinsPerTask = 64;
-  parallel_for(options.exec, (nb + kBinsPerTask - 1) / kBinsPerTask, [&](std::size_t t) {
-    for (std::size_t k = t * kBinsPerTask; k < std::min(nb, (t + 1) * kBinsPerTask); ++k) {
-      double* base = chunk.data() + 12 * k * rings;
-      for (int r = 0; r < used; ++r) {
-        const int y = half + chunk_first + r, mirror = height - 1 - y;
-        const double* south = lower.data() + (static_cast<std::size_t>(r) * nb + k) * 6;
-        const double* north = mirror == y ? nullptr : upper.data() + (static_cast<std::size_t>(mirror) * nb + k) * 6;
-        const auto ur = static_cast<std::size_t>(r);
-        for (std::size_t i = 0; i < 6; ++i) {
-          const double a = north != nullptr ? north[i] : south[i];
-          const double b = north != nullptr ? south[i] : 0.0;
-          base[i * rings + ur] = a + b;
-          base[(6 + i) * rings + ur] = a - b;
-        }
-      }
-    }
   });
+}
+
+// Bin k of the complete chunk: S = F_north + F_south and D = F_north - F_south in the
+// layout of RingChunk::fill_bin (12 runs over the rings, zero for padding rings). At the
+// equator (the pair's two rows are one) S = D = F.
+void LatLongTransform::State::fill_bin(int k, std::span<double> out) const {
+  const int used = chunk_end() - chunk_first;
+  const auto rings = static_cast<std::size_t>(chunk_rings);
+  const auto nb = static_cast<std::size_t>(bins);
+  const auto uk = static_cast<std::size_t>(k);
+  for (int r = 0; r < used; ++r) {
+    const int y = half + chunk_first + r, mirror = height - 1 - y;
+    const double* south = lower.data() + (static_cast<std::size_t>(r) * nb + uk) * 6;
+    const double* north = mirror == y ? nullptr : upper.data() + (static_cast<std::size_t>(mirror) * nb + uk) * 6;
+    const auto ur = static_cast<std::size_t>(r);
+    for (std::size_t i = 0; i < 6; ++i) {
+      const double a = north != nullptr ? north[i] : south[i];
+      const double b = north != nullptr ? south[i] : 0.0;
+      out[i * rings + ur] = a + b;
+      out[(6 + i) * rings + ur] = a - b;
+    }
+  }
+  for (std::size_t a = 0; a < 12; ++a) {
+    std::fill(out.begin() + static_cast<std::ptrdiff_t>(a * rings + static_cast<std::size_t>(used)),
+              out.begin() + static_cast<std::ptrdiff_t>((a + 1) * rings), 0.0);
+  }
 }
 
 // Rows [y0, y1), all in the upper half or all in the current chunk.
@@ -225,10 +225,16 @@ void LatLongTransform::State::fourier(int y0, int y1, std::span<const float> rgb
 }
 
 void LatLongTransform::State::sum_chunk() {
-  assemble_chunk();
-  const RingChunk c{chunk_rings, z.data(), u.data(), s.data(), chunk.data(), live_until.data()};
+  chunk_geometry();
+  const RingChunk c{chunk_rings, z.data(), u.data(), s.data(),
+                    [this](int k, std::span<double> out) { fill_bin(k, out); }, live_until.data()};
   parallel_for(options.exec, split.size() - 1, [&](std::size_t i) {
-    accumulate_ring_legendre(tables, c, split[i], split[i + 1], bin_of_m, sums, options.isa);
+    const std::span<double> all(sums.data(), sums.size());
+    if (chunk_first == 0) {
+      const std::size_t begin = tables.sums_offset(split[i]), end = tables.sums_offset(split[i + 1]);
+      std::fill(all.begin() + static_cast<std::ptrdiff_t>(begin), all.begin() + static_cast<std::ptrdiff_t>(end), 0.0);
+    }
+    accumulate_ring_legendre(tables, c, split[i], split[i + 1], bin_of_m, all, options.isa);
   });
 }
 

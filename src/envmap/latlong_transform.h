@@ -32,9 +32,11 @@
 //     doubles) for their mirror rows; pairs are completed bottom-half row by row and
 //     summed in chunks of kChunkPairs pairs as soon as a chunk is complete.
 //
-// Memory: O(lmax^2) for the recurrence factors and the sums, O(min(lmax, W/2)) for a
-// chunk of 256 pairs, O(W) per thread (at most 16) for the FFT, plus the waiting upper-half
-// coefficients: at lmax 2000 on 4096 x 2048, 31 + 92 + 70 + 94 MiB (and the result, 92).
+// Memory: O(lmax^2) for the recurrence factors (2 doubles per (l, m)) and the sums (6),
+// the waiting upper-half coefficients and a chunk's lower rows (6 doubles per row and
+// bin), 24 KiB per task for the bin being summed and O(W) per thread (at most 16) for the
+// FFT: at lmax 2000 on 4096 x 2048, 31 + 92 + 94 + 23 MiB (and the result, 92). The large
+// arrays are first written by the parallel stages, not zeroed in advance.
 //
 // Determinism: the pairs of a chunk are fixed by the map size, each order m is summed by
 // one task over the chunk's pairs in a fixed order, the orders are split into tasks by

@@ -21,6 +21,16 @@ const double kDown = std::ldexp(1.0, -kScaleStep);
 const double kLow = std::ldexp(1.0, -kDropExp);
 const double kHigh = std::ldexp(1.0, kScaleStep - kDropExp);
 
+// a_lm and b_lm of P̄'s recurrence (l >= m + 2), always by these expressions.
+double recurrence_a(int l, int m) noexcept {
+  const double dl = l, dm = m;
+  return std::sqrt((4.0 * dl * dl - 1.0) / ((dl - dm) * (dl + dm)));
+}
+double recurrence_b(int l, int m) noexcept {
+  const double dl = l, dm = m;
+  return std::sqrt(((dl - 1.0 - dm) * (dl - 1.0 + dm)) / (4.0 * (dl - 1.0) * (dl - 1.0) - 1.0));
+}
+
 // x = x 2^e normalised to a mantissa in [0.5, 1) with the exponent in e.
 void normalise(double& x, long& e) noexcept {
   int k = 0;
@@ -68,10 +78,8 @@ double log2_top(const LegendreTables& t, int m, double z, double s) noexcept {
   if (m == lmax) return std::log2(p) + e;
   double prev = p;
   p = t.first(m) * z * p;
-  const double* a = t.a(m);
-  const double* b = t.b(m);
   for (int l = m + 2; l <= lmax; ++l) {
-    const double next = a[l - m - 2] * (z * p - b[l - m - 2] * prev);
+    const double next = recurrence_a(l, m) * (z * p - recurrence_b(l, m) * prev);
     prev = p;
     p = next;
     if (std::fabs(p) > kUp) {
@@ -100,7 +108,7 @@ int ring_live_until(const LegendreTables& tables, double z, double s) {
   return hi;
 }
 
-LegendreTables::LegendreTables(int lmax) : lmax_(lmax) {
+LegendreTables::LegendreTables(int lmax, const Exec& exec) : lmax_(lmax) {
   const auto n = static_cast<std::size_t>(lmax) + 1;
   offset_.resize(n + 1, 0);
   sums_.resize(n + 1, 0);
@@ -109,33 +117,37 @@ LegendreTables::LegendreTables(int lmax) : lmax_(lmax) {
     offset_[um + 1] = offset_[um] + static_cast<std::size_t>(std::max(0, lmax - m - 1));
     sums_[um + 1] = sums_[um] + 6 * static_cast<std::size_t>(lmax - m + 1);
   }
-  a_.resize(offset_[n]);
-  b_.resize(offset_[n]);
-  alpha_.resize(offset_[n]);
-  scale_.resize(sums_[n] / 6);
+  alpha_ = RawBuffer<double>(offset_[n]);
+  scale_ = RawBuffer<double>(sums_[n] / 6);
   seed_.assign(n, 0.0);
   sectoral_.assign(n, 0.0);
   first_.assign(n, 0.0);
   for (int m = 0; m <= lmax; ++m) {
     const auto um = static_cast<std::size_t>(m);
-    double* a = a_.data() + offset_[um];
-    double* b = b_.data() + offset_[um];
-    double* alpha = alpha_.data() + offset_[um];
-    double* d = scale_.data() + sums_[um] / 6;
-    d[0] = 1.0;
-    if (m < lmax) d[1] = 1.0;
-    for (int l = m + 2; l <= lmax; ++l) {
-      const double dl = l, dm = m;
-      const auto i = static_cast<std::size_t>(l - m);
-      a[i - 2] = std::sqrt((4.0 * dl * dl - 1.0) / ((dl - dm) * (dl + dm)));
-      b[i - 2] = std::sqrt(((dl - 1.0 - dm) * (dl - 1.0 + dm)) / (4.0 * (dl - 1.0) * (dl - 1.0) - 1.0));
-      d[i] = a[i - 2] * b[i - 2] * d[i - 2];
-      alpha[i - 2] = a[i - 2] * d[i - 1] / d[i];
-    }
     if (m > 0) seed_[um] = std::sqrt((2.0 * m + 1.0) / (2.0 * m));
     sectoral_[um] = m == 0 ? kInvSqrtFourPi : sectoral_[um - 1] * seed_[um];
     first_[um] = std::sqrt(2.0 * m + 3.0);
   }
+  // Orders in blocks of about equal work (order m has lmax - m + 1 degrees).
+  constexpr std::size_t kBlocks = 16;
+  parallel_for(exec, kBlocks, [&](std::size_t block) {
+    const auto m_at = [&](std::size_t k) {
+      return static_cast<int>(std::lround((lmax + 1) * (1.0 - std::sqrt(1.0 - static_cast<double>(k) / kBlocks))));
+    };
+    for (int m = m_at(block); m < m_at(block + 1); ++m) {
+      const auto um = static_cast<std::size_t>(m);
+      double* alpha = alpha_.data() + offset_[um];
+      double* d = scale_.data() + sums_[um] / 6;
+      d[0] = 1.0;
+      if (m < lmax) d[1] = 1.0;
+      for (int l = m + 2; l <= lmax; ++l) {
+        const auto i = static_cast<std::size_t>(l - m);
+        const double a = recurrence_a(l, m);
+        d[i] = a * recurrence_b(l, m) * d[i - 2];
+        alpha[i - 2] = a * d[i - 1] / d[i];
+      }
+    }
+  });
 }
 
 void accumulate_ring_legendre(const LegendreTables& tables, const RingChunk& chunk, int m0,

@@ -44,26 +44,29 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <span>
 #include <vector>
 
+#include "core/buffer.h"
 #include "core/isa.h"
+#include "core/parallel.h"
 
 namespace shbake::envmap {
 
 /// Rings per vector block.
 inline constexpr int kRingLanes = 8;
 
-/// The recurrence factors of one lmax: a_lm, b_lm (m-major), the seed factors and
-/// sqrt(2m+3). O(lmax^2) doubles, built once.
+/// The recurrence factors of one lmax: alpha_lm and d_lm (m-major), the seed factors and
+/// sqrt(2m+3). 2 (lmax + 1) (lmax + 2) / 2 doubles, built once (a_lm and b_lm are
+/// recomputed where needed, by the same expressions).
 class LegendreTables {
  public:
-  /// Precondition: 0 <= lmax <= sh::kMaxLmax.
-  explicit LegendreTables(int lmax);
+  /// Precondition: 0 <= lmax <= sh::kMaxLmax. The orders are filled on exec's threads
+  /// (each by the same expressions, so the tables do not depend on the thread count).
+  explicit LegendreTables(int lmax, const Exec& exec = {});
   int lmax() const noexcept { return lmax_; }
-  /// a_lm, b_lm and alpha_lm for l = m + 2 .. lmax, at [l - m - 2].
-  const double* a(int m) const noexcept { return a_.data() + offset_[static_cast<std::size_t>(m)]; }
-  const double* b(int m) const noexcept { return b_.data() + offset_[static_cast<std::size_t>(m)]; }
+  /// alpha_lm for l = m + 2 .. lmax, at [l - m - 2].
   const double* alpha(int m) const noexcept { return alpha_.data() + offset_[static_cast<std::size_t>(m)]; }
   /// d_lm for l = m .. lmax, at [l - m]: the sums of order m times these are those of P̄.
   const double* scale(int m) const noexcept { return scale_.data() + sums_[static_cast<std::size_t>(m)] / 6; }
@@ -79,7 +82,8 @@ class LegendreTables {
  private:
   int lmax_;
   std::vector<std::size_t> offset_, sums_;
-  std::vector<double> a_, b_, alpha_, scale_, seed_, sectoral_, first_;
+  RawBuffer<double> alpha_, scale_;
+  std::vector<double> seed_, sectoral_, first_;
 };
 
 /// One chunk of ring pairs in structure-of-arrays form. `rings` is a multiple of
@@ -89,9 +93,12 @@ struct RingChunk {
   const double* z = nullptr;  ///< cos theta of the north ring, >= 0
   const double* u = nullptr;  ///< 1 - z, accurate
   const double* s = nullptr;  ///< sin theta
-  /// Per frequency bin k: 12 arrays of `rings` values, S re, S im, D re, D im, each for
-  /// channels 0, 1, 2 (so bin k's S re of channel c starts at data + (12 k + c) rings).
-  const double* data = nullptr;
+  /// Writes frequency bin k's data into `out` (12 rings values): 12 arrays of `rings`
+  /// values, S re, S im, D re, D im, each for channels 0, 1, 2 (so S re of channel c starts
+  /// at out + c rings). Called by the kernel once per order, just before that order's sums
+  /// (the data of one bin stays in the first-level cache, and no chunk-wide copy of every
+  /// bin is held); concurrent calls must be safe.
+  std::function<void(int bin, std::span<double> out)> fill_bin;
   /// Per block of kRingLanes rings: the block is skipped for orders m >= live_until[k]
   /// (ring_live_until of its ring with the largest s; 0 for a block of padding rings).
   const int* live_until = nullptr;

@@ -8,9 +8,9 @@
 // Work order for one order m: the rings' seeds P̄_mm, then l = m .. lmax in the outer
 // loop, four degrees per pass, and the blocks of kRingLanes rings in the inner one, each
 // block's two recurrence values in registers through the pass. The chunk's recurrence
-// values (two arrays), its z or u and the 12 data arrays of the bin of m stay in L1; the
-// six block sums of each degree of a pass live in registers across the blocks and are
-// reduced once per degree.
+// values (two arrays), its z or u and the 12 data arrays of the bin of m (written by
+// RingChunk::fill_bin just before) stay in L1; the six block sums of each degree of a
+// pass live in registers across the blocks and are reduced once per degree.
 
 static_assert(kRingLanes == 8);
 
@@ -23,13 +23,14 @@ struct Work {
         pb(static_cast<std::size_t>(rings)), live(static_cast<std::size_t>(rings)),
         seed_exp(static_cast<std::size_t>(rings)), exp(static_cast<std::size_t>(rings)),
         state(static_cast<std::size_t>(rings / kRingLanes)),
-        polar(static_cast<std::size_t>(rings / kRingLanes)) {}
+        polar(static_cast<std::size_t>(rings / kRingLanes)), bin(12 * static_cast<std::size_t>(rings)) {}
   std::vector<double> mant;    // seed P̄_mm = mant 2^seed_exp
   std::vector<double> pa, pb;  // recurrence values (scaled by 2^-exp)
   std::vector<double> live;    // 1 where exp = 0, else 0
   std::vector<int> seed_exp, exp;
   std::vector<unsigned char> state;  // per block: kAllLive, kSomeLive or kNoneLive
   std::vector<unsigned char> polar;  // per block: z p formed as p - u p
+  Buffer<double> bin;  // the current order's data (RingChunk::fill_bin), 64-byte aligned for load8
 };
 
 // Block k's state from its rings' exponents.
@@ -178,7 +179,8 @@ void kernel(const LegendreTables& t, const RingChunk& c, int m0, int m1,
       w.exp[r] = w.seed_exp[r];
     }
     for (std::size_t k = 0; k < n / kRingLanes; ++k) set_state(w, k);
-    const double* even = c.data + 12 * n * static_cast<std::size_t>(bin_of_m[static_cast<std::size_t>(m)]);
+    c.fill_bin(bin_of_m[static_cast<std::size_t>(m)], w.bin);
+    const double* even = w.bin.data();
     const double* odd = even + 6 * n;
     double* sums = out.data() + t.sums_offset(m);
     seed_degree(c, w, m, even, sums);
