@@ -87,11 +87,11 @@ struct Sums {
 }
 
 // Degree l = m: the seeds themselves.
-void seed_degree(const RingChunk& c, const Work& w, int m, const double* g, double* out) noexcept {
+void seed_degree(const RingChunk& c, const Work& w, int m, std::size_t blocks, const double* g, double* out) noexcept {
   const auto n = static_cast<std::size_t>(c.rings);
   const V8 zero = splat8(0.0);
   Sums acc{zero, zero, zero, zero, zero, zero};
-  for (std::size_t k = 0; k < n / kRingLanes; ++k) {
+  for (std::size_t k = 0; k < blocks; ++k) {
     if (m >= c.live_until[k]) continue;
     const std::size_t o = k * kRingLanes;
     if (w.state[k] == kAllLive) add_block(acc, load8(w.pb.data() + o), g + o, n);
@@ -127,7 +127,7 @@ template <int D, bool kPolar, bool kSlow>
 // values in pb (latest) and pa (the one before) on entry and exit; alpha holds the D
 // steps' factors, g0 the data of degree l's parity and g1 of the other, out 6 D sums.
 template <int D>
-[[gnu::always_inline]] inline void degrees(const RingChunk& c, Work& w, int m, const double* alpha,
+[[gnu::always_inline]] inline void degrees(const RingChunk& c, Work& w, int m, std::size_t blocks, const double* alpha,
                                            const double* g0, const double* g1, double* out) noexcept {
   const auto n = static_cast<std::size_t>(c.rings);
   const V8 zero = splat8(0.0);
@@ -135,7 +135,7 @@ template <int D>
   SHBAKE_UNROLL for (int i = 0; i < D; ++i) acc[i] = Sums{zero, zero, zero, zero, zero, zero};
   double* pa = w.pa.data();
   double* pb = w.pb.data();
-  for (std::size_t k = 0; k < n / kRingLanes; ++k) {
+  for (std::size_t k = 0; k < blocks; ++k) {
     if (m >= c.live_until[k]) continue;
     const std::size_t o = k * kRingLanes;
     Pair v{load8(pb + o), load8(pa + o)};
@@ -183,21 +183,25 @@ void kernel(const LegendreTables& t, const RingChunk& c, int m0, int m1,
     const double* even = w.bin.data();
     const double* odd = even + 6 * n;
     double* sums = out.data() + t.sums_offset(m);
-    seed_degree(c, w, m, even, sums);
+    // Blocks from the last one live at order m on are skipped by the loop bound (live_until
+    // falls from the equator towards the pole), any other dead one inside the loop.
+    std::size_t blocks = n / kRingLanes;
+    while (blocks > 0 && m >= c.live_until[blocks - 1]) --blocks;
+    seed_degree(c, w, m, blocks, even, sums);
     if (m == lmax) continue;
     // l = m + 1: P̄_m+1,m = sqrt(2m+3) t(P̄_mm), the general step with alpha = sqrt(2m+3)
     // (pa is 0; the scale is 1 at l = m and m + 1).
     const double first = t.first(m);
-    degrees<1>(c, w, m, &first, odd, even, sums + 6);
+    degrees<1>(c, w, m, blocks, &first, odd, even, sums + 6);
     int l = m + 2;
     for (; l + 3 <= lmax; l += 4) {
       const std::size_t i = static_cast<std::size_t>(l - m - 2);
-      degrees<4>(c, w, m, t.alpha(m) + i, (l - m) % 2 ? odd : even, (l - m) % 2 ? even : odd,
+      degrees<4>(c, w, m, blocks, t.alpha(m) + i, (l - m) % 2 ? odd : even, (l - m) % 2 ? even : odd,
                  sums + 6 * static_cast<std::size_t>(l - m));
     }
     for (; l <= lmax; ++l) {
       const std::size_t i = static_cast<std::size_t>(l - m - 2);
-      degrees<1>(c, w, m, t.alpha(m) + i, (l - m) % 2 ? odd : even, (l - m) % 2 ? even : odd,
+      degrees<1>(c, w, m, blocks, t.alpha(m) + i, (l - m) % 2 ? odd : even, (l - m) % 2 ? even : odd,
                  sums + 6 * static_cast<std::size_t>(l - m));
     }
   }
