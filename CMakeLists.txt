@@ -15,7 +15,7 @@ option(SHBAKE_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" ${shbake_we
 option(SHBAKE_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(SHBAKE_BUILD_BENCH "Build the benchmarks (run by hand)" ON)
 option(SHBAKE_BUILD_FUZZ "Build the libFuzzer targets (Clang; the fuzz preset)" OFF)
-option(SHBAKE_CLI_UNITY "Compile the subcommands in unity batches (src/CMakeLists.txt)" OFF)
+option(SHBAKE_CLI_UNITY "Compile the subcommands and the test files in unity batches (src/CMakeLists.txt, tests/CMakeLists.txt)" OFF)
 set(SHBAKE_FUZZ_SECONDS 30 CACHE STRING "How long each fuzz target runs as a ctest test")
 set(SHBAKE_SANITIZE "" CACHE STRING "Sanitizers to enable, e.g. address,undefined or thread")
 

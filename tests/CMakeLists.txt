@@ -112,6 +112,7 @@ set(SHBAKE_TEST_SOURCES
   cli/docs_test.cpp
   cli/doc_links_test.cpp
   cli/layers_test.cpp
+  cli/test_namespaces_test.cpp
   cli/source_size_test.cpp
   cli/build_cli_test.cpp
   cli/completion_cli_test.cpp
@@ -260,6 +261,16 @@ add_dependencies(shbake_tests shbake)
 # compiled without the precompiled header.
 target_precompile_headers(shbake_tests PRIVATE <catch2/catch.hpp> <nlohmann/json.hpp>)
 set_source_files_properties(support/main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+# Under sanitizers and in the release preset (SHBAKE_CLI_UNITY) the test files are also
+# compiled in unity batches of 8: each file's fixed cost (the precompiled header, Catch2's
+# registrations, the support headers) is about 1 s of the 3 s a file takes. Every test file
+# keeps its names in a namespace of its own (t_ and its path), so that files of one batch
+# cannot collide; the support sources and main.cpp are compiled one by one. The dev and ci
+# presets compile every file alone, which checks that each includes what it uses.
+if(SHBAKE_SANITIZE OR SHBAKE_CLI_UNITY)
+  set_target_properties(shbake_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  set_source_files_properties(support/main.cpp ${SHBAKE_TEST_SUPPORT_SOURCES} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+endif()
 
 # A developer's own $OCIO must not change what the tests see; tests that want it set it.
 # -w NoTests: a test whose name ctest split (CMake lists split at ';') matches nothing and

@@ -22,6 +22,8 @@
 #include "support/schema.h"
 #include "support/temp_dir.h"
 
+namespace t_cli_bake_budget_cli_test {
+
 namespace t = shbake::test;
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
@@ -332,3 +334,5 @@ TEST_CASE("bake refuses budgets it cannot honour before anything is read, naming
   CHECK(r.exit_code == code(ExitCode::invalid_input));
   CHECK_THAT(r.err, Catch::Contains("environments[0].max_irradiance_error: 0 is out of range"));
 }
+
+}  // namespace t_cli_bake_budget_cli_test

@@ -24,6 +24,8 @@
 #include "support/temp_dir.h"
 #include "support/tools.h"
 
+namespace t_cli_bake_cli_test {
+
 namespace t = shbake::test;
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
@@ -1208,3 +1210,5 @@ TEST_CASE("stale temporaries of a killed run change neither the next bake nor wh
                                                                  "unfinished write"));
   CHECK_FALSE(fs::exists(dir.file("e.json")));
 }
+
+}  // namespace t_cli_bake_cli_test

@@ -18,6 +18,8 @@
 #include "support/temp_dir.h"
 #include "support/tools.h"
 
+namespace t_cli_bake_examples_test {
+
 namespace t = shbake::test;
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
@@ -156,3 +158,5 @@ TEST_CASE("examples/cmake: configured and built by CMake, then up to date", "[cl
   REQUIRE(r.exit_code == 0);
   CHECK_THAT(r.out, Catch::Contains("Baking the scene with shbake"));
 }
+
+}  // namespace t_cli_bake_examples_test

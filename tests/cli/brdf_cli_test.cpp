@@ -24,6 +24,8 @@
 #include "support/temp_dir.h"
 #include "support/zonal.h"
 
+namespace t_cli_brdf_cli_test {
+
 using shbake::cli::ExitCode;
 using shbake::kPi;
 namespace t = shbake::test;
@@ -461,3 +463,5 @@ TEST_CASE("brdf refuses bad input with documented exit codes and no output", "[c
   ::chmod(locked.c_str(), 0700);
   for (const auto& e : dir.entries()) CHECK(e.find(".tmp-") == std::string::npos);
 }
+
+}  // namespace t_cli_brdf_cli_test

@@ -18,6 +18,8 @@
 #include "support/temp_dir.h"
 #include "support/tools.h"
 
+namespace t_cli_build_cli_test {
+
 namespace t = shbake::test;
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
@@ -408,3 +410,5 @@ TEST_CASE("real GNU Make reads the same depfile back", "[cli][depfile][make]") {
   touch(dir.file(kTrickyName));
   CHECK(run_make({"-q", "sky.json"}).exit_code == 1);  // the map itself is a prerequisite
 }
+
+}  // namespace t_cli_build_cli_test

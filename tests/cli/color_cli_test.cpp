@@ -16,6 +16,8 @@
 #include "support/schema.h"
 #include "support/temp_dir.h"
 
+namespace t_cli_color_cli_test {
+
 namespace t = shbake::test;
 using Json = nlohmann::json;
 using shbake::cli::ExitCode;
@@ -334,3 +336,5 @@ TEST_CASE("bad colour-space names are usage errors that list the known spaces",
   CHECK(missing.exit_code == code(ExitCode::usage));
   CHECK_THAT(missing.err, Catch::Contains("scene-linear"));
 }
+
+}  // namespace t_cli_color_cli_test

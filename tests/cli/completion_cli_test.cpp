@@ -14,6 +14,8 @@
 #include "support/temp_dir.h"
 #include "support/tools.h"
 
+namespace t_cli_completion_cli_test {
+
 namespace t = shbake::test;
 
 namespace {
@@ -202,3 +204,5 @@ TEST_CASE("the fish script is valid fish and completes in a real fish", "[cli][c
   CHECK(complete("shbake project --lmax ").empty());
   CHECK(complete("shbake completion ") == Words{"bash", "fish", "zsh"});
 }
+
+}  // namespace t_cli_completion_cli_test

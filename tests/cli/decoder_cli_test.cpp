@@ -15,6 +15,8 @@
 #include "support/run.h"
 #include "support/temp_dir.h"
 
+namespace t_cli_decoder_cli_test {
+
 namespace t = shbake::test;
 using nlohmann::json;
 
@@ -115,3 +117,5 @@ TEST_CASE("project with --decoder native never loads OpenImageIO and refuses oth
   CHECK_FALSE(loaded(refused, "libOpenImageIO"));
   CHECK_FALSE(std::filesystem::exists(dir.file("t.json")));
 }
+
+}  // namespace t_cli_decoder_cli_test

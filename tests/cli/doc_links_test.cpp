@@ -18,6 +18,8 @@
 #include "support/maps.h"
 #include "support/run.h"
 
+namespace t_cli_doc_links_test {
+
 namespace fs = std::filesystem;
 namespace t = shbake::test;
 
@@ -175,3 +177,5 @@ TEST_CASE("nothing that ships cites research/, which is not in this repository",
   INFO("files citing research/:" << list);
   CHECK(citing.empty());
 }
+
+}  // namespace t_cli_doc_links_test

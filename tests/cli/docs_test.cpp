@@ -14,6 +14,8 @@
 #include "support/maps.h"
 #include "support/run.h"
 
+namespace t_cli_docs_test {
+
 namespace t = shbake::test;
 
 namespace {
@@ -182,3 +184,5 @@ TEST_CASE("shbake --version prints the tool version", "[cli][docs]") {
   CHECK(r.exit_code == 0);
   CHECK(r.out.find("shbake 0.") == 0);
 }
+
+}  // namespace t_cli_docs_test

@@ -45,6 +45,8 @@
 #include "support/sphere.h"
 #include "support/temp_dir.h"
 
+namespace t_cli_engines_cli_test {
+
 namespace t = shbake::test;
 using shbake::Vec3;
 using shbake::targets::Target;
@@ -461,3 +463,5 @@ TEST_CASE("engines: the lN representations (l1, l2+nonneg, l1+sun, l2+sun+hann) 
     }
   }
 }
+
+}  // namespace t_cli_engines_cli_test

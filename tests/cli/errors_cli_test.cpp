@@ -22,6 +22,8 @@
 #include "support/schema.h"
 #include "support/temp_dir.h"
 
+namespace t_cli_errors_cli_test {
+
 using shbake::cli::ExitCode;
 namespace t = shbake::test;
 
@@ -313,3 +315,5 @@ TEST_CASE("integers of an input file are printed as written, and 2^32 + 1 is no 
   refused("lmax", 18446744073709551615ULL, "lmax 18446744073709551615 is out of range (0..2800)");
   refused("schema_version", 4294967297ULL, "unsupported schema_version");  // int 1 after a 32-bit cut
 }
+
+}  // namespace t_cli_errors_cli_test

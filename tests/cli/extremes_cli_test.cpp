@@ -34,6 +34,8 @@
 #include "support/temp_dir.h"
 #include "support/zonal.h"
 
+namespace t_cli_extremes_cli_test {
+
 namespace fs = std::filesystem;
 namespace t = shbake::test;
 using shbake::cli::ExitCode;
@@ -474,3 +476,5 @@ TEST_CASE("the largest lmax of project, irradiance and verify: 2800, finite, wit
   CHECK(v["file"]["lmax"] == lmax);
   for (int c = 0; c < 3; ++c) CHECK(v["projection_difference"][c].get<double>() < 1e-14);
 }
+
+}  // namespace t_cli_extremes_cli_test

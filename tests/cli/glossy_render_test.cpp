@@ -27,6 +27,8 @@
 #include "support/render.h"
 #include "support/temp_dir.h"
 
+namespace t_cli_glossy_render_test {
+
 namespace t = shbake::test;
 using shbake::Vec3;
 
@@ -232,3 +234,5 @@ TEST_CASE("the HLSL library, compiled to SPIR-V by glslang, draws the same spher
     }
   }
 }
+
+}  // namespace t_cli_glossy_render_test

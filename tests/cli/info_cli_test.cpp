@@ -15,6 +15,8 @@
 #include "support/schema.h"
 #include "support/temp_dir.h"
 
+namespace t_cli_info_cli_test {
+
 namespace t = shbake::test;
 using nlohmann::json;
 
@@ -199,3 +201,5 @@ TEST_CASE("values beyond the half-float range pass through reading and projectio
           Approx(static_cast<double>(sum / (2 * std::sqrt(pi)))).epsilon(1e-13));
   }
 }
+
+}  // namespace t_cli_info_cli_test

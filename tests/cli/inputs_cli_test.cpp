@@ -22,6 +22,8 @@
 #include "support/schema.h"
 #include "support/temp_dir.h"
 
+namespace t_cli_inputs_cli_test {
+
 namespace t = shbake::test;
 using Json = nlohmann::json;
 
@@ -365,3 +367,5 @@ TEST_CASE("a Radiance PRIMARIES line is the input colour space, or refused with 
   CHECK_THAT(r.err, Catch::Contains("PRIMARIES header line states red (0.708, 0.292)") &&
                         Catch::Contains("--input-colorspace"));
 }
+
+}  // namespace t_cli_inputs_cli_test

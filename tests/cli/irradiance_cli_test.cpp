@@ -17,6 +17,8 @@
 #include "support/schema.h"
 #include "support/temp_dir.h"
 
+namespace t_cli_irradiance_cli_test {
+
 namespace t = shbake::test;
 using shbake::cli::ExitCode;
 
@@ -354,3 +356,5 @@ TEST_CASE("irradiance of coefficients near 1.7e308: finite where the result is, 
         std::string::npos);
   CHECK_FALSE(std::filesystem::exists(dir.file("e.json")));
 }
+
+}  // namespace t_cli_irradiance_cli_test

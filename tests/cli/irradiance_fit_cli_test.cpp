@@ -22,6 +22,8 @@
 #include "support/sphere.h"
 #include "support/temp_dir.h"
 
+namespace t_cli_irradiance_fit_cli_test {
+
 namespace t = shbake::test;
 using shbake::Vec3;
 using shbake::cli::ExitCode;
@@ -204,3 +206,5 @@ TEST_CASE("irradiance --window nonnegative-fit: same bytes for --threads 1 and 2
   CHECK(refused.err.find("lmax 8") != std::string::npos);
   CHECK_FALSE(std::filesystem::exists(high));
 }
+
+}  // namespace t_cli_irradiance_fit_cli_test

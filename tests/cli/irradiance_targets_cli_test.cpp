@@ -19,6 +19,8 @@
 #include "support/schema.h"
 #include "support/temp_dir.h"
 
+namespace t_cli_irradiance_targets_cli_test {
+
 namespace t = shbake::test;
 using shbake::cli::ExitCode;
 
@@ -162,3 +164,5 @@ TEST_CASE("irradiance with several targets refuses one file for all of them, and
   std::sort(left.begin(), left.end());
   CHECK(left == std::vector<std::string>{"sky.exr", "three.exr"});
 }
+
+}  // namespace t_cli_irradiance_targets_cli_test

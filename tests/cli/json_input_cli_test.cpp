@@ -15,6 +15,8 @@
 #include "support/run.h"
 #include "support/temp_dir.h"
 
+namespace t_cli_json_input_cli_test {
+
 namespace t = shbake::test;
 using shbake::cli::ExitCode;
 using Json = nlohmann::json;
@@ -141,3 +143,5 @@ TEST_CASE("rotate converts a 4pi-normalised file, refuses an unknown normalisati
       ExitCode::invalid_input, "bogus.json: reading SH coefficients: field 'kind' is 'bogus', expected radiance", dir,
       5);
 }
+
+}  // namespace t_cli_json_input_cli_test

@@ -17,6 +17,8 @@
 #include "support/maps.h"
 #include "support/run.h"
 
+namespace t_cli_layers_test {
+
 namespace fs = std::filesystem;
 namespace t = shbake::test;
 
@@ -123,3 +125,5 @@ TEST_CASE("the layer check refuses what the include roots cannot see", "[cli][la
   CHECK(violation("cli", {true, "io/files.h"}).empty());
   CHECK(violation("sh", {false, "vector"}).empty());
 }
+
+}  // namespace t_cli_layers_test

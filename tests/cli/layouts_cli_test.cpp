@@ -18,6 +18,8 @@
 #include "support/schema.h"
 #include "support/temp_dir.h"
 
+namespace t_cli_layouts_cli_test {
+
 namespace t = shbake::test;
 using nlohmann::json;
 
@@ -349,3 +351,5 @@ TEST_CASE("a real lat-long resampled into angular and mirror-ball probes gives i
     CHECK(d <= kResampling);
   }
 }
+
+}  // namespace t_cli_layouts_cli_test

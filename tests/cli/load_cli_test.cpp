@@ -19,6 +19,8 @@
 #include "support/schema.h"
 #include "support/temp_dir.h"
 
+namespace t_cli_load_cli_test {
+
 namespace t = shbake::test;
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
@@ -187,3 +189,5 @@ TEST_CASE("a run report's peak memory is shbake's own, not that of the process t
   CHECK(peak > 0);
   CHECK(peak < kOwnLimitBytes);
 }
+
+}  // namespace t_cli_load_cli_test

@@ -37,6 +37,8 @@
 #include "support/schema.h"
 #include "support/temp_dir.h"
 
+namespace t_cli_malformed_cli_test {
+
 namespace fs = std::filesystem;
 namespace t = shbake::test;
 using shbake::cli::ExitCode;
@@ -353,3 +355,5 @@ TEST_CASE("malformed coefficient files for irradiance and verify fail cleanly", 
     run_case(corpus, kIrradiance, f, "", f.path);
   }
 }
+
+}  // namespace t_cli_malformed_cli_test

@@ -15,6 +15,8 @@
 #include "support/schema.h"
 #include "support/temp_dir.h"
 
+namespace t_cli_no_shell_cli_test {
+
 namespace fs = std::filesystem;
 namespace t = shbake::test;
 using Json = nlohmann::json;
@@ -95,3 +97,5 @@ TEST_CASE("shell syntax in file names, manifests and options is taken literally"
   }
   CHECK_FALSE(fs::exists(marker));
 }
+
+}  // namespace t_cli_no_shell_cli_test

@@ -32,6 +32,8 @@
 #include "support/schema.h"
 #include "support/temp_dir.h"
 
+namespace t_cli_output_safety_cli_test {
+
 namespace fs = std::filesystem;
 namespace t = shbake::test;
 using shbake::cli::ExitCode;
@@ -637,3 +639,5 @@ TEST_CASE("SIGINT during a bake keeps the finished items, writes nothing of the 
   CHECK(p["items"][1]["up_to_date"] == false);
   CHECK(p["items"][2]["up_to_date"] == false);
 }
+
+}  // namespace t_cli_output_safety_cli_test

@@ -17,6 +17,8 @@
 #include "support/schema.h"
 #include "support/temp_dir.h"
 
+namespace t_cli_preview_cli_test {
+
 namespace t = shbake::test;
 namespace fs = std::filesystem;
 using shbake::Vec3;
@@ -335,3 +337,5 @@ TEST_CASE("preview's peak memory grows by less than its documented per-texel fig
   CHECK(sphere <= 100);
   CHECK(sphere >= 50);
 }
+
+}  // namespace t_cli_preview_cli_test

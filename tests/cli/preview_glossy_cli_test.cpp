@@ -23,6 +23,8 @@
 #include "support/schema.h"
 #include "support/temp_dir.h"
 
+namespace t_cli_preview_glossy_cli_test {
+
 namespace t = shbake::test;
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -298,3 +300,5 @@ TEST_CASE("preview --material errors name the file, exit with their codes and le
   }
   (void)b;
 }
+
+}  // namespace t_cli_preview_glossy_cli_test

@@ -14,6 +14,8 @@
 #include "support/schema.h"
 #include "support/temp_dir.h"
 
+namespace t_cli_project_cli_test {
+
 namespace t = shbake::test;
 
 namespace {
@@ -104,3 +106,5 @@ TEST_CASE("project agrees with an independent brute-force projection of a real m
     }
   }
 }
+
+}  // namespace t_cli_project_cli_test

@@ -18,6 +18,8 @@
 #include "support/schema.h"
 #include "support/temp_dir.h"
 
+namespace t_cli_quality_cli_test {
+
 namespace t = shbake::test;
 
 namespace {
@@ -231,3 +233,5 @@ TEST_CASE("project refuses a --max-resolution below lmax + 1, naming the minimum
     if (lmax > 4) CHECK(j["projection"]["grid"]["height"] == cap);
   }
 }
+
+}  // namespace t_cli_quality_cli_test

@@ -20,6 +20,8 @@
 #include "support/sphere.h"
 #include "support/temp_dir.h"
 
+namespace t_cli_representations_cli_test {
+
 namespace t = shbake::test;
 using nlohmann::json;
 using shbake::Vec3;
@@ -350,3 +352,5 @@ TEST_CASE("irradiance representations with --target: forms no engine holds and b
   CHECK(d["shbake"]["kind"] == "irradiance_over_pi");
   for (int i = 1; i < 4; ++i) CHECK(d["R"][i].get<double>() == 0.0);
 }
+
+}  // namespace t_cli_representations_cli_test

@@ -17,6 +17,8 @@
 #include "support/schema.h"
 #include "support/temp_dir.h"
 
+namespace t_cli_rotate_cli_test {
+
 namespace t = shbake::test;
 using shbake::cli::ExitCode;
 using nlohmann::json;
@@ -340,3 +342,5 @@ TEST_CASE("rotate of coefficients near 1.7e308: finite where the rotation is, ex
   CHECK(r.err.find("exceeds the double range") != std::string::npos);
   CHECK_FALSE(std::filesystem::exists(out));
 }
+
+}  // namespace t_cli_rotate_cli_test

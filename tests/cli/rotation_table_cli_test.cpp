@@ -29,6 +29,8 @@
 #include "support/schema.h"
 #include "support/temp_dir.h"
 
+namespace t_cli_rotation_table_cli_test {
+
 namespace t = shbake::test;
 using namespace shbake;
 using cli::ExitCode;
@@ -463,3 +465,5 @@ TEST_CASE("the C99 reader users copy (shaders/shbake_rotation_table.c) finds eve
     CHECK(std::count(r->err.begin(), r->err.end(), '\n') == 1);
   }
 }
+
+}  // namespace t_cli_rotation_table_cli_test

@@ -14,6 +14,8 @@
 #include "support/temp_dir.h"
 #include "support/tools.h"
 
+namespace t_cli_runtime_shaders_test {
+
 namespace t = shbake::test;
 
 namespace {
@@ -97,3 +99,5 @@ TEST_CASE("the glossy shader library compiles as GLSL 330, GLSL ES 320 and HLSL 
   CHECK(r.exit_code != 0);
   CHECK((r.out + r.err).find("define SHBAKE_LMAX") != std::string::npos);
 }
+
+}  // namespace t_cli_runtime_shaders_test

@@ -17,6 +17,8 @@
 #include "support/schema.h"
 #include "support/temp_dir.h"
 
+namespace t_cli_separable_cli_test {
+
 using shbake::cli::ExitCode;
 using json = nlohmann::json;
 namespace t = shbake::test;
@@ -118,3 +120,5 @@ TEST_CASE("project --method separable refuses maps that are not lat-long", "[cli
   CHECK(bad.exit_code == static_cast<int>(ExitCode::usage));
   CHECK(bad.err.find("'fft' is not one of auto|per-texel|separable|row-kernel") != std::string::npos);
 }
+
+}  // namespace t_cli_separable_cli_test

@@ -21,6 +21,8 @@
 #include "support/sphere.h"
 #include "support/temp_dir.h"
 
+namespace t_cli_shader_cli_test {
+
 namespace t = shbake::test;
 using shbake::Vec3;
 
@@ -212,3 +214,5 @@ TEST_CASE("shader snippets (--shader) refuse what a snippet cannot hold", "[cli]
   REQUIRE(t::run_shbake({"irradiance", sample, "-o", dir.file("c.json"), "--shader", "glsl"}).exit_code == 0);
   CHECK(t::read_bytes(dir.file("c.glsl")).find("shbake_irradiance_matrix") != std::string::npos);
 }
+
+}  // namespace t_cli_shader_cli_test

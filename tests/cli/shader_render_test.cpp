@@ -21,6 +21,8 @@
 #include "support/run.h"
 #include "support/temp_dir.h"
 
+namespace t_cli_shader_render_test {
+
 namespace t = shbake::test;
 using nlohmann::json;
 using shbake::Vec3;
@@ -111,3 +113,5 @@ TEST_CASE("the irradiance snippets of --shader glsl render on a real driver as t
     }
   }
 }
+
+}  // namespace t_cli_shader_render_test

@@ -26,6 +26,8 @@
 #include "support/run.h"
 #include "support/temp_dir.h"
 
+namespace t_cli_signals_cli_test {
+
 namespace t = shbake::test;
 using shbake::cli::ExitCode;
 using Clock = std::chrono::steady_clock;
@@ -225,3 +227,5 @@ TEST_CASE("a reader that closes standard output ends the run with 141 at once, l
   check_stopped(s, "project", SIGPIPE, "<stdout>: writing: the reader closed the pipe (SIGPIPE)", dir, before);
   CHECK(s.result.exit_code == static_cast<int>(ExitCode::broken_pipe));
 }
+
+}  // namespace t_cli_signals_cli_test

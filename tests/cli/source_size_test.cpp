@@ -26,6 +26,8 @@
 #include "support/maps.h"
 #include "support/run.h"
 
+namespace t_cli_source_size_test {
+
 namespace fs = std::filesystem;
 namespace t = shbake::test;
 
@@ -409,3 +411,5 @@ TEST_CASE("the size checks flag an over-long text and see through literals and c
     CHECK(found.front().name == "k");
   }
 }
+
+}  // namespace t_cli_source_size_test

@@ -15,6 +15,8 @@
 #include "support/run.h"
 #include "support/temp_dir.h"
 
+namespace t_cli_usage_cli_test {
+
 using shbake::cli::ExitCode;
 namespace t = shbake::test;
 
@@ -174,3 +176,5 @@ TEST_CASE("integer option values are read in base 10", "[cli][usage]") {
     CHECK(nlohmann::json::parse(r.out)["lmax"] == lmax);
   }
 }
+
+}  // namespace t_cli_usage_cli_test

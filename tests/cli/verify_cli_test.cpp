@@ -14,6 +14,8 @@
 #include "support/schema.h"
 #include "support/temp_dir.h"
 
+namespace t_cli_verify_cli_test {
+
 namespace t = shbake::test;
 using shbake::cli::ExitCode;
 
@@ -305,3 +307,5 @@ TEST_CASE("verify reads a target made from a rotated coefficient file in its fra
     check_same_figures(verify_json({sample_map(), file}), native);
   }
 }
+
+}  // namespace t_cli_verify_cli_test

@@ -26,6 +26,8 @@
 #include "support/sphere.h"
 #include "support/temp_dir.h"
 
+namespace t_unit_bake_irradiance_bruteforce_test {
+
 namespace t = shbake::test;
 using shbake::Vec3;
 
@@ -233,3 +235,5 @@ TEST_CASE("synthetic maps: brute force, SH and analytic irradiance agree", "[bak
     }
   }
 }
+
+}  // namespace t_unit_bake_irradiance_bruteforce_test

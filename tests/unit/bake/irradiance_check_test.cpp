@@ -25,6 +25,8 @@
 #include "support/sphere.h"
 #include "support/temp_dir.h"
 
+namespace t_unit_bake_irradiance_check_test {
+
 namespace t = shbake::test;
 using shbake::Vec3;
 using shbake::bake::IrradianceBake;
@@ -215,3 +217,5 @@ TEST_CASE("BlockSums is the texel sum for blocks wholly above the horizon, in ei
     CHECK(planar.irradiance(n) == interleaved.irradiance(n));
   }
 }
+
+}  // namespace t_unit_bake_irradiance_check_test

@@ -5,6 +5,8 @@
 #include "bake/layout_choice.h"
 #include "core/error.h"
 
+namespace t_unit_bake_layout_choice_test {
+
 using namespace shbake;
 using bake::LayoutChoice;
 using bake::LayoutRequest;
@@ -142,3 +144,5 @@ TEST_CASE("face patterns expand {face} in file order", "[bake][layout]") {
   CHECK(bake::expand_face_pattern("sky.exr").empty());
   CHECK(bake::layout_names().front().name == "auto");
 }
+
+}  // namespace t_unit_bake_layout_choice_test

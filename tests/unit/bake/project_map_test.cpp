@@ -20,6 +20,8 @@
 #include "support/maps.h"
 #include "support/temp_dir.h"
 
+namespace t_unit_bake_project_map_test {
+
 namespace t = shbake::test;
 using shbake::RgbLayout;
 using shbake::bake::MapInput;
@@ -108,3 +110,5 @@ TEST_CASE("the integrators ask for planar strips exactly where the row kernel re
   REQUIRE(reduced.reduced());
   CHECK(reduced.strip_layout() == RgbLayout::interleaved);
 }
+
+}  // namespace t_unit_bake_project_map_test

@@ -16,6 +16,8 @@
 #include "support/sphere.h"
 #include "support/temp_dir.h"
 
+namespace t_unit_bake_representations_test {
+
 namespace t = shbake::test;
 using shbake::Vec3;
 
@@ -123,3 +125,5 @@ TEST_CASE("measured representation errors agree with an independent brute-force 
   CHECK_NOTHROW(shbake::bake::require_budget(report, tightest));
   CHECK_THROWS_AS(shbake::bake::require_budget(report, -1.0), shbake::Error);
 }
+
+}  // namespace t_unit_bake_representations_test

@@ -13,6 +13,8 @@
 #include "support/maps.h"
 #include "support/temp_dir.h"
 
+namespace t_unit_bake_strip_queue_test {
+
 using shbake::bake::StripQueue;
 using shbake::bake::StripQueueOptions;
 using shbake::io::ImageReader;
@@ -125,3 +127,5 @@ TEST_CASE("strip queue stops its reader when the caller stops early", "[bake][st
   }  // destructors join the reader thread; a hang or a race fails here (tsan)
   SUCCEED();
 }
+
+}  // namespace t_unit_bake_strip_queue_test

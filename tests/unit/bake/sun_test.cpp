@@ -18,6 +18,8 @@
 #include "support/sphere.h"
 #include "support/temp_dir.h"
 
+namespace t_unit_bake_sun_test {
+
 namespace t = shbake::test;
 using shbake::Vec3;
 
@@ -200,3 +202,5 @@ TEST_CASE("sun extraction on a real sun-lit map beats plain SH against brute for
   INFO("sunrise.hdr max relative error: plain " << plain_max << ", residual + light " << extracted_max);
   CHECK(extracted_max * 10 <= plain_max);
 }
+
+}  // namespace t_unit_bake_sun_test

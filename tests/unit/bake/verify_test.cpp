@@ -32,6 +32,8 @@
 #include "support/sphere.h"
 #include "support/temp_dir.h"
 
+namespace t_unit_bake_verify_test {
+
 namespace t = shbake::test;
 using shbake::Vec3;
 
@@ -392,3 +394,5 @@ TEST_CASE("reading the SH file stops when asked, and reads it otherwise", "[bake
   flag = 0;
   CHECK(shbake::bake::read_sh_file(path, {}, stop).coeffs.lmax() == 3);
 }
+
+}  // namespace t_unit_bake_verify_test

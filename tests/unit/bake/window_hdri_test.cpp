@@ -16,6 +16,8 @@
 #include "sh/evaluate.h"
 #include "support/hdri.h"
 
+namespace t_unit_bake_window_hdri_test {
+
 using shbake::sh::ShCoeffs;
 
 namespace {
@@ -86,3 +88,5 @@ TEST_CASE("window nonnegative: irradiance >= 0 for every polyhaven map at lmax 2
   }
   WARN(windowed << " of " << 2 * maps.size() << " polyhaven bakes needed a window");
 }
+
+}  // namespace t_unit_bake_window_hdri_test

@@ -12,6 +12,8 @@
 #include "core/error.h"
 #include "support/zonal.h"
 
+namespace t_unit_brdf_degree_test {
+
 using shbake::kPi;
 using shbake::Vec3;
 using namespace shbake::brdf;
@@ -170,3 +172,5 @@ TEST_CASE("an unreachable bound fails or takes max_lmax, with the energy at the 
   // The quadratures of the two algorithms agree to 2e-6 per coefficient.
   CHECK(std::fabs(c.out_of_band - rim_energy) <= 1e-4);
 }
+
+}  // namespace t_unit_brdf_degree_test

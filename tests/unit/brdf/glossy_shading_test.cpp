@@ -20,6 +20,8 @@
 #include "support/sphere.h"
 #include "support/zonal.h"
 
+namespace t_unit_brdf_glossy_shading_test {
+
 namespace t = shbake::test;
 using shbake::Vec3;
 using namespace shbake::brdf;
@@ -134,3 +136,5 @@ TEST_CASE("GlossyShader: a Lambert texture shades albedo E(n) / pi at every norm
     for (int c = 0; c < 3; ++c) CHECK(got[static_cast<std::size_t>(c)] == Approx(albedo * e[static_cast<std::size_t>(c)] / shbake::kPi).margin(1e-12));
   }
 }
+
+}  // namespace t_unit_brdf_glossy_shading_test

@@ -17,6 +17,8 @@
 #include "support/hemisphere.h"
 #include "support/zonal.h"
 
+namespace t_unit_brdf_lobe_quadrature_test {
+
 using shbake::kPi;
 using shbake::Vec3;
 using namespace shbake::brdf;
@@ -212,3 +214,5 @@ TEST_CASE("the mirror-symmetric projection equals the direct one at any azimuth"
     }
   }
 }
+
+}  // namespace t_unit_brdf_lobe_quadrature_test

@@ -25,6 +25,8 @@
 #include "support/merl_writer.h"
 #include "support/temp_dir.h"
 
+namespace t_unit_brdf_merl_test {
+
 using shbake::kPi;
 using shbake::Vec3;
 using namespace shbake::brdf;
@@ -252,3 +254,5 @@ TEST_CASE("MERL reader rejects malformed files", "[brdf][merl][io]") {
   CHECK(small.rgb == merl_table_from_planar(4, 4, 8, values).rgb);
   CHECK(small.raw(2, 3, 1, 5) == values[2 * 4 * 4 * 8 + 5 + 8 * (1 + 4 * 3)]);
 }
+
+}  // namespace t_unit_brdf_merl_test

@@ -14,6 +14,8 @@
 #include "core/constants.h"
 #include "support/hemisphere.h"
 
+namespace t_unit_brdf_models_test {
+
 using shbake::kPi;
 using shbake::Vec3;
 using shbake::test::HemisphereRule;
@@ -159,3 +161,5 @@ TEST_CASE("GGX: normalised D and closed-form albedos", "[brdf][models][ggx]") {
   CHECK(std::fabs(ggx({0, 0, 1}, {0, 0, 1}, {0.3, 0.04}) /
                       ggx({0, 0, 1}, {0, 0, 1}, {0.3, 1.0}) - 0.04) <= 1e-15);
 }
+
+}  // namespace t_unit_brdf_models_test

@@ -13,6 +13,8 @@
 #include "support/merl_writer.h"
 #include "support/zonal.h"
 
+namespace t_unit_brdf_sh_texture_test {
+
 using shbake::Exec;
 using shbake::kPi;
 using shbake::Vec3;
@@ -239,3 +241,5 @@ TEST_CASE("isotropic table: m < 0 vanish, and z rotation rebuilds the paraboloid
   CHECK(samples.back() == Vec3{1.0, 0.0, 0.0});
   CHECK(std::fabs(samples[2].x / (1.0 + samples[2].z) - 0.5) <= 1e-15);
 }
+
+}  // namespace t_unit_brdf_sh_texture_test

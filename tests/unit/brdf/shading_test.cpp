@@ -22,6 +22,8 @@
 #include "support/hdri.h"
 #include "support/maps.h"
 
+namespace t_unit_brdf_shading_test {
+
 using shbake::kPi;
 using shbake::Mat3;
 using shbake::Vec3;
@@ -212,3 +214,5 @@ TEST_CASE("real map in a random local frame: error shrinks with lmax and meets -
     }
   }
 }
+
+}  // namespace t_unit_brdf_shading_test

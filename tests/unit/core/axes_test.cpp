@@ -4,6 +4,8 @@
 #include "core/axes.h"
 #include "core/error.h"
 
+namespace t_unit_core_axes_test {
+
 using shbake::Axes;
 using shbake::Vec3;
 
@@ -35,3 +37,5 @@ TEST_CASE("axes specs that are not signed permutations are refused", "[core][axe
                          }));
   }
 }
+
+}  // namespace t_unit_core_axes_test

@@ -8,6 +8,8 @@
 
 #include "core/buffer.h"
 
+namespace t_unit_core_buffer_test {
+
 namespace {
 
 // The "VmFlags" line of the mapping of /proc/self/smaps that contains address p, or "" if
@@ -93,3 +95,5 @@ TEST_CASE("buffers grow, copy and move like std::vector, aligned to a cache line
     CHECK(b[n - 1] == 1.0);
   }
 }
+
+}  // namespace t_unit_core_buffer_test

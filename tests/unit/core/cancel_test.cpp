@@ -9,6 +9,8 @@
 #include "core/cancel.h"
 #include "core/parallel.h"
 
+namespace t_unit_core_cancel_test {
+
 TEST_CASE("a cancel token reads its owner's flag, and check throws Cancelled with the signal",
           "[core][cancel]") {
   const shbake::CancelToken never;
@@ -78,3 +80,5 @@ TEST_CASE("parallel_for stops handing out indices once its token is set", "[core
     CHECK(count <= 10 + threads);
   }
 }
+
+}  // namespace t_unit_core_cancel_test

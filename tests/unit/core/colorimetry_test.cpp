@@ -8,6 +8,8 @@
 
 #include "core/colorimetry.h"
 
+namespace t_unit_core_colorimetry_test {
+
 using shbake::Chromaticity;
 using shbake::Mat3;
 using shbake::Primaries;
@@ -186,3 +188,5 @@ TEST_CASE("primaries that cannot define an RGB space are named", "[core][color]"
   CHECK(shbake::same_primaries(pr::kRec709, pr::kRec709, 0));
   CHECK_FALSE(shbake::same_primaries(pr::kRec709, pr::kP3D65, 1e-3));
 }
+
+}  // namespace t_unit_core_colorimetry_test

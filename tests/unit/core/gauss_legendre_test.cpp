@@ -6,6 +6,8 @@
 #include "core/error.h"
 #include "core/gauss_legendre.h"
 
+namespace t_unit_core_gauss_legendre_test {
+
 using shbake::gauss_legendre;
 
 TEST_CASE("Gauss-Legendre rules integrate polynomials of degree 2n - 1 exactly", "[core][quadrature]") {
@@ -47,3 +49,5 @@ TEST_CASE("Gauss-Legendre nodes are the roots of P_n", "[core][quadrature]") {
   }
   CHECK_THROWS_AS(gauss_legendre(0), shbake::Error);
 }
+
+}  // namespace t_unit_core_gauss_legendre_test

@@ -7,6 +7,8 @@
 
 #include "core/parallel.h"
 
+namespace t_unit_core_parallel_test {
+
 TEST_CASE("parallel_for visits every index exactly once", "[core][parallel]") {
   for (int threads : {1, 2, 5, 0}) {
     std::vector<std::atomic<int>> hits(1000);
@@ -32,3 +34,5 @@ TEST_CASE("parallel_for rethrows the exception of the lowest failing index", "[c
     }
   }
 }
+
+}  // namespace t_unit_core_parallel_test

@@ -13,6 +13,8 @@
 #include "core/error.h"
 #include "core/real_fft.h"
 
+namespace t_unit_core_real_fft_test {
+
 using shbake::kFftBatch;
 using shbake::RealFft;
 
@@ -136,3 +138,5 @@ TEST_CASE("real FFT refuses lengths out of range", "[fft]") {
   CHECK_THROWS_AS(RealFft(0), shbake::Error);
   CHECK_THROWS_AS(RealFft(-4), shbake::Error);
 }
+
+}  // namespace t_unit_core_real_fft_test

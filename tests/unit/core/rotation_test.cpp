@@ -10,6 +10,8 @@
 #include "core/error.h"
 #include "core/rotation.h"
 
+namespace t_unit_core_rotation_test {
+
 using namespace shbake;
 
 namespace {
@@ -265,3 +267,5 @@ TEST_CASE("parse_rotation refuses malformed text with the reason", "[core][rotat
     }
   }
 }
+
+}  // namespace t_unit_core_rotation_test

@@ -13,6 +13,8 @@
 #include "support/run.h"
 #include "support/temp_dir.h"
 
+namespace t_unit_core_sha256_test {
+
 namespace {
 std::string sha(const std::string& s, shbake::Sha256Engine engine = shbake::Sha256Engine::automatic) {
   shbake::Sha256 h(engine);
@@ -80,3 +82,5 @@ TEST_CASE("sha256_hex hashes a MiB at a time with the same digest, and stops whe
   std::atomic<int> flag{SIGTERM};
   CHECK_THROWS_AS(shbake::sha256_hex(data, shbake::CancelToken(flag)), shbake::Cancelled);
 }
+
+}  // namespace t_unit_core_sha256_test

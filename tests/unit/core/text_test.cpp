@@ -6,6 +6,8 @@
 
 #include "core/text.h"
 
+namespace t_unit_core_text_test {
+
 using shbake::printable;
 using shbake::range_text;
 
@@ -46,3 +48,5 @@ TEST_CASE("range_text writes each kind of end", "[core][text]") {
   CHECK(range_text(0, inf, false, true) == ">= 0");
   CHECK(range_text(1e-12, 1.5, false, false) == "1e-12 to 1.5");
 }
+
+}  // namespace t_unit_core_text_test

@@ -12,6 +12,8 @@
 #include "envmap/cube.h"
 #include "support/layout_dirs.h"
 
+namespace t_unit_envmap_cube_test {
+
 using shbake::Vec3;
 using namespace shbake::envmap;
 
@@ -315,3 +317,5 @@ TEST_CASE("cube shapes: face sizes of each arrangement", "[envmap][cube]") {
   CHECK(CubeLayout::face_size_for(CubeArrangement::strip_v, 255, 1536) == 0);
   CHECK_THROWS(CubeLayout(CubeArrangement::cross_h, 0, CubeConvention::openexr));
 }
+
+}  // namespace t_unit_envmap_cube_test

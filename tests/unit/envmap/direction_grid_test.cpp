@@ -14,6 +14,8 @@
 #include "envmap/direction_grid.h"
 #include "envmap/paraboloid.h"
 
+namespace t_unit_envmap_direction_grid_test {
+
 using namespace shbake;
 using envmap::DirectionGrid;
 
@@ -138,3 +140,5 @@ TEST_CASE("tangent frames: W n = z, proper, shortest arc, smooth, and its ZYZ an
     }
   }
 }
+
+}  // namespace t_unit_envmap_direction_grid_test

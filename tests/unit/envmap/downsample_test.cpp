@@ -39,6 +39,8 @@
 #include "support/maps.h"
 #include "support/sphere.h"
 
+namespace t_unit_envmap_downsample_test {
+
 using shbake::Exec;
 using shbake::Vec3;
 using shbake::envmap::Downsampler;
@@ -469,3 +471,5 @@ TEST_CASE("downsampler refuses out-of-order strips and early results", "[envmap]
   CHECK(d.complete());
   CHECK_THROWS(Downsampler(layout, 0));
 }
+
+}  // namespace t_unit_envmap_downsample_test

@@ -17,6 +17,8 @@
 #include "support/run.h"
 #include "support/sphere.h"
 
+namespace t_unit_envmap_irradiance_reference_test {
+
 namespace t = shbake::test;
 using shbake::Vec3;
 using shbake::envmap::IrradianceReference;
@@ -141,3 +143,5 @@ TEST_CASE("brute-force irradiance reference of a constant map is pi c", "[bake][
     CHECK(e.value[2] == Approx(shbake::kPi * 0.5).epsilon(kQuad));
   }
 }
+
+}  // namespace t_unit_envmap_irradiance_reference_test

@@ -32,6 +32,8 @@
 #include "envmap/latlong_rows.h"
 #include "envmap/project.h"
 
+namespace t_unit_envmap_latlong_rows_test {
+
 using shbake::Axes;
 using shbake::Exec;
 using shbake::Mat3;
@@ -391,3 +393,5 @@ TEST_CASE("row kernel refuses bad sizes and degrees", "[envmap][latlong_rows]") 
   CHECK_THROWS(LatLongRowKernel(8, 4, -1, Mat3::identity()));
   CHECK_THROWS(LatLongRowKernel(8, 4, 5, Mat3::identity()));
 }
+
+}  // namespace t_unit_envmap_latlong_rows_test

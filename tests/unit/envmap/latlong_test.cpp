@@ -11,6 +11,8 @@
 #include "core/constants.h"
 #include "envmap/latlong.h"
 
+namespace t_unit_envmap_latlong_test {
+
 using shbake::Vec3;
 using namespace shbake::envmap;
 
@@ -123,3 +125,5 @@ TEST_CASE("lat-long layout rows carry unit directions and the row solid angle", 
   }
   CHECK_THROWS(LatLongLayout(0, 4));
 }
+
+}  // namespace t_unit_envmap_latlong_test

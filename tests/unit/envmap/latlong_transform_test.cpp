@@ -18,6 +18,8 @@
 #include "sh/basis.h"
 #include "support/maps.h"
 
+namespace t_unit_envmap_latlong_transform_test {
+
 using shbake::Vec3;
 using shbake::envmap::LatLongTransform;
 using shbake::sh::ShCoeffs;
@@ -137,3 +139,5 @@ TEST_CASE("orders skipped for a ring stay below 2^-60 at every degree", "[envmap
     if (theta < 0.5) CHECK(from < lmax / 2);
   }
 }
+
+}  // namespace t_unit_envmap_latlong_transform_test

@@ -19,6 +19,8 @@
 #include "sh/basis.h"
 #include "support/layout_dirs.h"
 
+namespace t_unit_envmap_layout_agreement_test {
+
 using namespace shbake;
 namespace t = shbake::test;
 
@@ -120,3 +122,5 @@ TEST_CASE("every layout recovers the same band-limited function", "[envmap][layo
     CHECK(e3 <= (mirror ? kFinestMirror : kFinest));
   }
 }
+
+}  // namespace t_unit_envmap_layout_agreement_test

@@ -6,6 +6,8 @@
 #include "core/constants.h"
 #include "envmap/paraboloid.h"
 
+namespace t_unit_envmap_paraboloid_test {
+
 using namespace shbake::envmap;
 using shbake::Vec3;
 
@@ -46,3 +48,5 @@ TEST_CASE("paraboloid Jacobian integrates to 2 pi over the unit disk", "[envmap]
   }
   CHECK(std::fabs(sum * shbake::kTwoPi - shbake::kTwoPi) <= 1e-8);
 }
+
+}  // namespace t_unit_envmap_paraboloid_test

@@ -10,6 +10,8 @@
 #include "core/constants.h"
 #include "envmap/probe.h"
 
+namespace t_unit_envmap_probe_test {
+
 using shbake::Vec3;
 using namespace shbake::envmap;
 
@@ -263,3 +265,5 @@ TEST_CASE("probe solid angle of any rectangle, inside or cut by the rim", "[envm
   CHECK(probe_rect_solid_angle(ProbeKind::mirrorball, -h, h, -h, h) == Approx(8.0).epsilon(1e-14));
   CHECK_THROWS(ProbeLayout(ProbeKind::angular, 0));
 }
+
+}  // namespace t_unit_envmap_probe_test

@@ -16,6 +16,8 @@
 #include "envmap/project.h"
 #include "sh/coeffs.h"
 
+namespace t_unit_envmap_project_extremes_test {
+
 namespace {
 
 // Per band: the sum of (lmax+1)^2 basis values times 2 pi, each with relative rounding of
@@ -65,3 +67,5 @@ TEST_CASE("a 2x1 map projects at lmax 2800 to finite coefficients with the exact
   }
   CHECK(nonfinite == 0);
 }
+
+}  // namespace t_unit_envmap_project_extremes_test

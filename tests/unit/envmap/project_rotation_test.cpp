@@ -28,6 +28,8 @@
 #include "sh/rotation.h"
 #include "support/maps.h"
 
+namespace t_unit_envmap_project_rotation_test {
+
 using namespace shbake;
 using envmap::LatLongLayout;
 using envmap::ProjectOptions;
@@ -138,3 +140,5 @@ TEST_CASE("projecting the rotated map equals rotating the projection, within the
     CHECK(moved > 10 * bound);
   }
 }
+
+}  // namespace t_unit_envmap_project_rotation_test

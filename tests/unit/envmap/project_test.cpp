@@ -25,6 +25,8 @@
 #include "sh/basis.h"
 #include "support/maps.h"
 
+namespace t_unit_envmap_project_test {
+
 using shbake::Axes;
 using shbake::Exec;
 using shbake::Vec3;
@@ -238,3 +240,5 @@ TEST_CASE("lane count depends on lmax only and bounds memory", "[envmap][project
     CHECK((bytes <= 64.0 * (1 << 20) || Projector::lane_count(lmax) == 1));
   }
 }
+
+}  // namespace t_unit_envmap_project_test

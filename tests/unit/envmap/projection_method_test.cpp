@@ -20,6 +20,8 @@
 #include "sh/rotation.h"
 #include "support/maps.h"
 
+namespace t_unit_envmap_projection_method_test {
+
 using namespace shbake;
 using envmap::ProjectionMethod;
 using sh::ShCoeffs;
@@ -223,3 +225,5 @@ TEST_CASE("projection method choice", "[envmap][separable]") {
                                 std::string(e.what()).find("strip-v") != std::string::npos;
                        }));
 }
+
+}  // namespace t_unit_envmap_projection_method_test

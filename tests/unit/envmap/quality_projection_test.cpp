@@ -24,6 +24,8 @@
 #include "sh/basis.h"
 #include "sh/coeffs.h"
 
+namespace t_unit_envmap_quality_projection_test {
+
 using namespace shbake;
 using envmap::ProjectionMethod;
 using envmap::Quality;
@@ -296,3 +298,5 @@ TEST_CASE("a grid cap below lmax + 1 is refused, as such grids cannot carry the 
   CHECK(at_minimum < 0.25);
   CHECK(at_half > 1.0);
 }
+
+}  // namespace t_unit_envmap_quality_projection_test

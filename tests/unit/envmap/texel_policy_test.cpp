@@ -13,6 +13,8 @@
 #include "core/rgb_layout.h"
 #include "envmap/texel_policy.h"
 
+namespace t_unit_envmap_texel_policy_test {
+
 using shbake::RgbLayout;
 using shbake::envmap::NegativePolicy;
 using shbake::envmap::NonFinitePolicy;
@@ -97,3 +99,5 @@ TEST_CASE("a first texel from an earlier strip stays the first", "[envmap][texel
     }
   }
 }
+
+}  // namespace t_unit_envmap_texel_policy_test

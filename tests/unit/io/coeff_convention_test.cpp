@@ -19,6 +19,8 @@
 #include "io/irradiance_json.h"
 #include "sh/basis.h"
 
+namespace t_unit_io_coeff_convention_test {
+
 namespace io = shbake::io;
 using shbake::Error;
 using shbake::ErrorKind;
@@ -249,3 +251,5 @@ TEST_CASE("a coefficient file of another kind is refused as invalid input", "[io
   CHECK_THROWS_WITH(io::parse_coeff_json(j.dump(), "k.json"),
                     "k.json: reading SH coefficients: field 'num_coeffs' must be (lmax+1)^2 = 16");
 }
+
+}  // namespace t_unit_io_coeff_convention_test

@@ -17,6 +17,8 @@
 #include "io/coeff_json.h"
 #include "support/schema.h"
 
+namespace t_unit_io_coeff_json_test {
+
 using shbake::io::CoeffDocument;
 using shbake::io::format_coeff_json;
 using shbake::io::parse_coeff_json;
@@ -230,3 +232,5 @@ TEST_CASE("reading and writing a coefficient file stop when asked", "[io][json][
   CHECK(format_coeff_json(doc, stop) == text);
   CHECK(parse_coeff_json(text, "mem.json", stop).coeffs.size() == doc.coeffs.size());
 }
+
+}  // namespace t_unit_io_coeff_json_test

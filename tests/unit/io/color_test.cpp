@@ -23,6 +23,8 @@
 #include "support/raw_images.h"
 #include "support/temp_dir.h"
 
+namespace t_unit_io_color_test {
+
 namespace OCIO = OCIO_NAMESPACE;
 namespace t = shbake::test;
 namespace pr = shbake::primaries;
@@ -653,3 +655,5 @@ TEST_CASE("planar rows convert to the same values as interleaved texels", "[io][
     }
   }
 }
+
+}  // namespace t_unit_io_color_test

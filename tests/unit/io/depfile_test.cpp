@@ -10,6 +10,8 @@
 #include "core/error.h"
 #include "io/depfile.h"
 
+namespace t_unit_io_depfile_test {
+
 using shbake::io::escape_depfile_path;
 using shbake::io::format_depfile;
 
@@ -94,3 +96,5 @@ TEST_CASE("format_depfile refuses no targets and unrepresentable paths", "[io][d
   const std::vector<std::string> bad{"x.exr", "y;z.exr"};
   CHECK_THROWS_WITH(format_depfile(out, bad), Catch::Contains("y;z.exr"));
 }
+
+}  // namespace t_unit_io_depfile_test

@@ -28,6 +28,8 @@
 #include "support/run.h"  // source_dir
 #include "support/temp_dir.h"
 
+namespace t_unit_io_exr_header_scan_test {
+
 namespace fs = std::filesystem;
 namespace t = shbake::test;
 using shbake::io::check_exr_attribute_sizes;
@@ -191,3 +193,5 @@ TEST_CASE("an EXR whose tiles exceed --max-pixels is refused before OpenEXR allo
   // The same limit as the image's own: a file within it in both respects is not refused.
   CHECK_NOTHROW(check_exr_attribute_sizes(path, std::int64_t{1} << 28));
 }
+
+}  // namespace t_unit_io_exr_header_scan_test

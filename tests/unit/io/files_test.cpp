@@ -23,6 +23,8 @@
 #include "support/maps.h"
 #include "support/temp_dir.h"
 
+namespace t_unit_io_files_test {
+
 using shbake::io::write_file_atomically;
 using shbake::io::write_files_atomically;
 
@@ -459,3 +461,5 @@ TEST_CASE("a FIFO output with no reader fails after a short wait, or at once whe
         shbake::io::kFifoReaderWaitSeconds);
   CHECK(dir.entries() == std::vector<std::string>{"pipe"});
 }
+
+}  // namespace t_unit_io_files_test

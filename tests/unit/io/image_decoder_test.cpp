@@ -34,6 +34,8 @@
 #include "support/read_rows.h"
 #include "support/temp_dir.h"
 
+namespace t_unit_io_image_decoder_test {
+
 using shbake::io::Decoder;
 using shbake::io::ImageHeader;
 using shbake::io::ImageReader;
@@ -482,3 +484,5 @@ TEST_CASE("native decoders fail on truncated files as OpenImageIO does", "[io][d
     }
   }
 }
+
+}  // namespace t_unit_io_image_decoder_test

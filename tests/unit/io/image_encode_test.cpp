@@ -11,6 +11,8 @@
 #include "core/cancel.h"
 #include "io/image_encode.h"
 
+namespace t_unit_io_image_encode_test {
+
 using namespace shbake;
 
 TEST_CASE("encoding an image stops when asked and gives an OpenEXR file otherwise", "[io][cancel]") {
@@ -28,3 +30,5 @@ TEST_CASE("encoding an image stops when asked and gives an OpenEXR file otherwis
   REQUIRE(bytes.size() > 4);
   CHECK(bytes.substr(0, 4) == std::string("\x76\x2f\x31\x01", 4));  // the OpenEXR magic number
 }
+
+}  // namespace t_unit_io_image_encode_test

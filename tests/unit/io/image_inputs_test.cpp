@@ -34,6 +34,8 @@
 #include "support/read_rows.h"
 #include "support/temp_dir.h"
 
+namespace t_unit_io_image_inputs_test {
+
 using shbake::ErrorKind;
 using shbake::io::Decoder;
 using shbake::io::ImageReader;
@@ -450,3 +452,5 @@ TEST_CASE("PFM files are linear with unstated primaries", "[io][reader][pfm]") {
   CHECK(r.header().linear_unstated_primaries);
   CHECK(r.header().color_space.empty());
 }
+
+}  // namespace t_unit_io_image_inputs_test

@@ -15,6 +15,8 @@
 #include "support/read_rows.h"
 #include "support/temp_dir.h"
 
+namespace t_unit_io_image_reader_test {
+
 using shbake::ErrorKind;
 using shbake::RgbLayout;
 using shbake::io::ImageReader;
@@ -271,3 +273,5 @@ TEST_CASE("reader selects channel-prefix layers and refuses to guess between sev
   CHECK(r.header().warnings.size() == 1);
   CHECK(read_all(r) == d1);
 }
+
+}  // namespace t_unit_io_image_reader_test

@@ -11,6 +11,8 @@
 #include "io/irradiance_json.h"
 #include "support/schema.h"
 
+namespace t_unit_io_irradiance_json_test {
+
 using shbake::io::IrradianceDocument;
 using shbake::io::format_irradiance_json;
 
@@ -112,3 +114,5 @@ TEST_CASE("irradiance JSON refuses non-finite numbers", "[io][json][irradiance]"
   doc.lights[0].radiance[0] = std::numeric_limits<double>::infinity();
   CHECK_THROWS_AS(format_irradiance_json(doc), shbake::Error);
 }
+
+}  // namespace t_unit_io_irradiance_json_test

@@ -26,6 +26,8 @@
 #include "support/maps.h"
 #include "support/temp_dir.h"
 
+namespace t_unit_io_json_input_test {
+
 namespace io = shbake::io;
 namespace t = shbake::test;
 using shbake::Error;
@@ -218,3 +220,5 @@ TEST_CASE("int64_value reads integers that fit int64 and no others", "[io][json]
   CHECK_FALSE(int64_value(InputJson::parse("2.0")));
   CHECK_FALSE(int64_value(InputJson::parse("\"2\"")));
 }
+
+}  // namespace t_unit_io_json_input_test

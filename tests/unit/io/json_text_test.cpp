@@ -15,6 +15,8 @@
 #include "core/error.h"
 #include "io/json_text.h"
 
+namespace t_unit_io_json_text_test {
+
 using shbake::io::Json;
 using shbake::io::NumberRows;
 using shbake::io::to_json_text;
@@ -102,3 +104,5 @@ TEST_CASE("number rows stop within one poll interval of a stop request", "[io][j
   CHECK(last_row >= kRequestRow);
   CHECK(last_row <= kRequestRow + interval);
 }
+
+}  // namespace t_unit_io_json_text_test

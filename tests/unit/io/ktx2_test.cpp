@@ -15,6 +15,8 @@
 #include "io/brdf_texture.h"
 #include "io/ktx2.h"
 
+namespace t_unit_io_ktx2_test {
+
 using shbake::Error;
 using shbake::ErrorKind;
 using namespace shbake::io;
@@ -169,3 +171,5 @@ TEST_CASE("KTX2 and OpenEXR layer texels: the half range ends where rounding rea
   }
   CHECK(layer_texels(table, one, PixelType::float32, "t.exr")[0] == 65520.0f);
 }
+
+}  // namespace t_unit_io_ktx2_test

@@ -13,6 +13,8 @@
 #include "io/rotation_table_io.h"
 #include "support/schema.h"
 
+namespace t_unit_io_manifest_json_test {
+
 namespace io = shbake::io;
 namespace t = shbake::test;
 using Json = nlohmann::json;
@@ -203,3 +205,5 @@ TEST_CASE("bake records read back to what was written, anything else is no recor
   CHECK(!io::parse_bake_record(R"({"format": "shbake.bake-record", "schema_version": 2})"));
   CHECK(io::record_path("out/sky.radiance.json") == "out/.shbake/sky.radiance.json.record.json");
 }
+
+}  // namespace t_unit_io_manifest_json_test

@@ -21,6 +21,8 @@
 #include "support/temp_dir.h"
 #include "support/tools.h"
 
+namespace t_unit_io_representation_shader_test {
+
 namespace t = shbake::test;
 using shbake::Vec3;
 using shbake::sh::ShCoeffs;
@@ -169,3 +171,5 @@ TEST_CASE("representation snippets compile and reproduce sh::evaluate", "[io][sh
     }
   }
 }
+
+}  // namespace t_unit_io_representation_shader_test

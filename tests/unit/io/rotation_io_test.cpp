@@ -13,6 +13,8 @@
 #include "io/rotation_table_io.h"
 #include "support/schema.h"
 
+namespace t_unit_io_rotation_io_test {
+
 using namespace shbake;
 
 namespace {
@@ -158,3 +160,5 @@ TEST_CASE("rotation lists: accepted forms and refused ones", "[io][rotation-tabl
     }
   }
 }
+
+}  // namespace t_unit_io_rotation_io_test

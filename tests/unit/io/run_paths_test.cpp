@@ -9,6 +9,8 @@
 #include "support/maps.h"
 #include "support/temp_dir.h"
 
+namespace t_unit_io_run_paths_test {
+
 namespace fs = std::filesystem;
 using shbake::ErrorKind;
 using shbake::io::file_identity;
@@ -104,3 +106,5 @@ TEST_CASE("RunPaths refuses outputs on inputs or on each other, naming both role
   RunPaths f;
   CHECK_NOTHROW(f.claim(std::vector<PathClaim>{out("-o", "-"), out("--report", "-"), out("--depfile", "")}));
 }
+
+}  // namespace t_unit_io_run_paths_test

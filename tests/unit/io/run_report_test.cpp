@@ -16,6 +16,8 @@
 #include "support/schema.h"
 #include "support/temp_dir.h"
 
+namespace t_unit_io_run_report_test {
+
 namespace io = shbake::io;
 namespace t = shbake::test;
 
@@ -116,3 +118,5 @@ TEST_CASE("peak memory counts memory the process has touched", "[io][report]") {
   CHECK(io::peak_memory_bytes() >= static_cast<std::int64_t>(kTouched));
   CHECK(block[kTouched - 1] == 0x5a);
 }
+
+}  // namespace t_unit_io_run_report_test

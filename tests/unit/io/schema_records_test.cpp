@@ -14,6 +14,8 @@
 #include "support/maps.h"
 #include "support/run.h"
 
+namespace t_unit_io_schema_records_test {
+
 namespace t = shbake::test;
 using Json = nlohmann::json;
 
@@ -37,3 +39,5 @@ TEST_CASE("shared records are identical in every schema that embeds them", "[io]
   // renamed or stopped embedding them and this test no longer checks what it should.
   CHECK(copies >= 10);
 }
+
+}  // namespace t_unit_io_schema_records_test

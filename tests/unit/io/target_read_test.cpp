@@ -26,6 +26,8 @@
 #include "targets/lights.h"
 #include "targets/targets.h"
 
+namespace t_unit_io_target_read_test {
+
 using shbake::Error;
 using shbake::ErrorKind;
 using shbake::Vec3;
@@ -320,3 +322,5 @@ TEST_CASE("three.js scenes and glTF node trees are read as the engines place the
     check_refused(j.dump(), ErrorKind::invalid_input, "nodes form a cycle");
   }
 }
+
+}  // namespace t_unit_io_target_read_test

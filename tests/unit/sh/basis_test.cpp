@@ -11,6 +11,8 @@
 #include "core/constants.h"
 #include "sh/basis.h"
 
+namespace t_unit_sh_basis_test {
+
 using shbake::Vec3;
 using shbake::sh::Basis;
 using shbake::sh::num_coeffs;
@@ -365,3 +367,5 @@ TEST_CASE("sh basis rejects lmax outside [0, kMaxLmax]", "[sh][basis]") {
   CHECK_THROWS_WITH(Basis(-1), Catch::Contains("lmax -1 is out of range"));
   CHECK_THROWS_WITH(Basis(shbake::sh::kMaxLmax + 1), Catch::Contains("out of range"));
 }
+
+}  // namespace t_unit_sh_basis_test

@@ -15,6 +15,8 @@
 #include "sh/irradiance.h"
 #include "support/sphere.h"
 
+namespace t_unit_sh_irradiance_test {
+
 using shbake::Vec3;
 using shbake::sh::Basis;
 using shbake::sh::ShCoeffs;
@@ -181,3 +183,5 @@ TEST_CASE("a map with one lit texel projects to a delta light with E_2(t)", "[sh
     for (double v : shbake::sh::evaluate(e, n)) CHECK(std::fabs(v - expected) <= kTolerance * flux);
   }
 }
+
+}  // namespace t_unit_sh_irradiance_test

@@ -18,6 +18,8 @@
 #include "sh/window.h"
 #include "support/sphere.h"
 
+namespace t_unit_sh_nonneg_fit_test {
+
 using shbake::Vec3;
 using shbake::sh::ShCoeffs;
 
@@ -187,3 +189,5 @@ TEST_CASE("the non-negative fit of irradiance bands keeps the odd bands above 1 
   odd(12, 0) = 1.0;
   CHECK_THROWS_AS(shbake::sh::nonnegative_fit(odd, held, exec), shbake::Error);
 }
+
+}  // namespace t_unit_sh_nonneg_fit_test

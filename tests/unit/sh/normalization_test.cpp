@@ -13,6 +13,8 @@
 #include "sh/basis.h"
 #include "sh/normalization.h"
 
+namespace t_unit_sh_normalization_test {
+
 using shbake::Vec3;
 using shbake::sh::BasisConvention;
 using shbake::sh::Normalization;
@@ -140,3 +142,5 @@ TEST_CASE("to_native_basis: unnormalised factors at high degree match the log-ga
                                     std::log(2.0L));
   CHECK(tiny(sh_index(200, 200), 0) == Approx(static_cast<double>(std::exp(log_k) * 1e-300L)).epsilon(1e-14));
 }
+
+}  // namespace t_unit_sh_normalization_test

@@ -14,6 +14,8 @@
 #include "sh/polar_permutation.h"
 #include "sh/rotation.h"
 
+namespace t_unit_sh_polar_permutation_test {
+
 using namespace shbake;
 using sh::ShCoeffs;
 
@@ -117,3 +119,5 @@ TEST_CASE("apply_polar_permutation is exact and obeys the point identity at high
     CHECK(std::fabs(gw - fw) <= kPointRounding * std::sqrt(static_cast<double>(y.size())));
   }
 }
+
+}  // namespace t_unit_sh_polar_permutation_test

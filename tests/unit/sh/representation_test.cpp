@@ -25,6 +25,8 @@
 #include "sh/sphere_samples.h"
 #include "support/sphere.h"
 
+namespace t_unit_sh_representation_test {
+
 using shbake::Vec3;
 using shbake::sh::IrradianceRepresentation;
 using shbake::sh::RepresentationBasis;
@@ -317,3 +319,5 @@ TEST_CASE("a representation with an extracted light adds it as a clamped cosine"
     CHECK(std::fabs(eval1(rep, n) - (0.5 * kPi + 2.0 * std::max(0.0, shbake::dot(n, d)))) < 1e-13);
   }
 }
+
+}  // namespace t_unit_sh_representation_test

@@ -16,6 +16,8 @@
 #include "sh/rotation.h"
 #include "sh/rotation_banded.h"
 
+namespace t_unit_sh_rotation_banded_test {
+
 using namespace shbake;
 using sh::ShCoeffs;
 
@@ -160,3 +162,5 @@ TEST_CASE("banded rotation of values near the double limit", "[rotation][banded]
     CHECK(large.data()[i] == std::ldexp(small.data()[i], 1000));
   }
 }
+
+}  // namespace t_unit_sh_rotation_banded_test

@@ -18,6 +18,8 @@
 #include "sh/basis.h"
 #include "sh/rotation.h"
 
+namespace t_unit_sh_rotation_test {
+
 using namespace shbake;
 using sh::BandMatrices;
 using sh::RotationMethod;
@@ -555,3 +557,5 @@ TEST_CASE("rotate() of coefficients near the double limit is finite and exact, o
     CHECK_THAT(e.what(), Catch::Matchers::Contains("exceeds the double range"));
   }
 }
+
+}  // namespace t_unit_sh_rotation_test

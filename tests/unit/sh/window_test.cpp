@@ -16,6 +16,8 @@
 #include "sh/window.h"
 #include "support/sphere.h"
 
+namespace t_unit_sh_window_test {
+
 using shbake::Exec;
 using shbake::Vec3;
 using shbake::sh::ShCoeffs;
@@ -171,3 +173,5 @@ TEST_CASE("the nonnegative window makes E >= 0 and is as small as the search res
   // Above the searchable degree the search refuses.
   CHECK_THROWS_AS(shbake::sh::nonnegative_window(ShCoeffs(shbake::sh::kMaxMinimumLmax + 1, 1), Exec{1}), shbake::Error);
 }
+
+}  // namespace t_unit_sh_window_test

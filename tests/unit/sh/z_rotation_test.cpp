@@ -7,6 +7,8 @@
 #include "sh/basis.h"
 #include "sh/z_rotation.h"
 
+namespace t_unit_sh_z_rotation_test {
+
 using shbake::Vec3;
 using namespace shbake::sh;
 
@@ -50,3 +52,5 @@ TEST_CASE("rotate_about_z turns the function about +z", "[sh][rotation]") {
     CHECK(std::fabs(ef - eg) <= 1e-14 * (1.0 + ef));
   }
 }
+
+}  // namespace t_unit_sh_z_rotation_test

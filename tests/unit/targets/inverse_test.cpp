@@ -21,6 +21,8 @@
 #include "targets/lights.h"
 #include "targets/targets.h"
 
+namespace t_unit_targets_inverse_test {
+
 using shbake::Vec3;
 using shbake::sh::ShCoeffs;
 using shbake::targets::Target;
@@ -179,3 +181,5 @@ TEST_CASE("srgb_decode inverts srgb_encode on [0, 1]", "[targets][verify]") {
   CHECK(shbake::targets::srgb_decode(0.04045) == Approx(0.0031308).epsilon(1e-4));
   CHECK(shbake::targets::srgb_decode(0.5) == Approx(0.21404114048223255).epsilon(1e-15));
 }
+
+}  // namespace t_unit_targets_inverse_test

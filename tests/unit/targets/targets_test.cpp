@@ -37,6 +37,8 @@
 #include "targets/frame.h"
 #include "targets/targets.h"
 
+namespace t_unit_targets_targets_test {
+
 using shbake::Vec3;
 using shbake::sh::ShCoeffs;
 using shbake::targets::Target;
@@ -663,3 +665,5 @@ TEST_CASE("change_frame of coefficients near the double limit stays finite and e
   CHECK(g(2, 0) == Approx(-1.2e308).epsilon(1e-13));
   CHECK(g(3, 0) == Approx(-1.5e308).epsilon(1e-13));
 }
+
+}  // namespace t_unit_targets_targets_test
