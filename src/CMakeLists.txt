@@ -181,6 +181,8 @@ add_library(shbake_bake STATIC
   bake/inspect_map.cpp
   bake/layout_choice.cpp
   bake/manifest_plan.cpp
+  bake/manifest_plan_environment.cpp
+  bake/manifest_plan_material.cpp
   bake/manifest_bake.cpp
   bake/brdf_texture.cpp
   bake/project_map.cpp

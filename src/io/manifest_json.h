@@ -66,7 +66,7 @@ struct ManifestBrdfTexture {
   std::optional<std::string> form;        ///< paraboloid | isotropic
   std::optional<int> resolution;
   std::optional<std::string> pixel_type;  ///< float | half
-  /// exr | ktx2, each at most once (bake/manifest_plan.cpp: with both, the EXR is the
+  /// exr | ktx2, each at most once (bake/manifest_plan_material.cpp: with both, the EXR is the
   /// sidecar's texture_file and the KTX2 array its ktx2_file)
   std::optional<std::vector<std::string>> containers;
 };

@@ -36,19 +36,13 @@ constexpr int kMaxFunctionLines = 80;
 
 // Files of src/ (relative paths) still over kMaxFileLines.
 const std::map<std::string, std::string>& file_exceptions() {
-  static const std::map<std::string, std::string> table{
-      // Being split (with make_plan below) in the manifest work of issue 21.
-      {"bake/manifest_plan.cpp", "being split into the planning steps of a manifest"},
-  };
+  static const std::map<std::string, std::string> table{};
   return table;
 }
 
 // Functions still over kMaxFunctionLines, as "FILE:NAME".
 const std::map<std::string, std::string>& function_exceptions() {
-  static const std::map<std::string, std::string> table{
-      // Being cut into steps, with its file, in the manifest work of issue 21.
-      {"bake/manifest_plan.cpp:make_plan", "being cut into the planning steps of a manifest"},
-  };
+  static const std::map<std::string, std::string> table{};
   return table;
 }
 
