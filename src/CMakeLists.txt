@@ -99,6 +99,7 @@ shbake_math_part(brdf
   brdf/degree.cpp
   brdf/lobe_quadrature.cpp
   brdf/material.cpp
+  brdf/model_table.cpp
   brdf/merl.cpp
   brdf/models.cpp
   brdf/sh_texture.cpp

@@ -54,6 +54,7 @@ set(SHBAKE_TEST_SOURCES
   unit/brdf/lobe_quadrature_test.cpp
   unit/brdf/merl_test.cpp
   unit/brdf/models_test.cpp
+  unit/brdf/model_table_test.cpp
   unit/brdf/sh_texture_test.cpp
   unit/brdf/shading_test.cpp
   unit/brdf/glossy_shading_test.cpp

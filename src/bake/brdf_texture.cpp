@@ -34,11 +34,7 @@ brdf::Material make_material(const MaterialSpec& s) {
       return brdf::Material(brdf::BlinnPhongParams{s.exponent, s.albedo});
     case brdf::ModelKind::ggx: {
       const double alpha = s.roughness ? brdf::ggx_alpha_from_roughness(*s.roughness) : s.alpha;
-      if (s.roughness) {
-        require(*s.roughness > 0.0 && *s.roughness <= 1.0,
-                "ggx: roughness " + std::to_string(*s.roughness) +
-                    " is out of range (expected (0, 1])");
-      }
+      if (s.roughness) brdf::check_range(brdf::ModelKind::ggx, brdf::Parameter::roughness, *s.roughness);
       return brdf::Material(brdf::GgxParams{alpha, s.f0});
     }
     case brdf::ModelKind::oren_nayar:

@@ -8,17 +8,13 @@
 #include <filesystem>
 
 #include "bake/manifest_plan_steps.h"
+#include "brdf/model_table.h"
 #include "core/constants.h"
 
 namespace shbake::bake::plan_steps {
 namespace {
 
 namespace fs = std::filesystem;
-
-const std::vector<std::pair<std::string, brdf::ModelKind>> kModels{
-    {"lambert", brdf::ModelKind::lambert},       {"phong", brdf::ModelKind::phong},
-    {"blinn-phong", brdf::ModelKind::blinn_phong}, {"ggx", brdf::ModelKind::ggx},
-    {"oren-nayar", brdf::ModelKind::oren_nayar}, {"measured", brdf::ModelKind::measured}};
 
 // brdf_texture.containers: "exr" and/or "ktx2", each once, "exr" when absent. The texture
 // job.output names comes first; with both, that is the EXR and the KTX2 array is the extra
@@ -38,45 +34,33 @@ std::vector<std::string> texture_containers(const Problems& p, const io::Manifes
   return c;
 }
 
-// Checks which parameters apply to the model and builds the spec, as `shbake brdf` does.
+// The parameters `m` gives, in Parameter order.
+std::vector<brdf::Parameter> given_parameters(const io::ManifestMaterial& m) {
+  using brdf::Parameter;
+  const std::pair<Parameter, bool> fields[] = {
+      {Parameter::albedo, m.albedo.has_value()}, {Parameter::exponent, m.exponent.has_value()},
+      {Parameter::alpha, m.alpha.has_value()},   {Parameter::roughness, m.roughness.has_value()},
+      {Parameter::f0, m.f0.has_value()},         {Parameter::sigma, m.sigma.has_value()},
+      {Parameter::merl, m.merl.has_value()},     {Parameter::merl_lookup, m.merl_lookup.has_value()},
+  };
+  std::vector<Parameter> out;
+  for (const auto& [p, given] : fields) {
+    if (given) out.push_back(p);
+  }
+  return out;
+}
+
+// Checks which parameters apply to the model (brdf/model_table.h: the table `shbake brdf`
+// checks its options with; a manifest key is the parameter's name) and builds the spec.
 MaterialSpec material_spec(const Problems& p, const std::string& at, const io::ManifestMaterial& m,
                            const fs::path& base) {
-  using brdf::ModelKind;
+  std::vector<std::pair<std::string, brdf::ModelKind>> model_words;
+  for (const brdf::ModelInfo& info : brdf::models()) model_words.emplace_back(std::string(info.name), info.kind);
   MaterialSpec s;
-  s.model = pick(p, at + ".model", m.model, kModels);
-  struct Param {
-    const char* name;
-    bool given;
-    std::vector<ModelKind> models;
-  };
-  const std::vector<Param> params{
-      {"albedo", m.albedo.has_value(), {ModelKind::lambert, ModelKind::phong, ModelKind::blinn_phong, ModelKind::oren_nayar}},
-      {"exponent", m.exponent.has_value(), {ModelKind::phong, ModelKind::blinn_phong}},
-      {"alpha", m.alpha.has_value(), {ModelKind::ggx}},
-      {"roughness", m.roughness.has_value(), {ModelKind::ggx}},
-      {"f0", m.f0.has_value(), {ModelKind::ggx}},
-      {"sigma", m.sigma.has_value(), {ModelKind::oren_nayar}},
-      {"merl", m.merl.has_value(), {ModelKind::measured}},
-      {"merl_lookup", m.merl_lookup.has_value(), {ModelKind::measured}},
-  };
-  for (const Param& q : params) {
-    if (q.given && std::find(q.models.begin(), q.models.end(), s.model) == q.models.end()) {
-      p.fail(at + "." + q.name, "does not apply to model " + m.model);
-    }
-  }
-  const auto need = [&](bool given, const char* what) {
-    if (!given) p.fail(at, "model " + m.model + " needs " + what);
-  };
-  switch (s.model) {
-    case ModelKind::phong:
-    case ModelKind::blinn_phong: need(m.exponent.has_value(), "exponent"); break;
-    case ModelKind::ggx:
-      need(m.alpha.has_value() != m.roughness.has_value(),
-           "exactly one of alpha (GGX alpha) and roughness (alpha = roughness^2)");
-      break;
-    case ModelKind::oren_nayar: need(m.sigma.has_value(), "sigma"); break;
-    case ModelKind::measured: need(m.merl.has_value(), "merl (a MERL binary file)"); break;
-    case ModelKind::lambert: break;
+  s.model = pick(p, at + ".model", m.model, model_words);
+  if (const auto problem = brdf::parameter_problem(s.model, given_parameters(m))) {
+    if (problem->parameter) p.fail(at + "." + problem->subject, problem->detail);
+    p.fail(at, problem->detail);
   }
   if (m.albedo) s.albedo = *m.albedo;
   if (m.exponent) s.exponent = *m.exponent;

@@ -2,7 +2,6 @@
 #include "brdf/material.h"
 
 #include <cmath>
-#include <sstream>
 
 #include "core/constants.h"
 #include "core/error.h"
@@ -17,49 +16,28 @@ struct Overload : F... {
 template <class... F>
 Overload(F...) -> Overload<F...>;
 
-void require_range(const char* model, const char* what, double v, double lo, double hi) {
-  if (!(v >= lo && v <= hi)) {
-    std::ostringstream msg;
-    msg << model << ": " << what << " " << v << " is out of range (expected " << lo << " to "
-        << hi << ")";
-    throw Error(ErrorKind::invalid_argument, msg.str());
-  }
-}
-
 constexpr double kHalfPi = 0.5 * kPi;
 
 }  // namespace
 
-std::string_view model_name(ModelKind kind) noexcept {
-  switch (kind) {
-    case ModelKind::lambert: return "lambert";
-    case ModelKind::phong: return "phong";
-    case ModelKind::blinn_phong: return "blinn-phong";
-    case ModelKind::ggx: return "ggx";
-    case ModelKind::oren_nayar: return "oren-nayar";
-    case ModelKind::measured: return "measured";
-  }
-  return "unknown";
-}
-
 Material::Material(Params params) : params_(std::move(params)) {
   std::visit(Overload{
-                 [](const LambertParams& p) { require_range("lambert", "albedo", p.albedo, 0, 1); },
+                 [](const LambertParams& p) { check_range(ModelKind::lambert, Parameter::albedo, p.albedo); },
                  [](const PhongParams& p) {
-                   require_range("phong", "albedo", p.albedo, 0, 1);
-                   require_range("phong", "exponent", p.exponent, 0, 1e6);
+                   check_range(ModelKind::phong, Parameter::albedo, p.albedo);
+                   check_range(ModelKind::phong, Parameter::exponent, p.exponent);
                  },
                  [](const BlinnPhongParams& p) {
-                   require_range("blinn-phong", "albedo", p.albedo, 0, 1);
-                   require_range("blinn-phong", "exponent", p.exponent, 0, 1e6);
+                   check_range(ModelKind::blinn_phong, Parameter::albedo, p.albedo);
+                   check_range(ModelKind::blinn_phong, Parameter::exponent, p.exponent);
                  },
                  [](const GgxParams& p) {
-                   require_range("ggx", "alpha", p.alpha, 1e-3, 1);
-                   require_range("ggx", "f0", p.f0, 0, 1);
+                   check_range(ModelKind::ggx, Parameter::alpha, p.alpha);
+                   check_range(ModelKind::ggx, Parameter::f0, p.f0);
                  },
                  [](const OrenNayarParams& p) {
-                   require_range("oren-nayar", "albedo", p.albedo, 0, 1);
-                   require_range("oren-nayar", "sigma", p.sigma, 0, 1.5);
+                   check_range(ModelKind::oren_nayar, Parameter::albedo, p.albedo);
+                   check_range(ModelKind::oren_nayar, Parameter::sigma, p.sigma);
                  },
                  [](const MeasuredParams& p) {
                    if (!p.table || p.table->rgb.size() != 3 * p.table->channel_size() ||

@@ -13,15 +13,11 @@
 #include <vector>
 
 #include "brdf/merl.h"
+#include "brdf/model_table.h"
 #include "brdf/models.h"
 #include "core/vec3.h"
 
 namespace shbake::brdf {
-
-enum class ModelKind { lambert, phong, blinn_phong, ggx, oren_nayar, measured };
-
-/// "lambert", "phong", "blinn-phong", "ggx", "oren-nayar", "measured".
-std::string_view model_name(ModelKind kind) noexcept;
 
 struct MeasuredParams {
   std::shared_ptr<const MerlTable> table;
@@ -55,9 +51,9 @@ class Material {
   using Params = std::variant<LambertParams, PhongParams, BlinnPhongParams, GgxParams,
                               OrenNayarParams, MeasuredParams>;
 
-  /// Throws Error(invalid_argument) naming the parameter when a value is out of range
-  /// (albedo and F0 in [0, 1], exponent in [0, 1e6], alpha in [1e-3, 1], sigma in
-  /// [0, 1.5] rad) or a measured table is missing.
+  /// Throws Error(invalid_argument) naming the parameter when a value is out of its range
+  /// (brdf/model_table.h: albedo and F0 in [0, 1], exponent in [0, 1e6], alpha in
+  /// [1e-3, 1], sigma in [0, 1.5] rad) or a measured table is missing.
   explicit Material(Params params);
 
   ModelKind kind() const noexcept;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "bake/brdf_texture.h"
+#include "brdf/model_table.h"
 #include "cli/choice.h"
 #include "cli/command.h"
 #include "cli/map_options.h"
@@ -28,58 +29,21 @@ struct BrdfArgs {
   int lmax = -1;  // -1: choose from --max-error
 };
 
-// Which model each material option belongs to; others are refused.
-struct ModelOption {
-  const char* name;
-  std::vector<brdf::ModelKind> models;
-};
-
-std::string model_list(const std::vector<brdf::ModelKind>& models) {
-  std::string s;
-  for (const auto m : models) s += (s.empty() ? "" : ", ") + std::string(brdf::model_name(m));
-  return s;
+// A parameter's option: "--" and its name, '_' as '-' ("--merl-lookup").
+std::string parameter_flag(brdf::Parameter p) {
+  std::string flag = "--" + std::string(brdf::parameter_info(p).name);
+  std::replace(flag.begin(), flag.end(), '_', '-');
+  return flag;
 }
 
+// The material options given must be those of the model (brdf/model_table.h).
 void check_material_options(const CLI::App& app, const BrdfArgs& args) {
-  using brdf::ModelKind;
-  const ModelKind m = args.material.model;
-  const std::vector<ModelOption> options{
-      {"--albedo", {ModelKind::lambert, ModelKind::phong, ModelKind::blinn_phong, ModelKind::oren_nayar}},
-      {"--exponent", {ModelKind::phong, ModelKind::blinn_phong}},
-      {"--alpha", {ModelKind::ggx}},
-      {"--roughness", {ModelKind::ggx}},
-      {"--f0", {ModelKind::ggx}},
-      {"--sigma", {ModelKind::oren_nayar}},
-      {"--merl", {ModelKind::measured}},
-      {"--merl-lookup", {ModelKind::measured}},
-  };
-  for (const auto& o : options) {
-    if (app.count(o.name) == 0) continue;
-    if (std::find(o.models.begin(), o.models.end(), m) == o.models.end()) {
-      throw Error(ErrorKind::invalid_argument, std::string(o.name) + " does not apply to --model " +
-                                                   std::string(brdf::model_name(m)) +
-                                                   " (it is for " + model_list(o.models) + ")");
-    }
+  std::vector<brdf::Parameter> given;
+  for (const brdf::ParameterInfo& p : brdf::parameters()) {
+    if (app.count(parameter_flag(p.parameter)) > 0) given.push_back(p.parameter);
   }
-  auto need = [&](const char* opt) {
-    if (app.count(opt) == 0) {
-      throw Error(ErrorKind::invalid_argument, "--model " + std::string(brdf::model_name(m)) +
-                                                   " needs " + opt);
-    }
-  };
-  switch (m) {
-    case ModelKind::phong:
-    case ModelKind::blinn_phong: need("--exponent"); break;
-    case ModelKind::ggx:
-      if (app.count("--alpha") + app.count("--roughness") != 1) {
-        throw Error(ErrorKind::invalid_argument,
-                    "--model ggx needs exactly one of --alpha (GGX alpha) and --roughness "
-                    "(perceptual roughness, alpha = roughness^2)");
-      }
-      break;
-    case ModelKind::oren_nayar: need("--sigma"); break;
-    case ModelKind::measured: need("--merl"); break;
-    case ModelKind::lambert: break;
+  if (const auto problem = brdf::parameter_problem(args.material.model, given, {parameter_flag, "--model"})) {
+    throw Error(ErrorKind::invalid_argument, problem->text());
   }
   if (app.count("--lmax") > 0 && (app.count("--max-error") > 0 || app.count("--max-lmax") > 0 ||
                                   app.count("--max-error-angle") > 0)) {
@@ -247,14 +211,9 @@ Command setup_brdf(CLI::App& parent) {
   auto args = std::make_shared<BrdfArgs>();
   CLI::App* app = parent.add_subcommand(
       "brdf", "Bake a BRDF into a paraboloid-mapped SH coefficient texture (EXR or KTX2 + JSON sidecar)");
-  add_choice(*app, "--model", args->material.model,
-             {{"lambert", brdf::ModelKind::lambert},
-              {"phong", brdf::ModelKind::phong},
-              {"blinn-phong", brdf::ModelKind::blinn_phong},
-              {"ggx", brdf::ModelKind::ggx},
-              {"oren-nayar", brdf::ModelKind::oren_nayar},
-              {"measured", brdf::ModelKind::measured}},
-             "BRDF model")
+  std::vector<std::pair<std::string, brdf::ModelKind>> model_words;
+  for (const brdf::ModelInfo& m : brdf::models()) model_words.emplace_back(std::string(m.name), m.kind);
+  add_choice(*app, "--model", args->material.model, model_words, "BRDF model")
       ->required()
       ->default_str("");
   add_file_options(*app, args->job);

@@ -461,3 +461,72 @@ TEST_CASE("brdf refuses bad input with documented exit codes and no output", "[c
   ::chmod(locked.c_str(), 0700);
   for (const auto& e : dir.entries()) CHECK(e.find(".tmp-") == std::string::npos);
 }
+
+// One table (brdf/model_table.h) decides which parameters a model takes and needs, for
+// `shbake brdf` and for a manifest's materials alike: each refuses the same sets, the
+// command line naming its options (exit status 1, usage) and the manifest its keys (3,
+// invalid input, at the field). The expected texts are the documented rules written out.
+TEST_CASE("brdf and a manifest refuse the same material parameter sets, each in its own words",
+          "[cli][brdf][manifest][errors]") {
+  t::TempDir dir;
+  struct Case {
+    std::string model;
+    std::vector<std::pair<std::string, nlohmann::json>> params;  // manifest key, value
+    std::string cli;       // the message of `shbake brdf`
+    std::string manifest;  // the message of `shbake bake`, after "reading the manifest: "
+  };
+  const std::string ggx_pair = "exactly one of alpha (GGX alpha) and roughness (perceptual roughness, alpha = roughness^2)";
+  const std::string ggx_flags =
+      "exactly one of --alpha (GGX alpha) and --roughness (perceptual roughness, alpha = roughness^2)";
+  const std::vector<Case> cases{
+      {"phong", {{"exponent", 8}, {"alpha", 0.2}},
+       "--alpha does not apply to --model phong (it is for ggx)",
+       "materials[0].alpha: does not apply to model phong (it is for ggx)"},
+      {"lambert", {{"f0", 0.5}}, "--f0 does not apply to --model lambert (it is for ggx)",
+       "materials[0].f0: does not apply to model lambert (it is for ggx)"},
+      {"blinn-phong", {{"exponent", 8}, {"merl_lookup", "linear"}},
+       "--merl-lookup does not apply to --model blinn-phong (it is for measured)",
+       "materials[0].merl_lookup: does not apply to model blinn-phong (it is for measured)"},
+      {"ggx", {{"alpha", 0.2}, {"roughness", 0.5}}, "--model ggx needs " + ggx_flags,
+       "materials[0]: model ggx needs " + ggx_pair},
+      {"ggx", {{"f0", 0.1}}, "--model ggx needs " + ggx_flags, "materials[0]: model ggx needs " + ggx_pair},
+      {"oren-nayar", {{"albedo", 0.5}}, "--model oren-nayar needs --sigma (facet slope standard deviation in radians)",
+       "materials[0]: model oren-nayar needs sigma (facet slope standard deviation in radians)"},
+      {"blinn-phong", {}, "--model blinn-phong needs --exponent (specular exponent n)",
+       "materials[0]: model blinn-phong needs exponent (specular exponent n)"},
+      {"measured", {{"merl_lookup", "reference"}}, "--model measured needs --merl (a MERL binary BRDF file)",
+       "materials[0]: model measured needs merl (a MERL binary BRDF file)"},
+  };
+  t::write_image(dir.file("sky.exr"), 8, 4, t::render_latlong(8, 4, [](shbake::Vec3) { return t::Rgb{1, 1, 1}; }));
+  for (const Case& c : cases) {
+    INFO(c.model << ": " << c.cli);
+    std::vector<std::string> args{"brdf", "--model", c.model, "--lmax", "2", "--resolution", "2", "-o", dir.file("m.exr")};
+    nlohmann::json material{{"name", "m"}, {"model", c.model}, {"lmax", 2}};
+    for (const auto& [key, value] : c.params) {
+      std::string flag = "--" + key;
+      std::replace(flag.begin(), flag.end(), '_', '-');
+      args.push_back(flag);
+      args.push_back(value.is_string() ? value.get<std::string>() : value.dump());
+      material[key] = value;
+    }
+    const t::RunResult cli = t::run_shbake(args);
+    CHECK(cli.exit_code == static_cast<int>(ExitCode::usage));
+    CHECK_THAT(cli.err, Catch::Contains("error: " + c.cli + "\n"));
+    const nlohmann::json manifest{{"format", "shbake.manifest"}, {"schema_version", 1}, {"output", "out"},
+                                  {"materials", nlohmann::json::array({material})},
+                                  {"environments", nlohmann::json::array({{{"name", "sky"}, {"path", "sky.exr"}}})}};
+    SHBAKE_CHECK_SCHEMA(manifest.dump(), "manifest.schema.json");
+    t::write_bytes(dir.file("scene.json"), manifest.dump(2));
+    const t::RunResult bake = t::run_shbake({"bake", dir.file("scene.json"), "--dry-run"});
+    CHECK(bake.exit_code == static_cast<int>(ExitCode::invalid_input));
+    CHECK_THAT(bake.err, Catch::Contains("scene.json: reading the manifest: " + c.manifest + "\n"));
+    CHECK_FALSE(fs::exists(dir.file("m.exr")));
+  }
+}
+
+TEST_CASE("brdf --roughness out of range names the parameter and the value as given", "[cli][brdf][errors]") {
+  t::TempDir dir;
+  const t::RunResult r = t::run_shbake({"brdf", "--model", "ggx", "--roughness", "1.5", "--lmax", "2", "-o", dir.file("m.exr")});
+  CHECK(r.exit_code == static_cast<int>(ExitCode::usage));
+  CHECK_THAT(r.err, Catch::Contains("error: ggx: roughness 1.5 is out of range (expected (0, 1])\n"));
+}
