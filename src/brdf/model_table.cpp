@@ -99,21 +99,27 @@ std::optional<ParameterProblem> parameter_problem(ModelKind model, std::span<con
   return std::nullopt;
 }
 
-void check_range(ModelKind model, Parameter p, double v) {
-  const ParameterInfo& info = parameter_info(p);
-  const ParameterRange& r = info.range.value();
+std::optional<std::string> range_problem(Parameter p, double v) {
+  const ParameterRange& r = parameter_info(p).range.value();
   const bool above_lo = r.lo_open ? v > r.lo : v >= r.lo;
   const bool below_hi = r.hi_open ? v < r.hi : v <= r.hi;
-  if (above_lo && below_hi) return;
+  if (above_lo && below_hi) return std::nullopt;
   std::ostringstream msg;
-  msg << model_name(model) << ": " << info.name << " " << v << " is out of range (expected ";
+  msg << v << " is out of range (expected ";
   if (r.lo_open || r.hi_open) {
     msg << (r.lo_open ? "(" : "[") << r.lo << ", " << r.hi << (r.hi_open ? ")" : "]");
   } else {
     msg << r.lo << " to " << r.hi;
   }
   msg << ")";
-  throw Error(ErrorKind::invalid_argument, msg.str());
+  return msg.str();
+}
+
+void check_range(ModelKind model, Parameter p, double v) {
+  if (const auto problem = range_problem(p, v)) {
+    throw Error(ErrorKind::invalid_argument,
+                std::string(model_name(model)) + ": " + std::string(parameter_info(p).name) + " " + *problem);
+  }
 }
 
 }  // namespace shbake::brdf

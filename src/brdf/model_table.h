@@ -80,8 +80,11 @@ struct ParameterProblem {
 std::optional<ParameterProblem> parameter_problem(ModelKind model, std::span<const Parameter> given,
                                                   const ParameterSpelling& spelling = {});
 
-/// Throws Error(invalid_argument, "MODEL: NAME V is out of range (expected RANGE)") when
-/// the number `v` of parameter `p` (which has a range) is outside it.
+/// "V is out of range (expected RANGE)" when the number `v` of parameter `p` (which has a
+/// range) is outside it, else nullopt. RANGE reads "0.001 to 1" or "(0, 1]".
+std::optional<std::string> range_problem(Parameter p, double v);
+
+/// Throws Error(invalid_argument, "MODEL: NAME " + range_problem) when there is one.
 void check_range(ModelKind model, Parameter p, double v);
 
 }  // namespace shbake::brdf

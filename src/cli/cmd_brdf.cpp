@@ -36,7 +36,24 @@ std::string parameter_flag(brdf::Parameter p) {
   return flag;
 }
 
-// The material options given must be those of the model (brdf/model_table.h).
+// The number a parameter's option sets (numeric parameters only).
+double parameter_value(const bake::MaterialSpec& m, brdf::Parameter p) {
+  using brdf::Parameter;
+  switch (p) {
+    case Parameter::albedo: return m.albedo;
+    case Parameter::exponent: return m.exponent;
+    case Parameter::alpha: return m.alpha;
+    case Parameter::roughness: return m.roughness.value_or(1.0);
+    case Parameter::f0: return m.f0;
+    case Parameter::sigma: return m.sigma;
+    case Parameter::merl:
+    case Parameter::merl_lookup: break;
+  }
+  throw Error(ErrorKind::internal, "parameter_value: not a number");
+}
+
+// The material options given must be those of the model, within their ranges
+// (brdf/model_table.h); the messages name the options.
 void check_material_options(const CLI::App& app, const BrdfArgs& args) {
   std::vector<brdf::Parameter> given;
   for (const brdf::ParameterInfo& p : brdf::parameters()) {
@@ -44,6 +61,12 @@ void check_material_options(const CLI::App& app, const BrdfArgs& args) {
   }
   if (const auto problem = brdf::parameter_problem(args.material.model, given, {parameter_flag, "--model"})) {
     throw Error(ErrorKind::invalid_argument, problem->text());
+  }
+  for (const brdf::Parameter p : given) {
+    if (!brdf::parameter_info(p).range) continue;
+    if (const auto problem = brdf::range_problem(p, parameter_value(args.material, p))) {
+      throw Error(ErrorKind::invalid_argument, parameter_flag(p) + " " + *problem);
+    }
   }
   if (app.count("--lmax") > 0 && (app.count("--max-error") > 0 || app.count("--max-lmax") > 0 ||
                                   app.count("--max-error-angle") > 0)) {

@@ -465,7 +465,8 @@ TEST_CASE("brdf refuses bad input with documented exit codes and no output", "[c
 // One table (brdf/model_table.h) decides which parameters a model takes and needs, for
 // `shbake brdf` and for a manifest's materials alike: each refuses the same sets, the
 // command line naming its options (exit status 1, usage) and the manifest its keys (3,
-// invalid input, at the field). The expected texts are the documented rules written out.
+// invalid input, at the field). The expected texts are the documented rules written out;
+// the ranges are those of man/shbake-brdf.1 and formats/manifest.schema.json.
 TEST_CASE("brdf and a manifest refuse the same material parameter sets, each in its own words",
           "[cli][brdf][manifest][errors]") {
   t::TempDir dir;
@@ -474,6 +475,7 @@ TEST_CASE("brdf and a manifest refuse the same material parameter sets, each in 
     std::vector<std::pair<std::string, nlohmann::json>> params;  // manifest key, value
     std::string cli;       // the message of `shbake brdf`
     std::string manifest;  // the message of `shbake bake`, after "reading the manifest: "
+    bool in_schema = true;  // false: a number the manifest schema refuses too
   };
   const std::string ggx_pair = "exactly one of alpha (GGX alpha) and roughness (perceptual roughness, alpha = roughness^2)";
   const std::string ggx_flags =
@@ -496,6 +498,12 @@ TEST_CASE("brdf and a manifest refuse the same material parameter sets, each in 
        "materials[0]: model blinn-phong needs exponent (specular exponent n)"},
       {"measured", {{"merl_lookup", "reference"}}, "--model measured needs --merl (a MERL binary BRDF file)",
        "materials[0]: model measured needs merl (a MERL binary BRDF file)"},
+      {"ggx", {{"alpha", 2}}, "--alpha 2 is out of range (expected 0.001 to 1)",
+       "materials[0].alpha: 2 is out of range (expected 0.001 to 1)", false},
+      {"ggx", {{"roughness", 0}}, "--roughness 0 is out of range (expected (0, 1])",
+       "materials[0].roughness: 0 is out of range (expected (0, 1])", false},
+      {"oren-nayar", {{"sigma", 1.6}}, "--sigma 1.6 is out of range (expected 0 to 1.5)",
+       "materials[0].sigma: 1.6 is out of range (expected 0 to 1.5)", false},
   };
   t::write_image(dir.file("sky.exr"), 8, 4, t::render_latlong(8, 4, [](shbake::Vec3) { return t::Rgb{1, 1, 1}; }));
   for (const Case& c : cases) {
@@ -515,7 +523,7 @@ TEST_CASE("brdf and a manifest refuse the same material parameter sets, each in 
     const nlohmann::json manifest{{"format", "shbake.manifest"}, {"schema_version", 1}, {"output", "out"},
                                   {"materials", nlohmann::json::array({material})},
                                   {"environments", nlohmann::json::array({{{"name", "sky"}, {"path", "sky.exr"}}})}};
-    SHBAKE_CHECK_SCHEMA(manifest.dump(), "manifest.schema.json");
+    if (c.in_schema) SHBAKE_CHECK_SCHEMA(manifest.dump(), "manifest.schema.json");
     t::write_bytes(dir.file("scene.json"), manifest.dump(2));
     const t::RunResult bake = t::run_shbake({"bake", dir.file("scene.json"), "--dry-run"});
     CHECK(bake.exit_code == static_cast<int>(ExitCode::invalid_input));
@@ -524,9 +532,9 @@ TEST_CASE("brdf and a manifest refuse the same material parameter sets, each in 
   }
 }
 
-TEST_CASE("brdf --roughness out of range names the parameter and the value as given", "[cli][brdf][errors]") {
+TEST_CASE("brdf names the option of a parameter out of range, and its value as given", "[cli][brdf][errors]") {
   t::TempDir dir;
   const t::RunResult r = t::run_shbake({"brdf", "--model", "ggx", "--roughness", "1.5", "--lmax", "2", "-o", dir.file("m.exr")});
   CHECK(r.exit_code == static_cast<int>(ExitCode::usage));
-  CHECK_THAT(r.err, Catch::Contains("error: ggx: roughness 1.5 is out of range (expected (0, 1])\n"));
+  CHECK_THAT(r.err, Catch::Contains("error: --roughness 1.5 is out of range (expected (0, 1])\n"));
 }
