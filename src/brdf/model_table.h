@@ -2,8 +2,8 @@
 // The BRDF models and their parameters, in one table that every layer reads: the model
 // names (`shbake brdf --model`, a manifest material's `model`), which parameters each model
 // takes and needs, and each number's range. The library's messages name parameters by
-// their names here ("roughness"); a caller that spells them otherwise (the command line's
-// "--roughness") passes a ParameterSpelling.
+// their names here ("roughness"); a caller that spells them otherwise (a command line's
+// option names) passes a ParameterSpelling.
 #pragma once
 
 #include <functional>
