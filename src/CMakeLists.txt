@@ -99,6 +99,7 @@ shbake_math_part(brdf
   brdf/degree.cpp
   brdf/lobe_quadrature.cpp
   brdf/material.cpp
+  brdf/model_table.cpp
   brdf/merl.cpp
   brdf/models.cpp
   brdf/sh_texture.cpp
@@ -181,6 +182,8 @@ add_library(shbake_bake STATIC
   bake/inspect_map.cpp
   bake/layout_choice.cpp
   bake/manifest_plan.cpp
+  bake/manifest_plan_environment.cpp
+  bake/manifest_plan_material.cpp
   bake/manifest_bake.cpp
   bake/brdf_texture.cpp
   bake/project_map.cpp
