@@ -2,9 +2,10 @@
 #include "brdf/model_table.h"
 
 #include <algorithm>
-#include <sstream>
+#include <cstdio>
 
 #include "core/error.h"
+#include "core/text.h"
 
 namespace shbake::brdf {
 namespace {
@@ -104,15 +105,9 @@ std::optional<std::string> range_problem(Parameter p, double v) {
   const bool above_lo = r.lo_open ? v > r.lo : v >= r.lo;
   const bool below_hi = r.hi_open ? v < r.hi : v <= r.hi;
   if (above_lo && below_hi) return std::nullopt;
-  std::ostringstream msg;
-  msg << v << " is out of range (expected ";
-  if (r.lo_open || r.hi_open) {
-    msg << (r.lo_open ? "(" : "[") << r.lo << ", " << r.hi << (r.hi_open ? ")" : "]");
-  } else {
-    msg << r.lo << " to " << r.hi;
-  }
-  msg << ")";
-  return msg.str();
+  char value[32];
+  std::snprintf(value, sizeof value, "%.15g", v);
+  return std::string(value) + " is out of range (expected " + range_text(r.lo, r.hi, r.lo_open, r.hi_open) + ")";
 }
 
 void check_range(ModelKind model, Parameter p, double v) {

@@ -5,6 +5,7 @@
 #include <limits>
 #include <set>
 
+#include "brdf/model_table.h"
 #include "core/error.h"
 #include "core/text.h"
 #include "io/json_input.h"
@@ -20,16 +21,16 @@ struct NumberRange {
   std::string text() const { return range_text(lo, hi, lo_open, hi_open); }
 };
 
-// The ranges formats/manifest.schema.json states.
-constexpr double kInf = std::numeric_limits<double>::infinity();
-const NumberRange kUnit{0.0, 1.0};
+// The ranges formats/manifest.schema.json states (the materials' numbers: material_range).
 const NumberRange kMaxError{0.0, 1.0, true, true};
 const NumberRange kMaxErrorAngle{0.0, 90.0, true, false};
-const NumberRange kExponent{0.0, kInf};
-const NumberRange kAlpha{0.001, 1.0};
-const NumberRange kRoughness{0.0, 1.0, true, false};
-const NumberRange kSigma{0.0, 1.5};
 const NumberRange kIrradianceBudget{0.0, 1e6, true, true};  // as --max-irradiance-error
+
+// A material number's range: the BRDF table's (brdf/model_table.h), as shbake brdf checks it.
+NumberRange material_range(brdf::Parameter p) {
+  const brdf::ParameterRange r = brdf::parameter_info(p).range.value();
+  return NumberRange{r.lo, r.hi, r.lo_open, r.hi_open};
+}
 
 // Reads the fields of one JSON object, remembering which keys were used so that unknown
 // ones (most often typos) are refused rather than ignored.
@@ -190,12 +191,12 @@ ManifestMaterial read_material(const InputJson& j, const std::string& where, con
   ManifestMaterial m;
   m.name = item_name(f);
   m.model = f.required_string("model");
-  m.albedo = f.number("albedo", kUnit);
-  m.exponent = f.number("exponent", kExponent);
-  m.alpha = f.number("alpha", kAlpha);
-  m.roughness = f.number("roughness", kRoughness);
-  m.f0 = f.number("f0", kUnit);
-  m.sigma = f.number("sigma", kSigma);
+  m.albedo = f.number("albedo", material_range(brdf::Parameter::albedo));
+  m.exponent = f.number("exponent", material_range(brdf::Parameter::exponent));
+  m.alpha = f.number("alpha", material_range(brdf::Parameter::alpha));
+  m.roughness = f.number("roughness", material_range(brdf::Parameter::roughness));
+  m.f0 = f.number("f0", material_range(brdf::Parameter::f0));
+  m.sigma = f.number("sigma", material_range(brdf::Parameter::sigma));
   m.merl = f.string("merl");
   if (m.merl) check_input_path(f, f.at("merl"), *m.merl, options.allow_outside);
   m.merl_lookup = f.string("merl_lookup");

@@ -98,7 +98,7 @@ TEST_CASE("check_range: the documented ranges, ends included or not, named by th
   CHECK(refused(ModelKind::ggx, Parameter::roughness, 0) == "ggx: roughness 0 is out of range (expected (0, 1])");
   CHECK(refused(ModelKind::ggx, Parameter::roughness, 1.5) == "ggx: roughness 1.5 is out of range (expected (0, 1])");
   CHECK(refused(ModelKind::phong, Parameter::exponent, 1e6).empty());
-  CHECK(refused(ModelKind::phong, Parameter::exponent, -1) == "phong: exponent -1 is out of range (expected 0 to 1e+06)");
+  CHECK(refused(ModelKind::phong, Parameter::exponent, -1) == "phong: exponent -1 is out of range (expected 0 to 1000000)");
   CHECK(refused(ModelKind::oren_nayar, Parameter::sigma, 1.5).empty());
   CHECK_FALSE(refused(ModelKind::oren_nayar, Parameter::sigma, 1.6).empty());
   CHECK_FALSE(refused(ModelKind::lambert, Parameter::albedo, std::nan("")).empty());
