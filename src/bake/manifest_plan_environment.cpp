@@ -70,18 +70,11 @@ EnvironmentInput environment_input(const Problems& p, const std::string& at, con
   in.layout = pick(p, at + ".layout", out.layout, layout_choices());
   check_faces(p, at, in, out.layout);
   out.cube = setting(s.cube_convention, d.cube_convention).value_or("openexr");
-  in.cube_convention = pick<envmap::CubeConvention>(
-      p, at + ".cube_convention", out.cube,
-      {{"openexr", envmap::CubeConvention::openexr}, {"gl", envmap::CubeConvention::gl}});
+  in.cube_convention = pick(p, at + ".cube_convention", out.cube, envmap::cube_conventions());
   out.nonfinite = setting(s.nonfinite, d.nonfinite).value_or("error");
-  in.texels.nonfinite = pick<envmap::NonFinitePolicy>(p, at + ".nonfinite", out.nonfinite,
-                                                      {{"error", envmap::NonFinitePolicy::error},
-                                                       {"zero", envmap::NonFinitePolicy::zero},
-                                                       {"clamp", envmap::NonFinitePolicy::clamp}});
+  in.texels.nonfinite = pick(p, at + ".nonfinite", out.nonfinite, envmap::nonfinite_policies());
   out.negative = setting(s.negative, d.negative).value_or("keep");
-  in.texels.negative = pick<envmap::NegativePolicy>(
-      p, at + ".negative", out.negative,
-      {{"keep", envmap::NegativePolicy::keep}, {"clamp", envmap::NegativePolicy::clamp}});
+  in.texels.negative = pick(p, at + ".negative", out.negative, envmap::negative_policies());
   if (const auto& mp = setting(s.max_pixels, d.max_pixels)) in.read.max_pixels = *mp;
   in.quality.quality = scene.quality;
   if (const auto& mr = setting(s.max_resolution, d.max_resolution)) in.quality.max_resolution = *mr;

@@ -41,7 +41,7 @@ void add_map_input_options(CLI::App& app, bake::MapInput& input) {
   add_choice(app, "--layout", input.layout, std::move(layouts),
              "Environment layout; auto uses the EXR envmap attribute, then the aspect ratio");
   add_choice(app, "--cube-convention", input.cube_convention,
-             {{"openexr", envmap::CubeConvention::openexr}, {"gl", envmap::CubeConvention::gl}},
+             envmap::cube_conventions(),
              "Face orientation of strip-h, strip-v and faces: OpenEXR's, or OpenGL/Direct3D's");
   app.add_option("--subimage", input.read.subimage, "Subimage (EXR part) to read")
       ->transform(integer_in(0, std::numeric_limits<int>::max()))
@@ -59,13 +59,9 @@ void add_map_input_options(CLI::App& app, bake::MapInput& input) {
               {"native", io::Decoder::native}},
              "auto: OpenEXR and Radiance HDR natively, others through OpenImageIO; oiio: "
              "every file through OpenImageIO; native: never OpenImageIO");
-  add_choice(app, "--nonfinite", input.texels.nonfinite,
-             {{"error", envmap::NonFinitePolicy::error},
-              {"zero", envmap::NonFinitePolicy::zero},
-              {"clamp", envmap::NonFinitePolicy::clamp}},
+  add_choice(app, "--nonfinite", input.texels.nonfinite, envmap::nonfinite_policies(),
              "NaN/Inf texels: refuse the map, replace by 0, or clamp to the float range");
-  add_choice(app, "--negative", input.texels.negative,
-             {{"keep", envmap::NegativePolicy::keep}, {"clamp", envmap::NegativePolicy::clamp}},
+  add_choice(app, "--negative", input.texels.negative, envmap::negative_policies(),
              "Negative texel values: keep (counted and reported) or clamp to 0");
   add_color_options(app, input.color);
 }

@@ -54,8 +54,14 @@ double triangle_solid_angle(Vec3 p, Vec3 q, Vec3 r, double triple) noexcept {
 
 }  // namespace
 
+const std::vector<std::pair<std::string, CubeConvention>>& cube_conventions() {
+  static const std::vector<std::pair<std::string, CubeConvention>> table{{"openexr", CubeConvention::openexr},
+                                                                          {"gl", CubeConvention::gl}};
+  return table;
+}
+
 std::string_view convention_name(CubeConvention c) noexcept {
-  return c == CubeConvention::openexr ? "openexr" : "gl";
+  return cube_conventions()[static_cast<std::size_t>(c)].first;
 }
 
 FaceFrame cube_face_frame(CubeFace face, CubeConvention convention) noexcept {

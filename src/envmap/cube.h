@@ -33,7 +33,9 @@
 #pragma once
 
 #include <array>
+#include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "envmap/layout.h"
@@ -45,6 +47,9 @@ namespace shbake::envmap {
 enum class CubeFace { pos_x, neg_x, pos_y, neg_y, pos_z, neg_z };
 
 enum class CubeConvention { openexr, gl };
+/// Every convention with its name, in declaration order (--cube-convention, a manifest's
+/// cube_convention, the records).
+const std::vector<std::pair<std::string, CubeConvention>>& cube_conventions();
 std::string_view convention_name(CubeConvention c) noexcept;
 
 enum class CubeArrangement { cross_h, cross_v, strip_h, strip_v, faces };

@@ -6,21 +6,24 @@
 
 namespace shbake::envmap {
 
+const std::vector<std::pair<std::string, NonFinitePolicy>>& nonfinite_policies() {
+  static const std::vector<std::pair<std::string, NonFinitePolicy>> table{
+      {"error", NonFinitePolicy::error}, {"zero", NonFinitePolicy::zero}, {"clamp", NonFinitePolicy::clamp}};
+  return table;
+}
+
+const std::vector<std::pair<std::string, NegativePolicy>>& negative_policies() {
+  static const std::vector<std::pair<std::string, NegativePolicy>> table{{"keep", NegativePolicy::keep},
+                                                                          {"clamp", NegativePolicy::clamp}};
+  return table;
+}
+
 std::string_view policy_name(NonFinitePolicy p) noexcept {
-  switch (p) {
-    case NonFinitePolicy::error: return "error";
-    case NonFinitePolicy::zero: return "zero";
-    case NonFinitePolicy::clamp: return "clamp";
-  }
-  return "error";
+  return nonfinite_policies()[static_cast<std::size_t>(p)].first;
 }
 
 std::string_view policy_name(NegativePolicy p) noexcept {
-  switch (p) {
-    case NegativePolicy::keep: return "keep";
-    case NegativePolicy::clamp: return "clamp";
-  }
-  return "keep";
+  return negative_policies()[static_cast<std::size_t>(p)].first;
 }
 
 namespace {

@@ -5,7 +5,10 @@
 
 #include <cstdint>
 #include <span>
+#include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 #include "core/rgb_layout.h"
 
@@ -26,6 +29,10 @@ struct TexelPolicy {
   NegativePolicy negative = NegativePolicy::keep;
 };
 
+/// Every policy with its name, in declaration order: the one word list of --nonfinite and
+/// --negative, a manifest's nonfinite and negative keys, and the records' fields.
+const std::vector<std::pair<std::string, NonFinitePolicy>>& nonfinite_policies();
+const std::vector<std::pair<std::string, NegativePolicy>>& negative_policies();
 std::string_view policy_name(NonFinitePolicy p) noexcept;
 std::string_view policy_name(NegativePolicy p) noexcept;
 
