@@ -123,6 +123,31 @@ template <int D, bool kPolar, bool kSlow>
   }
 }
 
+// A run of blocks from k on that are all live and of one kind (kPolar), the sums in acc:
+// the same steps as in degrees() in the same order, in a loop that calls nothing, so that
+// the 6 D sums stay in registers. Returns the first block after the run.
+template <int D, bool kPolar>
+[[gnu::noinline]] std::size_t fast_run(const RingChunk& c, Work& w, int m, std::size_t k, std::size_t blocks,
+                                       const double* alpha, const double* g0, const double* g1,
+                                       Sums* sums) noexcept {
+  const auto n = static_cast<std::size_t>(c.rings);
+  Sums acc[static_cast<std::size_t>(D)];
+  SHBAKE_UNROLL for (int i = 0; i < D; ++i) acc[i] = sums[i];
+  double* pa = w.pa.data();
+  double* pb = w.pb.data();
+  const double* zu = kPolar ? c.u : c.z;
+  for (; k < blocks; ++k) {
+    if (m >= c.live_until[k] || w.state[k] != kAllLive || (w.polar[k] != 0) != kPolar) break;
+    const std::size_t o = k * kRingLanes;
+    Pair v{load8(pb + o), load8(pa + o)};
+    block_steps<D, kPolar, false>(w, k, v, load8(zu + o), alpha, g0 + o, g1 + o, n, acc);
+    store8(pb + o, v.now);
+    store8(pa + o, v.before);
+  }
+  SHBAKE_UNROLL for (int i = 0; i < D; ++i) sums[i] = acc[i];
+  return k;
+}
+
 // Degrees l .. l+D-1 for every block (D = 1 or 4, registers permitting), the recurrence
 // values in pb (latest) and pa (the one before) on entry and exit; alpha holds the D
 // steps' factors, g0 the data of degree l's parity and g1 of the other, out 6 D sums.
@@ -137,14 +162,16 @@ template <int D>
   double* pb = w.pb.data();
   for (std::size_t k = 0; k < blocks; ++k) {
     if (m >= c.live_until[k]) continue;
+    const bool polar = w.polar[k] != 0, slow = w.state[k] != kAllLive;
+    if (!slow) {
+      k = (polar ? fast_run<D, true> : fast_run<D, false>)(c, w, m, k, blocks, alpha, g0, g1, acc) - 1;
+      continue;
+    }
     const std::size_t o = k * kRingLanes;
     Pair v{load8(pb + o), load8(pa + o)};
-    const bool polar = w.polar[k] != 0, slow = w.state[k] != kAllLive;
     const V8 zu = load8((polar ? c.u : c.z) + o);
-    if (polar && slow) block_steps<D, true, true>(w, k, v, zu, alpha, g0 + o, g1 + o, n, acc);
-    if (polar && !slow) block_steps<D, true, false>(w, k, v, zu, alpha, g0 + o, g1 + o, n, acc);
-    if (!polar && slow) block_steps<D, false, true>(w, k, v, zu, alpha, g0 + o, g1 + o, n, acc);
-    if (!polar && !slow) block_steps<D, false, false>(w, k, v, zu, alpha, g0 + o, g1 + o, n, acc);
+    if (polar) block_steps<D, true, true>(w, k, v, zu, alpha, g0 + o, g1 + o, n, acc);
+    if (!polar) block_steps<D, false, true>(w, k, v, zu, alpha, g0 + o, g1 + o, n, acc);
     store8(pb + o, v.now);
     store8(pa + o, v.before);
   }
