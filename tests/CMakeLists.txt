@@ -50,6 +50,7 @@ set(SHBAKE_TEST_SOURCES
   unit/sh/representation_test.cpp
   unit/sh/nonneg_fit_test.cpp
   unit/sh/z_rotation_test.cpp
+  unit/sh/coeffs_test.cpp
   unit/brdf/degree_test.cpp
   unit/brdf/lobe_quadrature_test.cpp
   unit/brdf/merl_test.cpp

@@ -280,31 +280,35 @@ sh::ShCoeffs LatLongTransform::result() const {
                                          std::to_string(s.height) + " rows were added");
   }
   // C_l,+-m = sqrt(2) {Re, Im} of e^{i m phi_0} A_lm (A conjugated where the bin was folded).
-  sh::ShCoeffs out(s.lmax, 3);
+  // Every value is written once, by the order blocks of the sums in parallel (reading
+  // each order's sums in sequence).
+  sh::ShCoeffs out(s.lmax, 3, sh::unwritten);
   const auto data = out.data();
   const std::int64_t w = s.width;
-  for (int m = 0; m <= s.lmax; ++m) {
-    const std::int64_t turn = (static_cast<std::int64_t>(m) * (w - 1)) % (2 * w);
-    const UnitRoot phase = unit_root(-turn, 2 * w);  // e^{+2 pi i turn / (2W)}
-    const bool conj = s.conj_of_m[static_cast<std::size_t>(m)] != 0;
-    const double* sums = s.sums.data() + s.tables.sums_offset(m);
-    const double* scale = s.tables.scale(m);  // the sums are of P̄_lm / d_lm
-    for (int l = m; l <= s.lmax; ++l) {
-      const auto pos = static_cast<std::size_t>(l * (l + 1) + m) * 3;
-      const auto neg = static_cast<std::size_t>(l * (l + 1) - m) * 3;
-      const double* a = sums + 6 * static_cast<std::size_t>(l - m);
-      const double d = scale[l - m];
-      for (std::size_t c = 0; c < 3; ++c) {
-        if (m == 0) {
-          data[pos + c] = d * a[c];
-          continue;
+  parallel_for(s.options.exec, s.split.size() - 1, [&](std::size_t block) {
+    for (int m = s.split[block]; m < s.split[block + 1]; ++m) {
+      const std::int64_t turn = (static_cast<std::int64_t>(m) * (w - 1)) % (2 * w);
+      const UnitRoot phase = unit_root(-turn, 2 * w);  // e^{+2 pi i turn / (2W)}
+      const bool conj = s.conj_of_m[static_cast<std::size_t>(m)] != 0;
+      const double* sums = s.sums.data() + s.tables.sums_offset(m);
+      const double* scale = s.tables.scale(m);  // the sums are of P̄_lm / d_lm
+      for (int l = m; l <= s.lmax; ++l) {
+        const auto pos = static_cast<std::size_t>(l * (l + 1) + m) * 3;
+        const auto neg = static_cast<std::size_t>(l * (l + 1) - m) * 3;
+        const double* a = sums + 6 * static_cast<std::size_t>(l - m);
+        const double d = scale[l - m];
+        for (std::size_t c = 0; c < 3; ++c) {
+          if (m == 0) {
+            data[pos + c] = d * a[c];
+            continue;
+          }
+          const double ar = d * a[c], ai = d * (conj ? -a[3 + c] : a[3 + c]);
+          data[pos + c] = kSqrt2 * (phase.re * ar - phase.im * ai);
+          data[neg + c] = kSqrt2 * (phase.re * ai + phase.im * ar);
         }
-        const double ar = d * a[c], ai = d * (conj ? -a[3 + c] : a[3 + c]);
-        data[pos + c] = kSqrt2 * (phase.re * ar - phase.im * ai);
-        data[neg + c] = kSqrt2 * (phase.re * ai + phase.im * ar);
       }
     }
-  }
+  });
   return out;
 }
 

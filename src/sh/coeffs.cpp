@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "sh/coeffs.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -28,7 +29,11 @@ void scale_by_power_of_two(std::span<double> values, int e) noexcept {
   for (double& v : values) v = std::ldexp(v, e);
 }
 
-ShCoeffs::ShCoeffs(int lmax, int channels) : lmax_(lmax), channels_(channels) {
+ShCoeffs::ShCoeffs(int lmax, int channels) : ShCoeffs(lmax, channels, unwritten) {
+  std::fill(values_.begin(), values_.end(), 0.0);
+}
+
+ShCoeffs::ShCoeffs(int lmax, int channels, Unwritten) : lmax_(lmax), channels_(channels) {
   if (lmax < 0 || lmax > kMaxLmax) {
     throw Error(ErrorKind::invalid_argument,
                 "lmax " + std::to_string(lmax) + " is out of range (expected 0.." +
@@ -38,8 +43,7 @@ ShCoeffs::ShCoeffs(int lmax, int channels) : lmax_(lmax), channels_(channels) {
     throw Error(ErrorKind::invalid_argument,
                 "channel count " + std::to_string(channels) + " must be at least 1");
   }
-  values_.assign(static_cast<std::size_t>(num_coeffs(lmax)) * static_cast<std::size_t>(channels),
-                 0.0);
+  values_.resize(static_cast<std::size_t>(num_coeffs(lmax)) * static_cast<std::size_t>(channels));
 }
 
 }  // namespace shbake::sh

@@ -13,8 +13,12 @@
 #pragma once
 
 #include <cstddef>
+#include <new>
 #include <span>
+#include <utility>
 #include <vector>
+
+#include "core/buffer.h"
 
 namespace shbake::sh {
 
@@ -34,6 +38,32 @@ int overflow_exponent(std::span<const double> values, double limit) noexcept;
 /// values *= 2^e, exactly (values that fall below 2^-1022 keep fewer bits).
 void scale_by_power_of_two(std::span<double> values, int e) noexcept;
 
+/// Storage of ShCoeffs: core/buffer.h's alignment and huge-page advice, and an element
+/// made without a value is left unwritten (ShCoeffs's `unwritten` constructor); every
+/// other construction writes its value.
+template <class T>
+struct CoeffAllocator : BufferAllocator<T> {
+  template <class U>
+  struct rebind {
+    using other = CoeffAllocator<U>;
+  };
+  CoeffAllocator() noexcept = default;
+  template <class U>
+  CoeffAllocator(const CoeffAllocator<U>&) noexcept {}
+  template <class U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+
+/// Tag of ShCoeffs's constructor that leaves the values unwritten.
+struct Unwritten {};
+inline constexpr Unwritten unwritten{};
+
 /// Coefficients of `channels` functions (e.g. R, G, B) up to degree lmax, stored
 /// index-major: value(i, c) is at data()[i * channels + c].
 class ShCoeffs {
@@ -41,6 +71,10 @@ class ShCoeffs {
   /// All-zero coefficients. Throws Error(invalid_argument) if lmax is outside
   /// [0, kMaxLmax] or channels < 1.
   ShCoeffs(int lmax, int channels);
+  /// The same size with the values left unwritten, for code that writes every one of them
+  /// (in parallel: a fresh page's first writer pays its fault, core/buffer.h) before any
+  /// is read.
+  ShCoeffs(int lmax, int channels, Unwritten);
 
   int lmax() const noexcept { return lmax_; }
   int channels() const noexcept { return channels_; }
@@ -61,7 +95,7 @@ class ShCoeffs {
   }
   int lmax_;
   int channels_;
-  std::vector<double> values_;
+  std::vector<double, CoeffAllocator<double>> values_;
 };
 
 }  // namespace shbake::sh
