@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: MIT
 // Validation of JSON text against the project's schemas in formats/, with a real JSON
-// Schema (draft-07) validator: valijson.
+// Schema (draft-07) validator: valijson. A "$ref" to a sibling file
+// ("common.schema.json#/definitions/NAME") is followed by reading that file from formats/.
+// valijson keys a local "#/definitions/NAME" by its pointer alone, whatever the file, so no
+// schema may define a name that common.schema.json defines (schema_records_test checks it).
 #pragma once
 
 #include <string>
