@@ -8,7 +8,8 @@
 #     (site-functions unless P is /usr)          where Debian's zsh looks for it
 #   share/fish/vendor_completions.d/shbake.fish
 #   share/shbake/formats/*.schema.json         the JSON schemas of every document shbake
-#                                              reads or writes
+#                                              reads or writes, and common.schema.json, the
+#                                              records they share
 #   share/doc/shbake/                          README.md, LICENSE, docs/ and formats/*.md
 # `cpack -G DEB` in the build folder packs the same files under /usr into
 # shbake_VERSION_ARCH.deb; its Depends come from dpkg-shlibdeps (package dpkg-dev).

@@ -4,8 +4,9 @@
 # --version; preview, which encodes PNGs, and project of one of those PNGs, both of which
 # need the OpenImageIO module: found through the installed run path, and the run fails
 # (exit 4) once the installed module is moved away, so it is not the build tree's; the
-# completion scripts are what the installed tool prints; every man page formats with
-# `man -l` when man is installed. Then, when cpack and dpkg-deb are there, the Debian
+# completion scripts are what the installed tool prints; the installed schemas validate the
+# tool's output with Python's jsonschema (their "$ref"s into common.schema.json resolved
+# within the installed folder); every man page formats with `man -l` when man is installed. Then, when cpack and dpkg-deb are there, the Debian
 # package: its files under /usr and a Depends naming OpenEXR, OpenColorIO and OpenImageIO.
 cmake_minimum_required(VERSION 3.25)
 
@@ -76,6 +77,32 @@ run(0 coeffs "${tool}" project "${png}" -o - --lmax 1)
 if(NOT coeffs MATCHES "\"coefficients\"")
   fail("project of a PNG printed no coefficients")
 endif()
+
+# A user validates with the installed schemas alone: Python's jsonschema, given the folder,
+# resolves each schema's "$ref" into common.schema.json by the "$id"s. The document is
+# valid, and refused once its layout is a word only common.schema.json could refuse.
+find_program(PYTHON3 python3)
+set(formats "${prefix}/share/shbake/formats")
+set(validate "${SOURCE_DIR}/tests/support/validate_with_jsonschema.py")
+if(PYTHON3)
+  execute_process(COMMAND "${PYTHON3}" -c "import jsonschema" RESULT_VARIABLE no_jsonschema OUTPUT_QUIET ERROR_QUIET)
+endif()
+if(NOT PYTHON3 OR no_jsonschema)
+  missing("python3 with jsonschema (Debian package python3-jsonschema)")
+else()
+  file(WRITE "${work}/coeffs.json" "${coeffs}")
+  run(0 ignored "${PYTHON3}" "${validate}" "${formats}" sh-coefficients.schema.json "${work}/coeffs.json")
+  string(REGEX REPLACE "\"layout\": *\"latlong\"" "\"layout\": \"hexagon\"" bad "${coeffs}")
+  if(bad STREQUAL coeffs)
+    fail("the coefficients of project name no latlong layout")
+  endif()
+  file(WRITE "${work}/bad.json" "${bad}")
+  run(1 refused "${PYTHON3}" "${validate}" "${formats}" sh-coefficients.schema.json "${work}/bad.json")
+  if(NOT refused MATCHES "/source/layout: 'hexagon'")
+    fail("jsonschema refused the layout hexagon without naming it: ${refused}")
+  endif()
+endif()
+
 file(RENAME "${prefix}/lib/shbake/libshbake-oiio.so" "${STAGE}/moved.so")
 run(4 ignored "${tool}" project "${png}" -o - --lmax 1)
 file(RENAME "${STAGE}/moved.so" "${prefix}/lib/shbake/libshbake-oiio.so")
@@ -126,7 +153,8 @@ foreach(lib libopenexr libopencolorio libopenimageio)
 endforeach()
 run(0 contents "${DPKG_DEB}" -c "${debs}")
 foreach(file usr/bin/shbake usr/lib/shbake/libshbake-oiio.so usr/share/man/man1/shbake.1
-             usr/share/zsh/vendor-completions/_shbake usr/share/shbake/formats/sh-coefficients.schema.json)
+             usr/share/zsh/vendor-completions/_shbake usr/share/shbake/formats/sh-coefficients.schema.json
+             usr/share/shbake/formats/common.schema.json)
   if(NOT contents MATCHES " \\./${file}\n")
     fail("the package holds no /${file}")
   endif()
