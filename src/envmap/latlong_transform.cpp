@@ -2,6 +2,7 @@
 #include "envmap/latlong_transform.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -205,15 +206,21 @@ void LatLongTransform::State::fourier(int y0, int y1, std::span<const float> rgb
     const int first = static_cast<int>(t) * batches / tasks;
     const int last = (static_cast<int>(t) + 1) * batches / tasks;
     for (int b = first; b < last; ++b) {
+      // The batch's sequences side by side, one 64-byte line of `in` per texel column
+      // (a lane past the last sequence reads zeros: stride 0 over one zero).
+      constexpr float kZero = 0.0f;
+      std::array<const float*, kFftBatch> src{};
+      std::array<std::size_t, kFftBatch> step{};
       for (int lane = 0; lane < kFftBatch; ++lane) {
         const int q = b * kFftBatch + lane;
         const auto ul = static_cast<std::size_t>(lane);
-        if (q >= sequences) {
-          for (std::size_t j = 0; j < w; ++j) in[j * kFftBatch + ul] = 0.0;
-          continue;
-        }
-        const float* row = rgb.data() + static_cast<std::size_t>(q / 3) * w * 3 + static_cast<std::size_t>(q % 3);
-        for (std::size_t j = 0; j < w; ++j) in[j * kFftBatch + ul] = static_cast<double>(row[3 * j]);
+        src[ul] = q < sequences ? rgb.data() + static_cast<std::size_t>(q / 3) * w * 3 + static_cast<std::size_t>(q % 3)
+                                : &kZero;
+        step[ul] = q < sequences ? 3 : 0;
+      }
+      for (std::size_t j = 0; j < w; ++j) {
+        double* column = in.data() + j * kFftBatch;
+        for (std::size_t lane = 0; lane < kFftBatch; ++lane) column[lane] = static_cast<double>(src[lane][step[lane] * j]);
       }
       fft.forward(in, task.re, task.im, task.fft);
       for (int lane = 0; lane < kFftBatch; ++lane) {
