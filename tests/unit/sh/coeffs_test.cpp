@@ -55,7 +55,7 @@ TEST_CASE("ShCoeffs's two constructors give the same size and a cache-line align
   }
 }
 
-TEST_CASE("ShCoeffs copies hold the same values; both constructors refuse a bad size", "[sh][coeffs]") {
+TEST_CASE("ShCoeffs copies hold the same values, and both constructors refuse a bad size", "[sh][coeffs]") {
   ShCoeffs a(3, 2, unwritten);
   for (std::size_t i = 0; i < a.data().size(); ++i) a.data()[i] = static_cast<double>(i) + 0.5;
   const ShCoeffs b = a;
