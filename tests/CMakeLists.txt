@@ -111,6 +111,7 @@ set(SHBAKE_TEST_SOURCES
   cli/bake_examples_test.cpp
   cli/brdf_cli_test.cpp
   cli/docs_test.cpp
+  cli/word_tables_test.cpp
   cli/doc_links_test.cpp
   cli/layers_test.cpp
   cli/test_namespaces_test.cpp

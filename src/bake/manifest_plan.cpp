@@ -42,14 +42,6 @@ namespace {
 namespace fs = std::filesystem;
 using namespace plan_steps;
 
-std::vector<std::pair<std::string, envmap::Quality>> quality_choices() {
-  std::vector<std::pair<std::string, envmap::Quality>> out;
-  for (const envmap::Quality q : {envmap::Quality::automatic, envmap::Quality::reference}) {
-    out.emplace_back(envmap::quality_name(q), q);
-  }
-  return out;
-}
-
 // Step 1: the plan's manifest, output folder and quality (the command line's default when
 // the manifest names none: envmap::kDefaultQuality), and what every environment shares.
 Plan begin_plan(const Problems& p, const io::ManifestDocument& doc, const PlanContext& context,
@@ -65,7 +57,7 @@ Plan begin_plan(const Problems& p, const io::ManifestDocument& doc, const PlanCo
     p.fail("quality", "'" + plan.quality + "' " + std::string(hint) +
                           "; use 'auto' or 'reference' (the same bake), or max_resolution N for a coarser grid");
   }
-  scene.quality = pick(p, "quality", plan.quality, quality_choices());
+  scene.quality = pick(p, "quality", plan.quality, envmap::qualities());
   if (doc.working_color_space) scene.color.working_space = *doc.working_color_space;
   if (doc.ocio_config) scene.color.config_file = join_path(scene.base, *doc.ocio_config);
   scene.color.config_env = context.ocio_env;
@@ -88,26 +80,22 @@ Plan begin_plan(const Problems& p, const io::ManifestDocument& doc, const PlanCo
 PlannedTable table_spec(const Problems& p, const io::ManifestDocument& doc, std::size_t k, const std::string& at) {
   const io::ManifestRotationTable& t = doc.rotation_tables[k];
   PlannedTable table;
-  table.kind = pick<TableKind>(p, at + ".kind", t.kind, {{"x90", TableKind::x90}, {"frames", TableKind::frames}});
+  WordTable<TableKind> kinds = table_kinds();  // not matrices: a manifest table names no rotations
+  std::erase_if(kinds, [](const auto& w) { return w.second == TableKind::matrices; });
+  table.kind = pick(p, at + ".kind", t.kind, kinds);
   if (table.kind != TableKind::frames && (t.grid || t.resolution || t.storage)) {
     p.fail(at, "grid, resolution and storage are only for kind frames");
   }
   if (t.precision) {
-    table.precision = pick<io::TablePrecision>(p, at + ".precision", *t.precision,
-                                               {{"float32", io::TablePrecision::float32},
-                                                {"float64", io::TablePrecision::float64}});
+    table.precision = pick(p, at + ".precision", *t.precision, io::table_precisions());
   }
   table.grid = GridOptions{envmap::DirectionGrid::paraboloid, 32, FrameStorage::angles};
   if (t.grid) {
-    table.grid.grid = pick<envmap::DirectionGrid>(p, at + ".grid", *t.grid,
-                                                  {{"paraboloid", envmap::DirectionGrid::paraboloid},
-                                                   {"octahedral", envmap::DirectionGrid::octahedral},
-                                                   {"cube", envmap::DirectionGrid::cube}});
+    table.grid.grid = pick(p, at + ".grid", *t.grid, envmap::direction_grids());
   }
   if (t.resolution) table.grid.resolution = *t.resolution;
   if (t.storage) {
-    table.grid.storage = pick<FrameStorage>(p, at + ".storage", *t.storage,
-                                            {{"angles", FrameStorage::angles}, {"matrices", FrameStorage::matrices}});
+    table.grid.storage = pick(p, at + ".storage", *t.storage, frame_storages());
   }
   for (std::size_t j = 0; j < k; ++j) {
     if (doc.rotation_tables[j].kind == t.kind) p.fail(at + ".kind", "a second table of kind " + t.kind);
@@ -126,11 +114,11 @@ PlanItem table_item(const PlannedTable& table, const io::ManifestRotationTable& 
   l.add("item", "rotation table");
   l.add("kind", t.kind);
   l.add("lmax", std::to_string(table.lmax));
-  l.add("precision", table.precision == io::TablePrecision::float32 ? "float32" : "float64");
+  l.add("precision", word_of(io::table_precisions(), table.precision));
   if (frames) {
-    l.add("grid", t.grid.value_or("paraboloid"));
+    l.add("grid", word_of(envmap::direction_grids(), table.grid.grid));
     l.add("resolution", std::to_string(table.grid.resolution));
-    l.add("storage", t.storage.value_or("angles"));
+    l.add("storage", word_of(frame_storages(), table.grid.storage));
   }
   l.add("quality", plan.quality);
   item.options = l.text;
@@ -179,7 +167,7 @@ std::vector<sh::RepresentationSpec> budget_candidates(const IrradianceBudget& bu
 
 std::vector<std::string> known_qualities() {
   std::vector<std::string> out;
-  for (const auto& [name, q] : quality_choices()) out.push_back(name);
+  for (const auto& [name, q] : envmap::qualities()) out.push_back(name);
   return out;
 }
 

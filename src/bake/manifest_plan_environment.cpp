@@ -18,15 +18,6 @@ std::vector<std::pair<std::string, LayoutChoice>> layout_choices() {
   return out;
 }
 
-std::vector<std::pair<std::string, sh::ErrorMetric>> metric_choices() {
-  std::vector<std::pair<std::string, sh::ErrorMetric>> out;
-  for (const sh::ErrorMetric m : {sh::ErrorMetric::max_over_peak, sh::ErrorMetric::max_relative,
-                                  sh::ErrorMetric::rms_relative}) {
-    out.emplace_back(std::string(sh::error_metric_name(m)), m);
-  }
-  return out;
-}
-
 std::string target_file(const std::string& env, const targets::TargetInfo& info) {
   return env + "." + std::string(info.name) + (info.text_output ? ".txt" : ".json");
 }
@@ -157,7 +148,7 @@ std::optional<IrradianceBudget> environment_budget(const Problems& p, const std:
   IrradianceBudget b;
   b.max_error = *max_error;
   if (const auto& metric = setting(s.error_metric, d.error_metric)) {
-    b.metric = pick(p, s.error_metric ? at + ".error_metric" : "defaults.error_metric", *metric, metric_choices());
+    b.metric = pick(p, s.error_metric ? at + ".error_metric" : "defaults.error_metric", *metric, sh::error_metrics());
   }
   if (!e.rotation.empty()) {
     p.fail(at + ".rotation",

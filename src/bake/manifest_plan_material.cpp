@@ -70,9 +70,7 @@ MaterialSpec material_spec(const Problems& p, const std::string& at, const io::M
   if (m.sigma) s.sigma = *m.sigma;
   if (m.merl) s.merl_path = join_path(base, *m.merl);
   if (m.merl_lookup) {
-    s.merl_lookup = pick<brdf::MerlLookup>(p, at + ".merl_lookup", *m.merl_lookup,
-                                           {{"linear", brdf::MerlLookup::linear},
-                                            {"reference", brdf::MerlLookup::reference}});
+    s.merl_lookup = pick(p, at + ".merl_lookup", *m.merl_lookup, brdf::merl_lookups());
   }
   return s;
 }
@@ -96,12 +94,11 @@ std::string material_options(const PlannedMaterial& pm, const std::string& quali
   Lines l;
   l.add("item", "material");
   l.add("material", pm.description);
-  l.add("merl_lookup", pm.spec.model == brdf::ModelKind::measured
-                           ? (pm.spec.merl_lookup == brdf::MerlLookup::linear ? "linear" : "reference")
-                           : "");
-  l.add("form", pm.job.form == io::TextureForm::paraboloid ? "paraboloid" : "isotropic");
+  l.add("merl_lookup",
+        pm.spec.model == brdf::ModelKind::measured ? word_of(brdf::merl_lookups(), pm.spec.merl_lookup) : "");
+  l.add("form", word_of(io::texture_forms(), pm.job.form));
   l.add("resolution", std::to_string(pm.job.resolution));
-  l.add("pixel_type", pm.job.pixel_type == io::PixelType::float32 ? "float" : "half");
+  l.add("pixel_type", word_of(io::pixel_types(), pm.job.pixel_type));
   l.add("containers", fs::path(pm.job.output).extension().string().substr(1) +
                           (pm.job.ktx2_output.empty() ? "" : ", ktx2"));
   if (pm.job.lmax) {
@@ -125,14 +122,11 @@ void texture_job(const Problems& p, const io::ManifestDocument& doc, const io::M
   const io::ManifestBrdfTexture& t = doc.brdf_texture;
   const io::ManifestDegree& dd = doc.degree;
   if (t.form) {
-    job.form = pick<io::TextureForm>(p, "brdf_texture.form", *t.form,
-                                     {{"paraboloid", io::TextureForm::paraboloid},
-                                      {"isotropic", io::TextureForm::isotropic}});
+    job.form = pick(p, "brdf_texture.form", *t.form, io::texture_forms());
   }
   if (t.resolution) job.resolution = *t.resolution;
   if (t.pixel_type) {
-    job.pixel_type = pick<io::PixelType>(p, "brdf_texture.pixel_type", *t.pixel_type,
-                                         {{"float", io::PixelType::float32}, {"half", io::PixelType::half}});
+    job.pixel_type = pick(p, "brdf_texture.pixel_type", *t.pixel_type, io::pixel_types());
   }
   job.quadrature.tolerance = default_tolerance(pm.spec.model);
   job.max_error = m.degree.max_error.value_or(dd.max_error.value_or(job.max_error));

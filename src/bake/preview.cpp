@@ -289,7 +289,7 @@ GlossySpheres glossy_spheres(const io::BrdfSidecar& sidecar, GlossyInputs& in, c
   g.texture = sidecar.texture_path;
   g.model = std::string(brdf::model_name(sidecar.model));
   g.lmax = sidecar.lmax;
-  g.pixel_type = sidecar.pixel_type == io::PixelType::half ? "half" : "float";
+  g.pixel_type = word_of(io::pixel_types(), sidecar.pixel_type);
   g.resolution = sidecar.width;
   g.reference_columns = in.cells->columns();
   g.reference_rows = in.cells->rows();

@@ -111,18 +111,20 @@ constexpr const char* kTangentFrame =
 
 }  // namespace
 
-std::string_view kind_name(TableKind kind) noexcept {
-  switch (kind) {
-    case TableKind::x90: return "x90";
-    case TableKind::matrices: return "matrices";
-    case TableKind::frames: return "frames";
-  }
-  return "x90";
+const WordTable<TableKind>& table_kinds() {
+  static const WordTable<TableKind> table{
+      {"x90", TableKind::x90}, {"matrices", TableKind::matrices}, {"frames", TableKind::frames}};
+  return table;
 }
 
-std::string_view storage_name(FrameStorage storage) noexcept {
-  return storage == FrameStorage::angles ? "angles" : "matrices";
+const WordTable<FrameStorage>& frame_storages() {
+  static const WordTable<FrameStorage> table{{"angles", FrameStorage::angles}, {"matrices", FrameStorage::matrices}};
+  return table;
 }
+
+std::string_view kind_name(TableKind kind) noexcept { return word_of(table_kinds(), kind); }
+
+std::string_view storage_name(FrameStorage storage) noexcept { return word_of(frame_storages(), storage); }
 
 io::RotationTableDocument build_x90_table(int lmax, const CancelToken& cancel) {
   check_lmax(lmax, sh::kMaxRotationLmax, "");

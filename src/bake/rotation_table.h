@@ -18,6 +18,7 @@
 
 #include "core/parallel.h"
 #include "core/rotation.h"
+#include "core/word_table.h"
 #include "envmap/direction_grid.h"
 #include "io/rotation_table_io.h"
 
@@ -44,6 +45,10 @@ struct GridOptions {
   FrameStorage storage = FrameStorage::angles;
 };
 
+/// Every kind and storage by name, in declaration order (--kind and --storage, a manifest
+/// table's kind and storage, the tables' kind and grid.storage).
+const WordTable<TableKind>& table_kinds();
+const WordTable<FrameStorage>& frame_storages();
 std::string_view kind_name(TableKind kind) noexcept;
 std::string_view storage_name(FrameStorage storage) noexcept;
 

@@ -168,7 +168,7 @@ std::vector<MaterialParameter> Material::parameters() const {
                 {"sha256", p.sha256},
                 {"table", std::to_string(t.n_h) + "x" + std::to_string(t.n_d) + "x" +
                               std::to_string(t.n_p)},
-                {"lookup", std::string(p.lookup == MerlLookup::linear ? "linear" : "reference")}};
+                {"lookup", word_of(merl_lookups(), p.lookup)}};
           },
       },
       params_);

@@ -45,6 +45,11 @@ double sample(const MerlTable& t, int c, int ih, int id, int ip) noexcept {
 
 }  // namespace
 
+const WordTable<MerlLookup>& merl_lookups() {
+  static const WordTable<MerlLookup> table{{"linear", MerlLookup::linear}, {"reference", MerlLookup::reference}};
+  return table;
+}
+
 HalfDiff half_diff_angles(Vec3 wi, Vec3 wo) noexcept {
   const Vec3 h = normalize(wi + wo);
   HalfDiff a;

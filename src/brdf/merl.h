@@ -37,12 +37,16 @@
 #include <vector>
 
 #include "core/vec3.h"
+#include "core/word_table.h"
 
 namespace shbake::brdf {
 
 inline constexpr std::array<double, 3> kMerlScale{1.0 / 1500.0, 1.15 / 1500.0, 1.66 / 1500.0};
 
 enum class MerlLookup { reference, linear };
+/// The lookups by name, linear (the default) first: --merl-lookup, a manifest material's
+/// merl_lookup, the texture records' lookup.
+const WordTable<MerlLookup>& merl_lookups();
 
 struct HalfDiff {
   double theta_h = 0.0;

@@ -185,15 +185,13 @@ void add_material_options(CLI::App& app, const std::shared_ptr<BrdfArgs>& args) 
                  "Facet slope standard deviation in radians, 0..1.5 (oren-nayar)");
   app.add_option("--merl", args->material.merl_path, "MERL binary BRDF file (measured)")
       ->type_name("FILE");
-  add_choice(app, "--merl-lookup", args->material.merl_lookup,
-             {{"linear", brdf::MerlLookup::linear}, {"reference", brdf::MerlLookup::reference}},
+  add_choice(app, "--merl-lookup", args->material.merl_lookup, brdf::merl_lookups(),
              "Measured table lookup: multilinear, or MERL's reference bin lookup");
 }
 
 // The texture's form, size, degree, texel type and quadrature.
 void add_texture_options(CLI::App& app, BrdfArgs& args) {
-  add_choice(app, "--form", args.job.form,
-             {{"paraboloid", io::TextureForm::paraboloid}, {"isotropic", io::TextureForm::isotropic}},
+  add_choice(app, "--form", args.job.form, io::texture_forms(),
              "Texture form: R x R paraboloid map, or the N x 1 isotropic table over theta_o");
   app.add_option("--resolution", args.job.resolution,
                  "Texture size: R for the paraboloid (1..4096), N for the isotropic table "
@@ -214,8 +212,7 @@ void add_texture_options(CLI::App& app, BrdfArgs& args) {
                  "Highest lmax --max-error may choose (0..64)")
       ->transform(integer_in(0, 64))
       ->default_str("32");
-  add_choice(app, "--pixel-type", args.job.pixel_type,
-             {{"float", io::PixelType::float32}, {"half", io::PixelType::half}},
+  add_choice(app, "--pixel-type", args.job.pixel_type, io::pixel_types(),
              "Texel type: float (RGBA32F) or half (RGBA16F)");
   app.add_option("--tolerance", args.job.quadrature.tolerance,
                  "Quadrature tolerance: absolute on each coefficient, relative on the lobe "

@@ -163,14 +163,7 @@ Command setup_irradiance(CLI::App& parent) {
       ->default_str("x,y,z");
   app->add_flag("--divide-by-pi", args->options.divide_by_pi,
                 "Write E/pi (kind irradiance_over_pi: Lambertian radiance for albedo 1)");
-  add_choice(*app, "--window", args->options.window.kind,
-             {{"none", sh::WindowKind::none},
-              {"hann", sh::WindowKind::hann},
-              {"lanczos", sh::WindowKind::lanczos},
-              {"gaussian", sh::WindowKind::gaussian},
-              {"sinc4", sh::WindowKind::sinc4},
-              {"nonnegative", sh::WindowKind::nonnegative},
-              {"nonnegative-fit", sh::WindowKind::nonnegative_fit}},
+  add_choice(*app, "--window", args->options.window.kind, sh::window_kinds(),
              "Band window; nonnegative searches the smallest sinc4 window with E >= 0; nonnegative-fit "
              "is the least-squares nearest irradiance with E >= 0 (lmax <= 8)");
   app->add_option("--window-width", args->options.window.width,

@@ -77,11 +77,7 @@ Command setup_project(CLI::App& parent) {
   add_rotation_option(*app, args->rotations,
                       "Then rotate directions: quat:W,X,Y,Z, axis-angle-deg:X,Y,Z,A, "
                       "zyz-deg:A,B,C, matrix:M00,...,M22 or axes:SPEC (repeatable; applied in order)");
-  add_choice(*app, "--method", args->pipeline.method,
-             {{"auto", envmap::ProjectionMethod::automatic},
-              {"per-texel", envmap::ProjectionMethod::per_texel},
-              {"separable", envmap::ProjectionMethod::separable},
-              {"row-kernel", envmap::ProjectionMethod::row_kernel}},
+  add_choice(*app, "--method", args->pipeline.method, envmap::projection_methods(),
              "How to sum the projection: per-texel (any layout), separable (lat-long maps "
              "only; much faster, most at high lmax), row-kernel (lat-long, lmax <= 4, near "
              "memory bandwidth), or auto (the fastest that applies)");

@@ -102,10 +102,7 @@ Command setup_rotation_table(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand(
       "rotation-table",
       "Write precomputed SH rotation tables (x90, matrices, frames) as JSON plus a binary sidecar");
-  add_choice(*app, "--kind", args->kind,
-             {{"x90", bake::TableKind::x90},
-              {"matrices", bake::TableKind::matrices},
-              {"frames", bake::TableKind::frames}},
+  add_choice(*app, "--kind", args->kind, bake::table_kinds(),
              "x90: the sparse X(+90) table of zxzxz; matrices: dense band matrices for the "
              "rotations of --rotations; frames: per-texel world-to-local frames of a grid")
       ->required()
@@ -117,23 +114,18 @@ Command setup_rotation_table(CLI::App& parent) {
   app->add_option("--data", args->data,
                   "Sidecar file name, written next to the JSON (default: OUT with .bin)")
       ->type_name("FILE");
-  add_choice(*app, "--precision", args->precision,
-             {{"float32", io::TablePrecision::float32}, {"float64", io::TablePrecision::float64}},
+  add_choice(*app, "--precision", args->precision, io::table_precisions(),
              "Real values in the sidecar: float32 or float64 (indices are always uint32)");
   app->add_option("--rotations", args->rotations,
                   "Rotation list JSON for --kind matrices (formats/sh-rotation-list.schema.json)")
       ->type_name("FILE");
-  add_choice(*app, "--grid", args->grid.grid,
-             {{"paraboloid", envmap::DirectionGrid::paraboloid},
-              {"octahedral", envmap::DirectionGrid::octahedral},
-              {"cube", envmap::DirectionGrid::cube}},
+  add_choice(*app, "--grid", args->grid.grid, envmap::direction_grids(),
              "Direction grid of --kind frames: paraboloid hemisphere, octahedral sphere, cube strip");
   app->add_option("--resolution", args->grid.resolution,
                   "Grid resolution R (R x R, or R x 6R for cube)")
       ->transform(integer_in(1, bake::kMaxGridResolution))
       ->default_str("32");
-  add_choice(*app, "--storage", args->grid.storage,
-             {{"angles", bake::FrameStorage::angles}, {"matrices", bake::FrameStorage::matrices}},
+  add_choice(*app, "--storage", args->grid.storage, bake::frame_storages(),
              "Per texel: ZYZ angles plus the x90 table, or dense band matrices (lmax <= 8)");
   add_exec_options(*app, args->exec);
   add_output_options(*app);

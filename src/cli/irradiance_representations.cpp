@@ -93,10 +93,7 @@ void add_representation_options(CLI::App& app, RepresentationArgs& args) {
                                        "(--error-metric) is at most E (exit 5 if none is)")
                             ->check(number_in(0.0, 1e6, Bound::open))
                             ->type_name("E");
-  CLI::Option* metric = add_choice(app, "--error-metric", args.metric,
-                                   {{"max-over-peak", sh::ErrorMetric::max_over_peak},
-                                    {"max-relative", sh::ErrorMetric::max_relative},
-                                    {"rms-relative", sh::ErrorMetric::rms_relative}},
+  CLI::Option* metric = add_choice(app, "--error-metric", args.metric, sh::error_metrics(),
                                    "What --max-irradiance-error bounds (worst channel): max |E - E_ref| / peak "
                                    "(default), or max or RMS of |E - E_ref| / max(E_ref, 1e-3 peak)");
   metric->needs(budget);

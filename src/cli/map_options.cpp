@@ -87,8 +87,7 @@ void add_quality_options(CLI::App& app, envmap::QualityOptions& quality) {
                                  " (docs/performance.md#tradeoff); use --quality reference (what auto gives), "
                                  "or --max-resolution N for a coarser grid"});
   }
-  add_choice(app, "--quality", quality.quality,
-             {{"auto", envmap::Quality::automatic}, {"reference", envmap::Quality::reference}},
+  add_choice(app, "--quality", quality.quality, envmap::qualities(),
              "Integration of the map: reference uses every texel for every degree; auto (the default) is "
              "the fastest setting never slower than reference, which is reference on every layout",
              retired);

@@ -15,14 +15,14 @@ double centre(int i, int r) noexcept { return 2.0 * (i + 0.5) / r - 1.0; }
 
 }  // namespace
 
-std::string_view grid_name(DirectionGrid grid) noexcept {
-  switch (grid) {
-    case DirectionGrid::paraboloid: return "paraboloid";
-    case DirectionGrid::octahedral: return "octahedral";
-    case DirectionGrid::cube: return "cube";
-  }
-  return "paraboloid";
+const WordTable<DirectionGrid>& direction_grids() {
+  static const WordTable<DirectionGrid> table{{"paraboloid", DirectionGrid::paraboloid},
+                                              {"octahedral", DirectionGrid::octahedral},
+                                              {"cube", DirectionGrid::cube}};
+  return table;
 }
+
+std::string_view grid_name(DirectionGrid grid) noexcept { return word_of(direction_grids(), grid); }
 
 int grid_width(DirectionGrid, int resolution) noexcept { return resolution; }
 

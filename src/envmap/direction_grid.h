@@ -38,12 +38,15 @@
 #include "core/mat3.h"
 #include "core/rotation.h"
 #include "core/vec3.h"
+#include "core/word_table.h"
 
 namespace shbake::envmap {
 
 enum class DirectionGrid { paraboloid, octahedral, cube };
 
-/// "paraboloid", "octahedral" or "cube".
+/// Every grid by name, in declaration order: "paraboloid", "octahedral", "cube" (--grid, a
+/// manifest table's grid, the tables' grid.type).
+const WordTable<DirectionGrid>& direction_grids();
 std::string_view grid_name(DirectionGrid grid) noexcept;
 int grid_width(DirectionGrid grid, int resolution) noexcept;
 int grid_height(DirectionGrid grid, int resolution) noexcept;

@@ -24,14 +24,16 @@ struct Projector::Lane {
   double solid_angle = 0.0;
 };
 
+const WordTable<ProjectionMethod>& projection_methods() {
+  static const WordTable<ProjectionMethod> table{{"auto", ProjectionMethod::automatic},
+                                                 {"per-texel", ProjectionMethod::per_texel},
+                                                 {"separable", ProjectionMethod::separable},
+                                                 {"row-kernel", ProjectionMethod::row_kernel}};
+  return table;
+}
+
 std::string_view projection_method_name(ProjectionMethod method) noexcept {
-  switch (method) {
-    case ProjectionMethod::automatic: return "auto";
-    case ProjectionMethod::per_texel: return "per-texel";
-    case ProjectionMethod::separable: return "separable";
-    case ProjectionMethod::row_kernel: return "row-kernel";
-  }
-  return "auto";
+  return word_of(projection_methods(), method);
 }
 
 int Projector::lane_count(int lmax) noexcept {

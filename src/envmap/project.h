@@ -33,6 +33,7 @@
 #include "core/mat3.h"
 #include "core/parallel.h"
 #include "core/rgb_layout.h"
+#include "core/word_table.h"
 #include "envmap/layout.h"
 #include "sh/basis.h"
 #include "sh/coeffs.h"
@@ -47,7 +48,9 @@ class LatLongRowKernel;
 /// applies (a lat-long layout, lmax <= kMaxRowKernelLmax), per_texel and separable never.
 enum class ProjectionMethod { automatic, per_texel, separable, row_kernel };
 
-/// "auto", "per-texel", "separable" or "row-kernel", as on the command line and in outputs.
+/// Every method by name, in declaration order: "auto", "per-texel", "separable",
+/// "row-kernel", as on the command line and in outputs.
+const WordTable<ProjectionMethod>& projection_methods();
 std::string_view projection_method_name(ProjectionMethod method) noexcept;
 
 struct ProjectOptions {

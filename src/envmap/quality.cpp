@@ -10,13 +10,12 @@
 
 namespace shbake::envmap {
 
-std::string_view quality_name(Quality q) noexcept {
-  switch (q) {
-    case Quality::automatic: return "auto";
-    case Quality::reference: return "reference";
-  }
-  return "reference";
+const WordTable<Quality>& qualities() {
+  static const WordTable<Quality> table{{"auto", Quality::automatic}, {"reference", Quality::reference}};
+  return table;
 }
+
+std::string_view quality_name(Quality q) noexcept { return word_of(qualities(), q); }
 
 std::string_view removed_quality_hint(std::string_view name) noexcept {
   if (name == "draft") return "is not offered: on no layout is its grid 3 times as fast as reference at every lmax";

@@ -47,6 +47,7 @@
 #include <cstddef>
 #include <string_view>
 
+#include "core/word_table.h"
 #include "envmap/layout.h"
 
 namespace shbake::envmap {
@@ -84,7 +85,9 @@ constexpr int min_grid_rows(int lmax) noexcept { return lmax + 1; }
 /// degrees it would be asked for, whatever the map.
 void check_grid_cap(const QualityOptions& options, int lmax);
 
-/// "auto" or "reference".
+/// Every quality by name, in declaration order: "auto", "reference" (--quality, a manifest's
+/// quality, the records).
+const WordTable<Quality>& qualities();
 std::string_view quality_name(Quality q) noexcept;
 
 /// For a setting this version does not offer ("draft", "balanced"): why, in one clause

@@ -72,7 +72,7 @@ std::vector<float> layer_texels(const brdf::LobeTable& table, std::span<const Br
         if (!std::isfinite(f) || (pixel_type == PixelType::half && !fits_half(f))) {
           throw Error(ErrorKind::limit, path + ": coefficient " + std::to_string(i) + " = " +
                                             std::to_string(v) + " does not fit the " +
-                                            (pixel_type == PixelType::half ? "half" : "float") +
+                                            word_of(pixel_types(), pixel_type) +
                                             " pixel type");
         }
         out[(k * count + e) * kLayerChannels + static_cast<std::size_t>(ch)] = f;

@@ -161,6 +161,17 @@ Json quadrature_json(const BrdfTextureDocument& doc, const brdf::LobeTable& t) {
 
 }  // namespace
 
+const WordTable<PixelType>& pixel_types() {
+  static const WordTable<PixelType> table{{"float", PixelType::float32}, {"half", PixelType::half}};
+  return table;
+}
+
+const WordTable<TextureForm>& texture_forms() {
+  static const WordTable<TextureForm> table{{"paraboloid", TextureForm::paraboloid},
+                                            {"isotropic", TextureForm::isotropic}};
+  return table;
+}
+
 std::string path_relative_to(const std::string& target, const std::string& from) {
   namespace fs = std::filesystem;
   const fs::path t = fs::absolute(fs::path(target)).lexically_normal();
@@ -178,7 +189,7 @@ std::string format_brdf_sidecar(const BrdfTextureDocument& doc) {
   Json j;
   j["format"] = kBrdfTextureFormat;
   j["schema_version"] = kBrdfTextureSchemaVersion;
-  j["form"] = doc.form == TextureForm::paraboloid ? "paraboloid" : "isotropic";
+  j["form"] = word_of(texture_forms(), doc.form);
   j["texture"] = texture_json(doc);
   j["material"] = material_json(*doc.material);
   j["lmax"] = t.lmax;

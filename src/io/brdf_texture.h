@@ -16,6 +16,7 @@
 
 #include "brdf/material.h"
 #include "brdf/sh_texture.h"
+#include "core/word_table.h"
 
 namespace shbake::io {
 
@@ -24,6 +25,10 @@ inline constexpr int kBrdfTextureSchemaVersion = 2;
 
 enum class PixelType { float32, half };
 enum class TextureForm { paraboloid, isotropic };
+/// Each by name, in declaration order: --pixel-type and --form, a manifest's
+/// brdf_texture.pixel_type and .form, the sidecar's texture.pixel_type and form.
+const WordTable<PixelType>& pixel_types();
+const WordTable<TextureForm>& texture_forms();
 
 /// The file that holds the layers: a multi-part OpenEXR image or a KTX2 texture array.
 enum class TextureContainer { exr, ktx2 };

@@ -85,7 +85,7 @@ Json texture_json(const BrdfTextureDocument& doc) {
   Json tex;
   tex["width"] = doc.width;
   tex["height"] = doc.height;
-  tex["pixel_type"] = doc.pixel_type == PixelType::half ? "half" : "float";
+  tex["pixel_type"] = word_of(pixel_types(), doc.pixel_type);
   tex["layers"] = layers_per_component(doc.form, lmax) * doc.table->channels;
   tex["layers_per_component"] = layers_per_component(doc.form, lmax);
   Json files = Json::array();

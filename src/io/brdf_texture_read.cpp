@@ -189,7 +189,7 @@ void read_exr_layers(const BrdfSidecar& s, const std::vector<BrdfLayer>& layers,
         const std::string name = layers[k].name + "." + kLetters[c];
         const Imf::Channel* ch = header.channels().findChannel(name);
         if (ch == nullptr || ch->type != type) {
-          fail("part " + std::to_string(k) + " has no " + (s.pixel_type == PixelType::half ? "half" : "float") +
+          fail("part " + std::to_string(k) + " has no " + word_of(pixel_types(), s.pixel_type) +
                " channel " + name);
         }
         char* origin = reinterpret_cast<char*>(values.data() + c) -
@@ -224,16 +224,16 @@ BrdfSidecar read_brdf_sidecar(const std::string& path) {
   if (!j.contains("schema_version") || j["schema_version"] != kBrdfTextureSchemaVersion) {
     bad(path, "schema_version must be " + std::to_string(kBrdfTextureSchemaVersion));
   }
-  const std::string form = string_field(path, j, "form", "the sidecar");
-  if (form != "paraboloid" && form != "isotropic") bad(path, "form must be paraboloid or isotropic");
-  s.form = form == "paraboloid" ? TextureForm::paraboloid : TextureForm::isotropic;
+  const auto form = value_of(texture_forms(), string_field(path, j, "form", "the sidecar"));
+  if (!form) bad(path, "form must be paraboloid or isotropic");
+  s.form = *form;
   s.lmax = int_field(path, j, "lmax", "the sidecar", 0, sh::kMaxLmax);
   const InputJson& tex = field(path, j, "texture", "the sidecar");
   s.width = int_field(path, tex, "width", "texture", 1, 65536);
   s.height = int_field(path, tex, "height", "texture", 1, 65536);
-  const std::string pixel = string_field(path, tex, "pixel_type", "texture");
-  if (pixel != "half" && pixel != "float") bad(path, "texture.pixel_type must be half or float");
-  s.pixel_type = pixel == "half" ? PixelType::half : PixelType::float32;
+  const auto pixel = value_of(pixel_types(), string_field(path, tex, "pixel_type", "texture"));
+  if (!pixel) bad(path, "texture.pixel_type must be half or float");
+  s.pixel_type = *pixel;
   const InputJson& files = field(path, tex, "files", "texture");
   if (!files.is_array() || files.empty()) bad(path, "texture.files must list the layers' files");
   const std::string file = string_field(path, files[0], "file", "texture.files[0]");
@@ -334,7 +334,7 @@ brdf::Material sidecar_material(const BrdfSidecar& s) {
                     ", the sidecar records " + text("sha256") + ")");
   }
   p.table = std::make_shared<const brdf::MerlTable>(read_merl(table));
-  p.lookup = text("lookup") == "reference" ? brdf::MerlLookup::reference : brdf::MerlLookup::linear;
+  p.lookup = value_of(brdf::merl_lookups(), text("lookup")).value_or(brdf::MerlLookup::linear);
   return brdf::Material(p);
 }
 

@@ -120,7 +120,7 @@ Json sections_json(const RotationTableDocument& doc, const std::vector<std::size
     const TableSection& s = doc.sections[k];
     Json e;
     e["name"] = s.name;
-    e["type"] = s.is_index ? "uint32" : (precision == TablePrecision::float32 ? "float32" : "float64");
+    e["type"] = s.is_index ? "uint32" : word_of(table_precisions(), precision);
     e["offset"] = offsets[k];
     e["count"] = s.count();
     e["layout"] = s.layout;
@@ -158,6 +158,12 @@ Json grid_json(const TableGrid& g) {
 
 }  // namespace
 
+const WordTable<TablePrecision>& table_precisions() {
+  static const WordTable<TablePrecision> table{{"float32", TablePrecision::float32},
+                                               {"float64", TablePrecision::float64}};
+  return table;
+}
+
 EncodedTable encode_rotation_table(const RotationTableDocument& doc, TablePrecision precision,
                                    const std::string& sidecar_name, const CancelToken& cancel) {
   const std::size_t real_bytes = precision == TablePrecision::float32 ? 4 : 8;
@@ -180,7 +186,7 @@ EncodedTable encode_rotation_table(const RotationTableDocument& doc, TablePrecis
   data["bytes"] = size;
   data["sha256"] = digest;
   data["byte_order"] = "little-endian";
-  data["precision"] = precision == TablePrecision::float32 ? "float32" : "float64";
+  data["precision"] = word_of(table_precisions(), precision);
   data["header_bytes"] = kSidecarHeaderBytes;
   data["alignment"] = kSidecarAlignment;
   j["data"] = data;

@@ -18,6 +18,7 @@
 
 #include "core/cancel.h"
 #include "core/mat3.h"
+#include "core/word_table.h"
 
 namespace shbake::io {
 
@@ -66,6 +67,9 @@ struct RotationTableDocument {
 };
 
 enum class TablePrecision { float32, float64 };
+/// Both by name, in declaration order (--precision, a manifest table's precision, the
+/// sidecar's precision and section types).
+const WordTable<TablePrecision>& table_precisions();
 
 struct EncodedTable {
   std::string json;

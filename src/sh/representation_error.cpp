@@ -17,14 +17,14 @@ double largest(const std::vector<double>& v) noexcept {
 
 }  // namespace
 
-std::string_view error_metric_name(ErrorMetric metric) noexcept {
-  switch (metric) {
-    case ErrorMetric::max_relative: return "max-relative";
-    case ErrorMetric::rms_relative: return "rms-relative";
-    case ErrorMetric::max_over_peak: return "max-over-peak";
-  }
-  return "";
+const WordTable<ErrorMetric>& error_metrics() {
+  static const WordTable<ErrorMetric> table{{"max-over-peak", ErrorMetric::max_over_peak},
+                                            {"max-relative", ErrorMetric::max_relative},
+                                            {"rms-relative", ErrorMetric::rms_relative}};
+  return table;
 }
+
+std::string_view error_metric_name(ErrorMetric metric) noexcept { return word_of(error_metrics(), metric); }
 
 double RepresentationError::worst() const noexcept { return largest(max_relative); }
 

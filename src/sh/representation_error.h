@@ -21,6 +21,7 @@
 
 #include "core/parallel.h"
 #include "core/vec3.h"
+#include "core/word_table.h"
 #include "sh/representation.h"
 #include "sh/sphere_samples.h"
 
@@ -35,7 +36,9 @@ enum class ErrorMetric { max_relative, rms_relative, max_over_peak };
 /// representation on most real maps with dark floors (docs/performance.md#representations).
 inline constexpr ErrorMetric kDefaultErrorMetric = ErrorMetric::max_over_peak;
 
-/// "max-relative", "rms-relative", "max-over-peak".
+/// Every metric by name, the default first: "max-over-peak", "max-relative", "rms-relative"
+/// (--error-metric, a manifest's error_metric, the records).
+const WordTable<ErrorMetric>& error_metrics();
 std::string_view error_metric_name(ErrorMetric metric) noexcept;
 
 struct RepresentationError {

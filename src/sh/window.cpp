@@ -24,18 +24,16 @@ bool all_nonnegative(const std::vector<double>& mins) {
 
 }  // namespace
 
-std::string_view window_name(WindowKind kind) noexcept {
-  switch (kind) {
-    case WindowKind::none: return "none";
-    case WindowKind::hann: return "hann";
-    case WindowKind::lanczos: return "lanczos";
-    case WindowKind::gaussian: return "gaussian";
-    case WindowKind::sinc4: return "sinc4";
-    case WindowKind::nonnegative: return "nonnegative";
-    case WindowKind::nonnegative_fit: return "nonnegative-fit";
-  }
-  return "none";
+const WordTable<WindowKind>& window_kinds() {
+  static const WordTable<WindowKind> table{
+      {"none", WindowKind::none},       {"hann", WindowKind::hann},
+      {"lanczos", WindowKind::lanczos}, {"gaussian", WindowKind::gaussian},
+      {"sinc4", WindowKind::sinc4},     {"nonnegative", WindowKind::nonnegative},
+      {"nonnegative-fit", WindowKind::nonnegative_fit}};
+  return table;
 }
+
+std::string_view window_name(WindowKind kind) noexcept { return word_of(window_kinds(), kind); }
 
 double resolved_width(const WindowSpec& spec, int lmax) noexcept {
   return spec.width > 0.0 ? spec.width : static_cast<double>(lmax + 1);

@@ -39,12 +39,16 @@
 #include <vector>
 
 #include "core/parallel.h"
+#include "core/word_table.h"
 #include "sh/coeffs.h"
 
 namespace shbake::sh {
 
 enum class WindowKind { none, hann, lanczos, gaussian, sinc4, nonnegative, nonnegative_fit };
 
+/// Every window by name, in declaration order ("nonnegative-fit" for nonnegative_fit):
+/// --window and the records.
+const WordTable<WindowKind>& window_kinds();
 std::string_view window_name(WindowKind kind) noexcept;
 
 struct WindowSpec {
