@@ -13,18 +13,6 @@ namespace {
 
 using envmap::CubeArrangement;
 
-constexpr std::array<LayoutName, 9> kNames{{
-    {"auto", LayoutChoice::automatic},
-    {"latlong", LayoutChoice::latlong},
-    {"cross-h", LayoutChoice::cross_h},
-    {"cross-v", LayoutChoice::cross_v},
-    {"strip-h", LayoutChoice::strip_h},
-    {"strip-v", LayoutChoice::strip_v},
-    {"faces", LayoutChoice::faces},
-    {"angular", LayoutChoice::angular},
-    {"mirrorball", LayoutChoice::mirrorball},
-}};
-
 // The layouts --layout auto may pick from the shape alone, in the order errors list them.
 constexpr std::array<LayoutChoice, 7> kShapeLayouts{
     LayoutChoice::latlong, LayoutChoice::cross_h, LayoutChoice::cross_v, LayoutChoice::strip_h,
@@ -121,14 +109,15 @@ ChosenLayout make(LayoutChoice c, const LayoutRequest& request, const io::ImageH
 
 }  // namespace
 
-std::span<const LayoutName> layout_names() noexcept { return kNames; }
-
-std::string_view layout_name(LayoutChoice choice) noexcept {
-  for (const LayoutName& n : kNames) {
-    if (n.choice == choice) return n.name;
-  }
-  return "?";
+const WordTable<LayoutChoice>& layout_names() {
+  static const WordTable<LayoutChoice> table{
+      {"auto", LayoutChoice::automatic}, {"latlong", LayoutChoice::latlong}, {"cross-h", LayoutChoice::cross_h},
+      {"cross-v", LayoutChoice::cross_v}, {"strip-h", LayoutChoice::strip_h}, {"strip-v", LayoutChoice::strip_v},
+      {"faces", LayoutChoice::faces},    {"angular", LayoutChoice::angular}, {"mirrorball", LayoutChoice::mirrorball}};
+  return table;
 }
+
+std::string_view layout_name(LayoutChoice choice) noexcept { return word_of(layout_names(), choice); }
 
 namespace {
 

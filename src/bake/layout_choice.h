@@ -9,11 +9,11 @@
 #pragma once
 
 #include <memory>
-#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "core/word_table.h"
 #include "envmap/cube.h"
 #include "envmap/layout.h"
 #include "io/image_reader.h"
@@ -32,12 +32,9 @@ enum class LayoutChoice {
   mirrorball,
 };
 
-struct LayoutName {
-  std::string_view name;  ///< as given to --layout and recorded in outputs
-  LayoutChoice choice;
-};
-/// Every choice with its name, "auto" first, in the order help texts list them.
-std::span<const LayoutName> layout_names() noexcept;
+/// Every choice with its name (as given to --layout and a manifest's layout, and recorded
+/// in outputs), "auto" first, in the order help texts list them.
+const WordTable<LayoutChoice>& layout_names();
 std::string_view layout_name(LayoutChoice choice) noexcept;
 
 struct LayoutRequest {

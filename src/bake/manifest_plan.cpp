@@ -165,12 +165,6 @@ std::vector<sh::RepresentationSpec> budget_candidates(const IrradianceBudget& bu
   return out;
 }
 
-std::vector<std::string> known_qualities() {
-  std::vector<std::string> out;
-  for (const auto& [name, q] : envmap::qualities()) out.push_back(name);
-  return out;
-}
-
 Plan make_plan(const io::ManifestDocument& doc, const PlanContext& context) {
   const Problems p(context.manifest_path);
   SceneSettings scene;

@@ -166,10 +166,6 @@ struct PlanContext {
   bool allow_outside = false;
 };
 
-/// The qualities this version knows: auto and reference (envmap/quality.h;
-/// the manifest's `quality`, the command line's default when it names none).
-std::vector<std::string> known_qualities();
-
 /// Builds the plan. Throws Error(invalid_input) naming the manifest and the field for
 /// unknown names (layout, model, target, material, error metric), duplicate names,
 /// parameters that do not apply to a model, an error_metric without a budget, a budget with

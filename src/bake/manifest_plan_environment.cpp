@@ -12,12 +12,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::vector<std::pair<std::string, LayoutChoice>> layout_choices() {
-  std::vector<std::pair<std::string, LayoutChoice>> out;
-  for (const LayoutName& n : layout_names()) out.emplace_back(std::string(n.name), n.choice);
-  return out;
-}
-
 std::string target_file(const std::string& env, const targets::TargetInfo& info) {
   return env + "." + std::string(info.name) + (info.text_output ? ".txt" : ".json");
 }
@@ -58,7 +52,7 @@ EnvironmentInput environment_input(const Problems& p, const std::string& at, con
     for (const std::string& f : e.paths) in.face_paths.push_back(join_path(scene.base, f));
   }
   out.layout = setting(s.layout, d.layout).value_or("auto");
-  in.layout = pick(p, at + ".layout", out.layout, layout_choices());
+  in.layout = pick(p, at + ".layout", out.layout, layout_names());
   check_faces(p, at, in, out.layout);
   out.cube = setting(s.cube_convention, d.cube_convention).value_or("openexr");
   in.cube_convention = pick(p, at + ".cube_convention", out.cube, envmap::cube_conventions());

@@ -34,11 +34,7 @@ CLI::Option* add_map_input_argument(CLI::App& app, bake::MapInput& input) {
 }
 
 void add_map_input_options(CLI::App& app, bake::MapInput& input) {
-  std::vector<std::pair<std::string, bake::LayoutChoice>> layouts;
-  for (const bake::LayoutName& n : bake::layout_names()) {
-    layouts.emplace_back(std::string(n.name), n.choice);
-  }
-  add_choice(app, "--layout", input.layout, std::move(layouts),
+  add_choice(app, "--layout", input.layout, bake::layout_names(),
              "Environment layout; auto uses the EXR envmap attribute, then the aspect ratio");
   add_choice(app, "--cube-convention", input.cube_convention,
              envmap::cube_conventions(),

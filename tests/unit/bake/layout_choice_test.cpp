@@ -142,7 +142,7 @@ TEST_CASE("face patterns expand {face} in file order", "[bake][layout]") {
   CHECK(bake::expand_face_pattern("sky_{face}.exr") == expect);
   CHECK(bake::expand_face_pattern("{face}/{face}.hdr")[3] == "ny/ny.hdr");
   CHECK(bake::expand_face_pattern("sky.exr").empty());
-  CHECK(bake::layout_names().front().name == "auto");
+  CHECK(bake::layout_names().front().first == "auto");
 }
 
 }  // namespace t_unit_bake_layout_choice_test
