@@ -12,21 +12,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::vector<std::pair<std::string, LayoutChoice>> layout_choices() {
-  std::vector<std::pair<std::string, LayoutChoice>> out;
-  for (const LayoutName& n : layout_names()) out.emplace_back(std::string(n.name), n.choice);
-  return out;
-}
-
-std::vector<std::pair<std::string, sh::ErrorMetric>> metric_choices() {
-  std::vector<std::pair<std::string, sh::ErrorMetric>> out;
-  for (const sh::ErrorMetric m : {sh::ErrorMetric::max_over_peak, sh::ErrorMetric::max_relative,
-                                  sh::ErrorMetric::rms_relative}) {
-    out.emplace_back(std::string(sh::error_metric_name(m)), m);
-  }
-  return out;
-}
-
 std::string target_file(const std::string& env, const targets::TargetInfo& info) {
   return env + "." + std::string(info.name) + (info.text_output ? ".txt" : ".json");
 }
@@ -67,7 +52,7 @@ EnvironmentInput environment_input(const Problems& p, const std::string& at, con
     for (const std::string& f : e.paths) in.face_paths.push_back(join_path(scene.base, f));
   }
   out.layout = setting(s.layout, d.layout).value_or("auto");
-  in.layout = pick(p, at + ".layout", out.layout, layout_choices());
+  in.layout = pick(p, at + ".layout", out.layout, layout_names());
   check_faces(p, at, in, out.layout);
   out.cube = setting(s.cube_convention, d.cube_convention).value_or("openexr");
   in.cube_convention = pick(p, at + ".cube_convention", out.cube, envmap::cube_conventions());
@@ -157,7 +142,7 @@ std::optional<IrradianceBudget> environment_budget(const Problems& p, const std:
   IrradianceBudget b;
   b.max_error = *max_error;
   if (const auto& metric = setting(s.error_metric, d.error_metric)) {
-    b.metric = pick(p, s.error_metric ? at + ".error_metric" : "defaults.error_metric", *metric, metric_choices());
+    b.metric = pick(p, s.error_metric ? at + ".error_metric" : "defaults.error_metric", *metric, sh::error_metrics());
   }
   if (!e.rotation.empty()) {
     p.fail(at + ".rotation",
