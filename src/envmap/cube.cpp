@@ -54,9 +54,8 @@ double triangle_solid_angle(Vec3 p, Vec3 q, Vec3 r, double triple) noexcept {
 
 }  // namespace
 
-const std::vector<std::pair<std::string, CubeConvention>>& cube_conventions() {
-  static const std::vector<std::pair<std::string, CubeConvention>> table{{"openexr", CubeConvention::openexr},
-                                                                          {"gl", CubeConvention::gl}};
+const WordTable<CubeConvention>& cube_conventions() {
+  static const WordTable<CubeConvention> table{{"openexr", CubeConvention::openexr}, {"gl", CubeConvention::gl}};
   return table;
 }
 

@@ -33,11 +33,10 @@
 #pragma once
 
 #include <array>
-#include <string>
 #include <string_view>
-#include <utility>
 #include <vector>
 
+#include "core/word_table.h"
 #include "envmap/layout.h"
 
 namespace shbake::envmap {
@@ -49,7 +48,7 @@ enum class CubeFace { pos_x, neg_x, pos_y, neg_y, pos_z, neg_z };
 enum class CubeConvention { openexr, gl };
 /// Every convention with its name, in declaration order (--cube-convention, a manifest's
 /// cube_convention, the records).
-const std::vector<std::pair<std::string, CubeConvention>>& cube_conventions();
+const WordTable<CubeConvention>& cube_conventions();
 std::string_view convention_name(CubeConvention c) noexcept;
 
 enum class CubeArrangement { cross_h, cross_v, strip_h, strip_v, faces };

@@ -6,15 +6,14 @@
 
 namespace shbake::envmap {
 
-const std::vector<std::pair<std::string, NonFinitePolicy>>& nonfinite_policies() {
-  static const std::vector<std::pair<std::string, NonFinitePolicy>> table{
+const WordTable<NonFinitePolicy>& nonfinite_policies() {
+  static const WordTable<NonFinitePolicy> table{
       {"error", NonFinitePolicy::error}, {"zero", NonFinitePolicy::zero}, {"clamp", NonFinitePolicy::clamp}};
   return table;
 }
 
-const std::vector<std::pair<std::string, NegativePolicy>>& negative_policies() {
-  static const std::vector<std::pair<std::string, NegativePolicy>> table{{"keep", NegativePolicy::keep},
-                                                                          {"clamp", NegativePolicy::clamp}};
+const WordTable<NegativePolicy>& negative_policies() {
+  static const WordTable<NegativePolicy> table{{"keep", NegativePolicy::keep}, {"clamp", NegativePolicy::clamp}};
   return table;
 }
 

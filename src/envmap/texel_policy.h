@@ -5,12 +5,10 @@
 
 #include <cstdint>
 #include <span>
-#include <string>
 #include <string_view>
-#include <utility>
-#include <vector>
 
 #include "core/rgb_layout.h"
+#include "core/word_table.h"
 
 namespace shbake::envmap {
 
@@ -31,8 +29,8 @@ struct TexelPolicy {
 
 /// Every policy with its name, in declaration order: the one word list of --nonfinite and
 /// --negative, a manifest's nonfinite and negative keys, and the records' fields.
-const std::vector<std::pair<std::string, NonFinitePolicy>>& nonfinite_policies();
-const std::vector<std::pair<std::string, NegativePolicy>>& negative_policies();
+const WordTable<NonFinitePolicy>& nonfinite_policies();
+const WordTable<NegativePolicy>& negative_policies();
 std::string_view policy_name(NonFinitePolicy p) noexcept;
 std::string_view policy_name(NegativePolicy p) noexcept;
 
