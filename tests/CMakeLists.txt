@@ -185,11 +185,54 @@ elseif(SHBAKE_TEST_SUBSET STREQUAL "")
 else()
   message(FATAL_ERROR "SHBAKE_TEST_SUBSET must be empty or threads, not ${SHBAKE_TEST_SUBSET}")
 endif()
-add_executable(shbake_tests ${SHBAKE_TEST_SUPPORT_SOURCES} ${shbake_test_sources})
-target_include_directories(shbake_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(shbake_tests PRIVATE
-  shbake_core shbake_test_warnings shbake_fp Catch2::Catch2
-  PkgConfig::OIIO PkgConfig::OPENEXR PkgConfig::OCIO nlohmann_json::nlohmann_json)
+# The test code is compiled for build time, not speed: the library and the executable under
+# test keep their optimisation. In optimised builds without sanitizers (the release and ci
+# presets) most test files, which run commands and compare results, are compiled at -O0
+# (half the CPU time of -O1); the shared support code and the files that carry heavy
+# reference computations of their own (brute-force integrals, long-double DFTs, streaming
+# reads of 200 MB outputs) are an object library at -O1, since at -O0 they ran 2-7 times
+# longer (the brute-force representation errors 22 s -> 93 s). Under sanitizers every test
+# file is compiled at -O1 (half the time of -O2 -g under ASan+UBSan: bake_cli_test.cpp 29 s
+# instead of 62 s); Debug keeps -O0.
+set(SHBAKE_TEST_OPTIMIZED_SOURCES
+  cli/extremes_cli_test.cpp
+  cli/glossy_render_test.cpp
+  cli/preview_glossy_cli_test.cpp
+  cli/representations_cli_test.cpp
+  cli/rotation_table_cli_test.cpp
+  unit/bake/irradiance_bruteforce_test.cpp
+  unit/bake/representations_test.cpp
+  unit/core/real_fft_test.cpp
+  unit/envmap/downsample_test.cpp
+  unit/envmap/irradiance_reference_test.cpp
+  unit/io/json_input_test.cpp
+)
+set(shbake_test_targets shbake_tests)
+if(NOT SHBAKE_SANITIZE AND NOT CMAKE_BUILD_TYPE STREQUAL "Debug")
+  set(shbake_test_heavy ${SHBAKE_TEST_SUPPORT_SOURCES})
+  list(REMOVE_ITEM shbake_test_heavy support/main.cpp)
+  foreach(f IN LISTS SHBAKE_TEST_OPTIMIZED_SOURCES)
+    if(f IN_LIST shbake_test_sources)
+      list(APPEND shbake_test_heavy ${f})
+      list(REMOVE_ITEM shbake_test_sources ${f})
+    endif()
+  endforeach()
+  add_library(shbake_test_objects OBJECT ${shbake_test_heavy})
+  target_compile_options(shbake_test_objects PRIVATE -O1)
+  add_executable(shbake_tests support/main.cpp ${shbake_test_sources})
+  target_compile_options(shbake_tests PRIVATE -O0)
+  target_link_libraries(shbake_tests PRIVATE shbake_test_objects)
+  list(APPEND shbake_test_targets shbake_test_objects)
+else()
+  add_executable(shbake_tests ${SHBAKE_TEST_SUPPORT_SOURCES} ${shbake_test_sources})
+  target_compile_options(shbake_tests PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O1>)
+endif()
+foreach(t IN LISTS shbake_test_targets)
+  target_include_directories(${t} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+  target_link_libraries(${t} PRIVATE
+    shbake_core shbake_test_warnings shbake_fp Catch2::Catch2
+    PkgConfig::OIIO PkgConfig::OPENEXR PkgConfig::OCIO nlohmann_json::nlohmann_json)
+endforeach()
 # glslangValidator (Debian package glslang-tools) compiles the GLSL/HLSL snippets in tests.
 find_program(SHBAKE_GLSLANG_VALIDATOR glslangValidator)
 if(NOT SHBAKE_GLSLANG_VALIDATOR)
@@ -244,7 +287,8 @@ set_source_files_properties(support/engines.cpp PROPERTIES SKIP_PRECOMPILE_HEADE
 # The representation snippets' HLSL is also run as C++ with this compiler.
 set_source_files_properties(unit/io/representation_shader_test.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON
   COMPILE_DEFINITIONS "SHBAKE_TEST_CXX=\"${CMAKE_CXX_COMPILER}\"")
-target_compile_definitions(shbake_tests PRIVATE
+foreach(t IN LISTS shbake_test_targets)
+target_compile_definitions(${t} PRIVATE
   SHBAKE_TEST_GLSLANG="${SHBAKE_GLSLANG_VALIDATOR}"
   SHBAKE_TEST_EXE="$<TARGET_FILE:shbake>"
   SHBAKE_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -252,17 +296,14 @@ target_compile_definitions(shbake_tests PRIVATE
   # command, lmax 2800 end to end) run there only, visibly skipped in Debug.
   SHBAKE_TEST_OPTIMIZED=$<IF:$<CONFIG:Debug>,0,1>
   SHBAKE_TEST_HDRI_DIR="${PROJECT_SOURCE_DIR}/../shared/hdri")
-shbake_sanitize(shbake_tests)
-# In optimised builds the test code (assertions and the tests' own reference computations)
-# is compiled at -O1, which halves its build time: bake_cli_test.cpp takes 29 s instead of
-# 62 s under ASan+UBSan (-O2 -g), 8 s instead of 17 s in Release (-O3). The library and the
-# executable under test keep their optimisation; Debug keeps -O0.
-target_compile_options(shbake_tests PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O1>)
-add_dependencies(shbake_tests shbake)
+shbake_sanitize(${t})
 # Catch2 and nlohmann/json are parsed once for all test files (precompiled), not once per
-# file. support/main.cpp defines CATCH_CONFIG_MAIN before it includes Catch2, so it is
-# compiled without the precompiled header.
-target_precompile_headers(shbake_tests PRIVATE <catch2/catch.hpp> <nlohmann/json.hpp>)
+# file.
+target_precompile_headers(${t} PRIVATE <catch2/catch.hpp> <nlohmann/json.hpp>)
+endforeach()
+add_dependencies(shbake_tests shbake)
+# support/main.cpp defines CATCH_CONFIG_MAIN before it includes Catch2, so it is compiled
+# without the precompiled header.
 set_source_files_properties(support/main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 # Under sanitizers and in the release preset (SHBAKE_CLI_UNITY) the test files are also
 # compiled in unity batches of 8: each file's fixed cost (the precompiled header, Catch2's
@@ -271,7 +312,7 @@ set_source_files_properties(support/main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS 
 # cannot collide; the support sources and main.cpp are compiled one by one. The dev and ci
 # presets compile every file alone, which checks that each includes what it uses.
 if(SHBAKE_SANITIZE OR SHBAKE_CLI_UNITY)
-  set_target_properties(shbake_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  set_target_properties(${shbake_test_targets} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
   set_source_files_properties(support/main.cpp ${SHBAKE_TEST_SUPPORT_SOURCES} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 endif()
 
@@ -280,9 +321,11 @@ endif()
 # must fail rather than pass silently.
 # Test cases tagged [slow] (large numerics end to end, a minute or more under sanitizers)
 # get the ctest label `slow`, which the asan-ubsan and tsan test presets leave out: CI runs
-# them in its release stage (docs/hacking.md#ci).
-catch_discover_tests(shbake_tests TEST_SPEC "~[slow]" EXTRA_ARGS -w NoTests PROPERTIES ENVIRONMENT "OCIO=")
+# them in its release stage (docs/hacking.md#ci). They are discovered first: ctest numbers
+# tests in discovery order and, with no timings of its own yet (a fresh clone), starts them
+# in that order, so the longest run beside the others instead of alone at the end.
 catch_discover_tests(shbake_tests TEST_SPEC "[slow]" EXTRA_ARGS -w NoTests PROPERTIES ENVIRONMENT "OCIO=" LABELS slow)
+catch_discover_tests(shbake_tests TEST_SPEC "~[slow]" EXTRA_ARGS -w NoTests PROPERTIES ENVIRONMENT "OCIO=")
 
 # The installation and the Debian package (cmake/shbake_install.cmake) from a staging folder.
 if(SHBAKE_TEST_SUBSET STREQUAL "")
