@@ -88,10 +88,6 @@ std::vector<RotationSpec> environment_rotations(const Problems& p, const std::st
 // the order first named; native is refused (it is always written).
 std::vector<targets::Target> environment_targets(const Problems& p, const std::string& at,
                                                  const io::ManifestMapSettings& s, const io::ManifestMapSettings& d) {
-  std::vector<std::pair<std::string, targets::Target>> target_words;
-  for (const auto& t : targets::all_targets()) {
-    if (t.target != targets::Target::native) target_words.emplace_back(std::string(t.name), t.target);
-  }
   std::vector<targets::Target> out;
   const auto& target_list = setting(s.targets, d.targets);
   if (!target_list) return out;
@@ -99,7 +95,7 @@ std::vector<targets::Target> environment_targets(const Problems& p, const std::s
     const std::string& name = (*target_list)[t];
     const std::string where = at + ".targets[" + std::to_string(t) + "]";
     if (name == "native") p.fail(where, "native is NAME.irradiance.json, which is always written");
-    const targets::Target target = pick(p, where, name, target_words);
+    const targets::Target target = pick(p, where, name, targets::engine_target_words());
     if (std::find(out.begin(), out.end(), target) == out.end()) out.push_back(target);
   }
   return out;

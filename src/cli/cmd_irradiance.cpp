@@ -126,9 +126,7 @@ void add_sun_options(CLI::App& app, IrradianceArgs& args) {
 
 // --target, --target-axes and --native-output (cli/target_outputs.h).
 void add_target_options(CLI::App& app, TargetOutputArgs& out) {
-  std::vector<std::pair<std::string, targets::Target>> target_words;
-  for (const auto& t : targets::all_targets()) target_words.emplace_back(std::string(t.name), t.target);
-  add_choice_list(app, "--target", out.targets, target_words,
+  add_choice_list(app, "--target", out.targets, targets::target_words(),
                  "Write the numbers in an engine's convention (frame, sign, pre-scaling, layout); repeat it "
                  "or give a comma list for several targets from one projection, with {target} in -o");
   app.add_option("--target-axes", out.target_axes,

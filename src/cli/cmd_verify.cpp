@@ -76,9 +76,7 @@ Command setup_verify(CLI::App& parent) {
       ->expected(2, 7)
       ->type_name("MAP... FILE");
   std::vector<std::pair<std::string, std::optional<targets::Target>>> target_words;
-  for (const auto& t : targets::all_targets()) {
-    if (t.target != targets::Target::native) target_words.emplace_back(std::string(t.name), t.target);
-  }
+  for (const auto& [word, target] : targets::engine_target_words()) target_words.emplace_back(word, target);
   add_choice(*app, "--target", args->options.file.target, target_words,
              "Read FILE as this engine target's file (refused if it is laid out as another's)");
   app->add_option("--target-axes", args->target_axes,

@@ -25,6 +25,17 @@ const std::string& word_of(const WordTable<T>& table, T value) noexcept {
   return none;
 }
 
+/// The table's words for a message: "a", "a or b", "a, b or c" (`last` joins the last two).
+template <class T>
+std::string word_list(const WordTable<T>& table, std::string_view last = "or") {
+  std::string out;
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    if (i > 0) out += i + 1 == table.size() ? " " + std::string(last) + " " : std::string(", ");
+    out += table[i].first;
+  }
+  return out;
+}
+
 /// The value `word` names in `table`, if any.
 template <class T>
 std::optional<T> value_of(const WordTable<T>& table, std::string_view word) {

@@ -225,14 +225,14 @@ BrdfSidecar read_brdf_sidecar(const std::string& path) {
     bad(path, "schema_version must be " + std::to_string(kBrdfTextureSchemaVersion));
   }
   const auto form = value_of(texture_forms(), string_field(path, j, "form", "the sidecar"));
-  if (!form) bad(path, "form must be paraboloid or isotropic");
+  if (!form) bad(path, "form must be " + word_list(texture_forms()));
   s.form = *form;
   s.lmax = int_field(path, j, "lmax", "the sidecar", 0, sh::kMaxLmax);
   const InputJson& tex = field(path, j, "texture", "the sidecar");
   s.width = int_field(path, tex, "width", "texture", 1, 65536);
   s.height = int_field(path, tex, "height", "texture", 1, 65536);
   const auto pixel = value_of(pixel_types(), string_field(path, tex, "pixel_type", "texture"));
-  if (!pixel) bad(path, "texture.pixel_type must be half or float");
+  if (!pixel) bad(path, "texture.pixel_type must be " + word_list(pixel_types()));
   s.pixel_type = *pixel;
   const InputJson& files = field(path, tex, "files", "texture");
   if (!files.is_array() || files.empty()) bad(path, "texture.files must list the layers' files");

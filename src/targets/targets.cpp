@@ -71,6 +71,26 @@ double cs_sign(int i) { return order_of(i) % 2 != 0 ? -1.0 : 1.0; }
 
 const std::vector<TargetInfo>& all_targets() noexcept { return table(); }
 
+const WordTable<Target>& target_words() {
+  static const WordTable<Target> words = [] {
+    WordTable<Target> w;
+    for (const TargetInfo& t : table()) w.emplace_back(std::string(t.name), t.target);
+    return w;
+  }();
+  return words;
+}
+
+const WordTable<Target>& engine_target_words() {
+  static const WordTable<Target> words = [] {
+    WordTable<Target> w;
+    for (const TargetInfo& t : table()) {
+      if (t.target != Target::native) w.emplace_back(std::string(t.name), t.target);
+    }
+    return w;
+  }();
+  return words;
+}
+
 const TargetInfo& target_info(Target t) noexcept {
   return table()[static_cast<std::size_t>(t)];
 }

@@ -31,6 +31,7 @@
 #include "core/axes.h"
 #include "core/mat3.h"
 #include "core/vec3.h"
+#include "core/word_table.h"
 #include "envmap/light.h"
 #include "sh/coeffs.h"
 #include "sh/irradiance.h"
@@ -56,6 +57,10 @@ struct TargetInfo {
 const TargetInfo& target_info(Target t) noexcept;
 /// All targets in declaration order.
 const std::vector<TargetInfo>& all_targets() noexcept;
+/// The targets' names in declaration order (--target, the manifest's `targets`).
+const WordTable<Target>& target_words();
+/// target_words() without native: the engines' files (native is always written).
+const WordTable<Target>& engine_target_words();
 
 /// Precomputed k_i (l <= 2 polynomial constants) and p_i = k_i A_l / pi.
 std::array<double, 9> polynomial_constants() noexcept;

@@ -25,6 +25,7 @@
 #include "io/rotation_table_io.h"
 #include "sh/representation_error.h"
 #include "sh/window.h"
+#include "targets/targets.h"
 #include "support/run.h"
 
 namespace t_cli_word_tables_test {
@@ -101,6 +102,23 @@ TEST_CASE("each word table lists its documented words once, and the names read b
   check_table<io::TablePrecision>(io::table_precisions(), {"float32", "float64"});
   check_table<bake::TableKind>(bake::table_kinds(), {"x90", "matrices", "frames"}, bake::kind_name);
   check_table<bake::FrameStorage>(bake::frame_storages(), {"angles", "matrices"}, bake::storage_name);
+  namespace tg = shbake::targets;
+  const std::vector<std::string> engines{"three", "unity", "unreal", "godot", "babylon", "gltf", "filament", "directx"};
+  std::vector<std::string> all{"native"};
+  all.insert(all.end(), engines.begin(), engines.end());
+  const auto target_name = [](tg::Target v) { return tg::target_info(v).name; };
+  check_table<tg::Target>(tg::target_words(), all, target_name);
+  check_table<tg::Target>(tg::engine_target_words(), engines, target_name);
+}
+
+TEST_CASE("a message lists a table's words as prose", "[cli][words]") {
+  const WordTable<int> none, one{{"a", 1}}, two{{"a", 1}, {"b", 2}}, three{{"a", 1}, {"b", 2}, {"c", 3}};
+  CHECK(shbake::word_list(none).empty());
+  CHECK(shbake::word_list(one) == "a");
+  CHECK(shbake::word_list(two) == "a or b");
+  CHECK(shbake::word_list(three) == "a, b or c");
+  CHECK(shbake::word_list(three, "and") == "a, b and c");
+  CHECK(shbake::word_list(shbake::io::texture_forms()) == "paraboloid or isotropic");
 }
 
 TEST_CASE("each choice's --help lists exactly its word table", "[cli][words]") {
@@ -119,6 +137,8 @@ TEST_CASE("each choice's --help lists exactly its word table", "[cli][words]") {
   CHECK(help_words({"rotation-table"}, "--precision") == joined(shbake::io::table_precisions()));
   CHECK(help_words({"rotation-table"}, "--grid") == joined(env::direction_grids()));
   CHECK(help_words({"rotation-table"}, "--storage") == joined(shbake::bake::frame_storages()));
+  CHECK(help_words({"irradiance"}, "--target") == joined(shbake::targets::target_words()));
+  CHECK(help_words({"verify"}, "--target") == joined(shbake::targets::engine_target_words()));
 }
 
 }  // namespace t_cli_word_tables_test
