@@ -64,6 +64,7 @@ shbake_math_part(sh
   sh/polar_permutation.cpp
   sh/normalization.cpp
   sh/evaluate.cpp
+  sh/evaluate_many.cpp
   sh/irradiance.cpp
   sh/sphere_min.cpp
   sh/window.cpp

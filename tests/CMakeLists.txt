@@ -41,6 +41,7 @@ set(SHBAKE_TEST_SOURCES
   unit/core/sha256_test.cpp
   unit/core/text_test.cpp
   unit/sh/basis_test.cpp
+  unit/sh/evaluate_many_test.cpp
   unit/sh/rotation_test.cpp
   unit/sh/rotation_banded_test.cpp
   unit/sh/polar_permutation_test.cpp

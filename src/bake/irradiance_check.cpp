@@ -78,12 +78,15 @@ io::ErrorEstimateRecord check_irradiance(const BlockSums& map, const sh::ShCoeff
   std::vector<double> ref(normals.size()), got(normals.size());
   const sh::Basis basis(y.lmax());
   parallel_for(exec, (normals.size() + kNormalPart - 1) / kNormalPart, [&](std::size_t part) {
-    std::vector<double> scratch(static_cast<std::size_t>(basis.size()));
-    const std::size_t end = std::min(normals.size(), (part + 1) * kNormalPart);
-    for (std::size_t k = part * kNormalPart; k < end; ++k) {
+    const std::size_t begin = part * kNormalPart;
+    const std::size_t end = std::min(normals.size(), begin + kNormalPart);
+    std::vector<Vec3> framed;
+    for (std::size_t k = begin; k < end; ++k) framed.push_back(frame.apply(normals[k]));
+    // The part's normals at once (the same bits as one at a time, sh/evaluate.h).
+    sh::evaluate(y, basis, framed, std::span(got).subspan(begin, end - begin));
+    for (std::size_t k = begin; k < end; ++k) {
       ref[k] = map.irradiance(normals[k]);
-      const Vec3 n = frame.apply(normals[k]);
-      sh::evaluate(y, basis, n, scratch, std::span(&got[k], 1));
+      const Vec3 n = framed[k - begin];
       for (const io::LightRecord& l : lights) {
         const double cosine = dot(n, l.direction);
         if (cosine <= 0.0) continue;

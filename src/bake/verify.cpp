@@ -21,6 +21,7 @@ namespace shbake::bake {
 namespace {
 
 constexpr std::size_t kNormalPart = 256;  // normals per part of the parallel comparison
+constexpr std::size_t kEvalPiece = 64;    // directions per many-direction evaluation
 
 std::optional<io::MinimumRecord> minimum_of(const sh::ShCoeffs& f, const Exec& exec) {
   if (f.lmax() > sh::kMaxMinimumLmax) return std::nullopt;
@@ -86,6 +87,32 @@ std::array<double, 3> FileFunction::irradiance(Vec3 n, std::span<double> scratch
     for (std::size_t c = 0; c < 3; ++c) out[c] += l.irradiance[c] * k;
   }
   return out;
+}
+
+namespace {
+
+void evaluate_rgb(const sh::ShCoeffs& c, const sh::Basis& basis, std::span<const Vec3> d,
+                  std::span<std::array<double, 3>> out) {
+  std::vector<double> values(3 * d.size());
+  sh::evaluate(c, basis, d, values);
+  for (std::size_t k = 0; k < d.size(); ++k) out[k] = {values[3 * k], values[3 * k + 1], values[3 * k + 2]};
+}
+
+}  // namespace
+
+void FileFunction::stored(std::span<const Vec3> d, std::span<std::array<double, 3>> out) const {
+  evaluate_rgb(stored_, basis_, d, out);
+}
+
+void FileFunction::irradiance(std::span<const Vec3> n, std::span<std::array<double, 3>> out) const {
+  evaluate_rgb(irradiance_, basis_, n, out);
+  for (std::size_t k = 0; k < n.size(); ++k) {
+    for (const io::LightRecord& l : lights_) {
+      const double cosine = dot(n[k], l.direction);
+      if (cosine <= 0.0) continue;
+      for (std::size_t c = 0; c < 3; ++c) out[k][c] += l.irradiance[c] * cosine;
+    }
+  }
 }
 
 MapPass read_map_in_frame(const MapInput& input, int lmax, const ShFile* file, int max_level,
@@ -172,17 +199,28 @@ TexelObserver radiance_observer(const FileFunction& fn, const Exec& exec, Radian
     const std::size_t count = framed.size() / w;
     sums.rows.assign(count, RadianceSums::Row{});
     parallel_for(exec, count, [&](std::size_t r) {
-      std::vector<double> scratch(static_cast<std::size_t>(fn.scratch_size()));
-      // An evaluation is 4 n multiply-adds: a row at lmax 2800 is seconds of work.
-      CancelPoll poll(exec.cancel, 4 * scratch.size());
+      // An evaluation is 4 n multiply-adds: a row at lmax 2800 is seconds of work, so the
+      // row goes in pieces of kEvalPiece texels, with a poll after each.
+      CancelPoll poll(exec.cancel, 4 * kEvalPiece * static_cast<std::size_t>(fn.scratch_size()));
       RadianceSums::Row& s = sums.rows[r];
+      std::vector<Vec3> dirs;
       for (std::size_t i = r * w; i < (r + 1) * w; ++i) {
+        if (omega[i] != 0.0) dirs.push_back(framed[i]);
+      }
+      std::vector<std::array<double, 3>> f(dirs.size());
+      for (std::size_t k0 = 0; k0 < dirs.size(); k0 += kEvalPiece) {
+        const std::size_t n = std::min(kEvalPiece, dirs.size() - k0);
+        fn.stored(std::span(dirs).subspan(k0, n), std::span(f).subspan(k0, n));
         poll.step();
+      }
+      // Added in row order, texels of zero solid angle skipped.
+      std::size_t k = 0;
+      for (std::size_t i = r * w; i < (r + 1) * w; ++i) {
         if (omega[i] == 0.0) continue;
-        const std::array<double, 3> f = fn.stored(framed[i], scratch);
+        const std::array<double, 3>& fi = f[k++];
         for (std::size_t c = 0; c < 3; ++c) {
           const double l = static_cast<double>(rgb[3 * i + c]);
-          s.err[c] += (l - f[c]) * (l - f[c]) * omega[i];
+          s.err[c] += (l - fi[c]) * (l - fi[c]) * omega[i];
           s.map[c] += l * l * omega[i];
         }
         s.omega += omega[i];
@@ -246,12 +284,15 @@ std::vector<std::array<double, 3>> irradiance_at(const std::vector<Vec3>& normal
                                                  const Mat3& frame, const Exec& exec) {
   std::vector<std::array<double, 3>> sh_e(normals.size());
   parallel_for(exec, (normals.size() + kNormalPart - 1) / kNormalPart, [&](std::size_t part) {
-    std::vector<double> scratch(static_cast<std::size_t>(fn.scratch_size()));
-    CancelPoll poll(exec.cancel, 4 * scratch.size());
+    CancelPoll poll(exec.cancel, 4 * kEvalPiece * static_cast<std::size_t>(fn.scratch_size()));
     const std::size_t end = std::min(normals.size(), (part + 1) * kNormalPart);
-    for (std::size_t k = part * kNormalPart; k < end; ++k) {
+    std::vector<Vec3> framed;
+    for (std::size_t k0 = part * kNormalPart; k0 < end; k0 += kEvalPiece) {
+      const std::size_t n = std::min(kEvalPiece, end - k0);
+      framed.clear();
+      for (std::size_t k = k0; k < k0 + n; ++k) framed.push_back(frame * normals[k]);
+      fn.irradiance(framed, std::span(sh_e).subspan(k0, n));
       poll.step();
-      sh_e[k] = fn.irradiance(frame * normals[k], scratch);
     }
   });
   return sh_e;

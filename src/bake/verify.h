@@ -111,6 +111,11 @@ class FileFunction {
   int scratch_size() const noexcept { return basis_.size(); }
   std::array<double, 3> stored(Vec3 d, std::span<double> scratch) const noexcept;
   std::array<double, 3> irradiance(Vec3 n, std::span<double> scratch) const noexcept;
+  /// The same at many directions at once, out[k] for d[k] (sh::evaluate's many-direction
+  /// form: the same bits, O(lmax) memory, several times faster at high lmax).
+  /// Precondition: out.size() >= d.size().
+  void stored(std::span<const Vec3> d, std::span<std::array<double, 3>> out) const;
+  void irradiance(std::span<const Vec3> n, std::span<std::array<double, 3>> out) const;
   /// Radiance coefficients, when the file holds radiance.
   const std::optional<sh::ShCoeffs>& radiance() const noexcept { return radiance_; }
   /// E_lm in irradiance units (the SH part of irradiance()).

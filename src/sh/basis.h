@@ -21,6 +21,9 @@
 // This extends the usable range to kMaxLmax with row-relative error ~5e-12 at l = 2800
 // (docs/numerics.md#basis-recurrence; tests/unit/sh/basis_test.cpp).
 //
+// The steps (seeds, columns, exponent, azimuth factors) are in sh/basis_steps.inc, which the
+// many-direction evaluate (sh/evaluate.h) runs row by row on 8 directions at once.
+//
 // For lmax <= 4 eval() uses hard-coded polynomials in (x, y, z) (eval_fixed), which are
 // independent code tested against the recurrence.
 //
@@ -60,6 +63,16 @@ class Basis {
   /// The general recurrence for any lmax, never the fixed path (the reference for tests).
   void eval_recurrence(Vec3 dir, std::span<double> out) const noexcept;
 
+  /// The recurrence factors, for sh's evaluators (sh/basis_steps.inc): a_lm and b_lm at
+  /// l (l + 1) / 2 + m for l >= m + 2, seed sqrt((2m+1)/(2m)) and first sqrt(2m+3) at m.
+  struct Factors {
+    const double* a;
+    const double* b;
+    const double* seed;
+    const double* first;
+  };
+  Factors factors() const noexcept;
+
  private:
   int lmax_;
   std::vector<double> a_;         // a_lm at tri(l, m) for l >= m + 2
@@ -67,6 +80,12 @@ class Basis {
   std::vector<double> seed_;      // sqrt((2m+1)/(2m)) at m >= 1
   std::vector<double> first_;     // sqrt(2m+3) at m
 };
+
+/// How the recurrence forms z p for a direction (the comment in basis.cpp): z p (plain,
+/// |z| <= 1/2), sign(z) (p - u p) with u = 1 - |z| taken from sin theta (polar), or each
+/// column as q + d, the pole's recurrence and a part linear in u (split, u < 2^-40).
+enum class DirKind { plain, polar, split };
+DirKind dir_kind(Vec3 dir) noexcept;
 
 /// Hard-coded polynomials for lmax <= kMaxFixedLmax. Preconditions as Basis::eval, and
 /// 0 <= lmax <= kMaxFixedLmax.
