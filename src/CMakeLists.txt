@@ -177,12 +177,6 @@ target_link_libraries(shbake_io
   PRIVATE shbake_warnings shbake_fp PkgConfig::OPENEXR PkgConfig::OCIO nlohmann_json::nlohmann_json
     ${CMAKE_DL_LIBS})
 shbake_sanitize(shbake_io)
-# Under sanitizers and in the release preset (SHBAKE_CLI_UNITY) nlohmann/json, which most
-# of the document files include, is parsed once for the layer (precompiled); the dev and ci
-# presets parse it per file, which checks that every file includes what it uses.
-if(SHBAKE_SANITIZE OR SHBAKE_CLI_UNITY)
-  target_precompile_headers(shbake_io PRIVATE <nlohmann/json.hpp>)
-endif()
 
 # The pipelines of the subcommands on files.
 add_library(shbake_bake STATIC

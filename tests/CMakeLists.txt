@@ -207,6 +207,7 @@ set(SHBAKE_TEST_OPTIMIZED_SOURCES
   unit/envmap/downsample_test.cpp
   unit/envmap/irradiance_reference_test.cpp
   unit/io/json_input_test.cpp
+  unit/sh/evaluate_many_test.cpp
 )
 set(shbake_test_targets shbake_tests)
 if(NOT SHBAKE_SANITIZE AND NOT CMAKE_BUILD_TYPE STREQUAL "Debug")

@@ -30,7 +30,13 @@ template <class T>
 std::string word_list(const WordTable<T>& table, std::string_view last = "or") {
   std::string out;
   for (std::size_t i = 0; i < table.size(); ++i) {
-    if (i > 0) out += i + 1 == table.size() ? " " + std::string(last) + " " : std::string(", ");
+    if (i + 1 == table.size() && i > 0) {
+      out += ' ';
+      out += last;
+      out += ' ';
+    } else if (i > 0) {
+      out += ", ";
+    }
     out += table[i].first;
   }
   return out;

@@ -2,7 +2,6 @@
 #include "io/target_lights.h"
 
 #include <cstdio>
-#include <initializer_list>
 #include <string>
 
 #include "core/constants.h"
@@ -190,32 +189,22 @@ Json directx_lights(const targets::EngineData& data) {
 }
 
 std::string filament_sun_lines(const targets::EngineData& data) {
-  // "(a, b, c); // sun i, what": appended piece by piece (GCC 12 at -O3 warns falsely,
-  // -Wstringop-overflow, on chains of std::string operator+ here).
   std::string out;
-  const auto line = [&out](std::initializer_list<double> values, const char* number, std::size_t i,
-                           const char* what) {
-    out += '(';
-    bool first = true;
-    for (const double v : values) {
-      if (!first) out += ", ";
-      out += finite_number(v, number).dump();
-      first = false;
-    }
-    out += "); // sun ";
-    out += std::to_string(i);
-    out += ", ";
-    out += what;
-    out += '\n';
-  };
   const auto lights = lights_of(data);
+  const auto triple = [](double a, double b, double c) {
+    return "(" + finite_number(a, "light").dump() + ", " + finite_number(b, "light").dump() + ", " +
+           finite_number(c, "light").dump() + ");";
+  };
   for (std::size_t i = 0; i < lights.size(); ++i) {
     const EngineLight& l = lights[i];
+    const std::string label = " // sun " + std::to_string(i) + ", ";
     const Vec3 d = -1.0 * l.to_light;
-    line({d.x, d.y, d.z}, "light", i, "LightManager::Builder::direction (the way the light travels)");
-    line({l.color[0], l.color[1], l.color[2]}, "light", i, "color, linear");
-    line({l.intensity}, "light intensity", i, "intensity, lux at IndirectLight intensity 1");
-    line({l.angular_radius * kDegrees}, "light", i, "sunAngularRadius, degrees");
+    out += triple(d.x, d.y, d.z) + label + "LightManager::Builder::direction (the way the light travels)\n";
+    out += triple(l.color[0], l.color[1], l.color[2]) + label + "color, linear\n";
+    out += "(" + finite_number(l.intensity, "light intensity").dump() + ");" + label +
+           "intensity, lux at IndirectLight intensity 1\n";
+    out += "(" + finite_number(l.angular_radius * kDegrees, "light").dump() + ");" + label +
+           "sunAngularRadius, degrees\n";
   }
   return out;
 }
