@@ -63,21 +63,33 @@ TEST_CASE("a CancelPoll reads the flag once per kCancelPollWork units of work", 
 TEST_CASE("parallel_for stops handing out indices once its token is set", "[core][cancel]") {
   for (const int threads : {1, 2, 4}) {
     std::atomic<int> flag{0};
-    std::vector<std::atomic<int>> ran(1000);
+    // Far more indices than can run before index 10's body, however the threads are
+    // scheduled, so that the run is always cut short.
+    std::vector<std::atomic<int>> ran(100000);
+    std::atomic<int> late{0};  // bodies that found the flag already set on entry
     const shbake::Exec exec{threads, shbake::CancelToken(flag)};
-    // Index 10 asks to stop: no index handed out after that runs. Threads may already be
-    // inside indices handed out before, at most one per thread.
+    // Index 10 asks to stop. parallel_for checks the token before each body, so a body can
+    // find the flag set only when it was set between that check and the body: at most once
+    // per thread other than the one that set it (a thread that has seen the flag never
+    // sees it clear again). How many indices the other threads ran before index 10's body
+    // depends on scheduling alone (under ThreadSanitizer one thread can run several while
+    // the other waits), so the count is bounded only from below.
     CHECK_THROWS_AS(shbake::parallel_for(exec, ran.size(),
                                          [&](std::size_t i) {
+                                           if (flag.load() != 0) ++late;
                                            ran[i] = 1;
                                            if (i == 10) flag = SIGINT;
                                          }),
                     shbake::Cancelled);
     int count = 0;
     for (const auto& r : ran) count += r.load();
-    INFO(threads << " threads: " << count << " indices ran");
-    CHECK(count >= 11 - threads);
-    CHECK(count <= 10 + threads);
+    INFO(threads << " threads: " << count << " indices ran, " << late.load() << " after the flag was set");
+    CHECK(ran[10].load() == 1);
+    CHECK(late.load() <= threads - 1);
+    // Indices 0..10 were handed out before the flag was set; each other thread may have
+    // found it set between taking an index and starting its body.
+    CHECK(count >= 11 - (threads - 1));
+    CHECK(count < static_cast<int>(ran.size()));
   }
 }
 
